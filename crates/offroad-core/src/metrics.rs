@@ -1,0 +1,1 @@
+//! Path metrics (D13) (owned by the smoothing work package).

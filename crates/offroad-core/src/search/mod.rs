@@ -1,0 +1,1 @@
+//! Generic best-first search over dense arrays (owned by the planners work package).
