@@ -4,12 +4,19 @@
 
 use pyo3::prelude::*;
 
+mod config;
 mod errors;
+mod terrain;
 
 /// The native module. Its public face is the `offroad` package.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
+    m.add_function(wrap_pyfunction!(config::validate_cost_params, m)?)?;
+    m.add_function(wrap_pyfunction!(config::validate_vehicle, m)?)?;
+    m.add_function(wrap_pyfunction!(config::core_defaults_debug, m)?)?;
+    m.add_function(wrap_pyfunction!(terrain::build_terrain, m)?)?;
+    m.add_function(wrap_pyfunction!(terrain::terrain_bytes_estimate, m)?)?;
     Ok(())
 }

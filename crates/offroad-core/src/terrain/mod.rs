@@ -130,6 +130,14 @@ impl<'a> TerrainView<'a> {
     }
 }
 
+/// Peak bytes [`build_terrain`] allocates for a DEM of this shape (the owned
+/// layers plus working buffers), so callers can refuse a DEM that is too large
+/// before allocating.
+pub fn estimate_bytes(shape: GridShape) -> u64 {
+    let _ = shape;
+    todo!("terrain layers: implemented by the terrain work package")
+}
+
 /// Builds every terrain layer from a DEM (D1–D6).
 ///
 /// # Errors

@@ -1,0 +1,44 @@
+# offroad — developer commands. `make help` lists them.
+PYTHON ?= python3
+PIP := $(PYTHON) -m pip
+export PIP_DISABLE_PIP_VERSION_CHECK := 1
+
+.DEFAULT_GOAL := help
+
+.PHONY: help
+help: ## List the targets
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-10s %s\n", $$1, $$2}'
+
+.PHONY: install
+install: ## Install offroad (editable, release build) with its test dependencies
+	$(PIP) install --quiet -e '.[test]'
+
+.PHONY: dev
+dev: ## Rebuild the native module in place after a Rust change (fast, no dependency check)
+	$(PIP) install --quiet --no-build-isolation --no-deps -e .
+
+.PHONY: demo
+demo: install ## Install, then run the main job on the built-in paper scenario (writes ./offroad-demo/)
+	offroad demo --out offroad-demo
+
+.PHONY: test
+test: install ## Install, then run the whole test suite (cargo test + pytest)
+	cargo test --quiet
+	$(PYTHON) -m pytest -q
+
+.PHONY: lint
+lint: ## cargo fmt --check, clippy -D warnings, ruff
+	cargo fmt --all --check
+	cargo clippy --workspace --all-targets --quiet -- -D warnings
+	$(PYTHON) -m ruff check python tests benchmarks
+	$(PYTHON) -m ruff format --check python tests benchmarks
+
+.PHONY: bench
+bench: install ## Run the benchmarks (measure and print; results under benchmarks/results/)
+	$(PYTHON) benchmarks/bench_layers.py
+	$(PYTHON) benchmarks/bench_planners.py
+
+.PHONY: clean
+clean: ## Remove build artefacts
+	cargo clean
+	rm -rf offroad-demo .pytest_cache python/offroad/*.so

@@ -1,0 +1,59 @@
+"""offroad: global path planning for off-road vehicles over a DEM.
+
+DEM → terrain layers (slope, surface, undulation, potential field) → grid search
+(TA-BVNS-A* and the paper's baselines, plus an exact optimal planner) → node
+filtering and curvature-bounded smoothing → honest metrics.
+
+>>> import offroad
+>>> sc = offroad.scenarios.paper(50)
+>>> sc.terrain.shape
+(50, 50)
+"""
+
+from offroad import scenarios
+from offroad._core import __version__
+from offroad.config import CostParams, SurfaceClass, Vehicle
+from offroad.dem import Dem
+from offroad.errors import (
+    GoalBlockedError,
+    GoalOutsideMapError,
+    InternalError,
+    InvalidInputError,
+    InvalidParameterError,
+    NoPathError,
+    OffroadError,
+    PlannerTimeoutError,
+    PlanningError,
+    StartBlockedError,
+    StartOutsideMapError,
+    TooLargeError,
+    UnknownNameError,
+)
+from offroad.io import load_dem, write_geotiff
+from offroad.terrain import LAYER_NAMES, Terrain
+
+__all__ = [
+    "LAYER_NAMES",
+    "CostParams",
+    "Dem",
+    "GoalBlockedError",
+    "GoalOutsideMapError",
+    "InternalError",
+    "InvalidInputError",
+    "InvalidParameterError",
+    "NoPathError",
+    "OffroadError",
+    "PlannerTimeoutError",
+    "PlanningError",
+    "StartBlockedError",
+    "StartOutsideMapError",
+    "SurfaceClass",
+    "Terrain",
+    "TooLargeError",
+    "UnknownNameError",
+    "Vehicle",
+    "__version__",
+    "load_dem",
+    "scenarios",
+    "write_geotiff",
+]
