@@ -30,10 +30,12 @@ from offroad.errors import (
     UnknownNameError,
 )
 from offroad.io import load_dem, write_geotiff
+from offroad.planning import PLANNERS, PlanOptions, PlanResult, plan, plan_on_costmap
 from offroad.terrain import LAYER_NAMES, Terrain
 
 __all__ = [
     "LAYER_NAMES",
+    "PLANNERS",
     "CostParams",
     "Dem",
     "GoalBlockedError",
@@ -44,6 +46,8 @@ __all__ = [
     "NoPathError",
     "OffroadError",
     "PlannerTimeoutError",
+    "PlanOptions",
+    "PlanResult",
     "PlanningError",
     "StartBlockedError",
     "StartOutsideMapError",
@@ -54,6 +58,8 @@ __all__ = [
     "Vehicle",
     "__version__",
     "load_dem",
+    "plan",
+    "plan_on_costmap",
     "scenarios",
     "write_geotiff",
 ]

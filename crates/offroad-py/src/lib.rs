@@ -6,6 +6,7 @@ use pyo3::prelude::*;
 
 mod config;
 mod errors;
+mod planning;
 mod terrain;
 
 /// The native module. Its public face is the `offroad` package.
@@ -18,5 +19,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(config::core_defaults_debug, m)?)?;
     m.add_function(wrap_pyfunction!(terrain::build_terrain, m)?)?;
     m.add_function(wrap_pyfunction!(terrain::terrain_bytes_estimate, m)?)?;
+    m.add_function(wrap_pyfunction!(planning::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(planning::plan_on_costmap, m)?)?;
     Ok(())
 }

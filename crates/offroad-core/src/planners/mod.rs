@@ -87,6 +87,9 @@ pub struct PlanOptions {
     pub max_time_ms: Option<f64>,
     /// Keep the mask of closed cells in the result.
     pub record_closed: bool,
+    /// `optimal`: 24 = the 8 neighbours plus every long move of D10 (so no
+    /// planner can beat it on J), 8 = plain 8-connected.
+    pub optimal_neighbourhood: u8,
 }
 
 impl Default for PlanOptions {
@@ -106,6 +109,7 @@ impl Default for PlanOptions {
             max_expansions: None,
             max_time_ms: None,
             record_closed: true,
+            optimal_neighbourhood: 24,
         }
     }
 }

@@ -1,0 +1,248 @@
+"""Planning: `plan` on a Terrain with any planner, `plan_on_costmap` on your own
+cost raster. Both return a `PlanResult`, which always holds a path; every reason
+for not having one is an `offroad.PlanningError` subclass.
+
+>>> import offroad
+>>> sc = offroad.scenarios.paper(50)
+>>> r = offroad.plan(sc.terrain, sc.start, sc.goal, planner="optimal")
+>>> tuple(r.cells[0]) == sc.start and tuple(r.cells[-1]) == sc.goal
+True
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from offroad import _core
+from offroad.errors import InvalidInputError, InvalidParameterError
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from offroad.config import Vehicle
+    from offroad.terrain import Terrain
+
+#: The planner names, in the order of the paper's tables.
+PLANNERS: tuple[str, ...] = ("astar-2d", "astar-3d", "ta-astar", "ta-bvns", "optimal")
+
+
+@dataclass(frozen=True)
+class PlanOptions:
+    """Options of the planners (field names as the Rust `PlanOptions`).
+
+    `alpha`, `beta`, `gamma` weigh g, the heuristic and the potential in the
+    priority of Eq. (9); `w` is the cost per obstacle cell near a segment
+    (Eq. 12); `g_balance` is G of Eq. (9) (None = 1 / max map side in metres);
+    `bidirectional`, `variable_neighbourhood`, `exponential_weighting` switch the
+    three mechanisms of TA-BVNS-A* (D7, D9, D10); `risk_weight` adds
+    `risk_weight · Σ P·d` to the objective J; `max_expansions` and `max_time_ms`
+    bound the search (hitting one raises `PlannerTimeoutError`).
+    """
+
+    planner: str = "ta-bvns"
+    alpha: float = 0.1
+    beta: float = 0.75
+    gamma: float = 0.15
+    w: float = 1.5
+    g_balance: float | None = None
+    safety_distance_m: float = 1.0
+    bidirectional: bool = True
+    variable_neighbourhood: bool = True
+    exponential_weighting: bool = True
+    risk_weight: float = 0.0
+    max_expansions: int | None = None
+    max_time_ms: float | None = None
+    record_closed: bool = True
+    optimal_neighbourhood: int = 24
+
+    def __post_init__(self) -> None:
+        if self.planner not in PLANNERS:
+            # The core raises the same error; checking here names it before any work.
+            from offroad.errors import UnknownNameError
+
+            raise UnknownNameError(f"unknown planner '{self.planner}'; choose one of: {', '.join(PLANNERS)}")
+        if self.max_expansions is not None and self.max_expansions < 0:
+            raise InvalidParameterError(f"max_expansions must be >= 0, got {self.max_expansions}")
+
+
+@dataclass
+class PlanResult:
+    """A found path and how the search got there.
+
+    `cells` is n×2 (row, col), start first; `xy` the cell centres in the DEM's
+    world coordinates. `cost_J` is the objective J (Σ D4 step cost +
+    risk_weight·Σ P·d), `terrain_cost` Σ D4, `search_nodes` the cells closed by
+    all searches (`forward_nodes` + `backward_nodes`). `closed` is the boolean
+    mask of closed cells (`closed_by`: 1 forward, 2 backward, 3 both).
+    """
+
+    planner: str
+    cells: np.ndarray
+    xy: np.ndarray
+    search_nodes: int
+    forward_nodes: int
+    backward_nodes: int
+    pushes: int
+    reopenings: int
+    search_time_ms: float
+    cost_J: float  # noqa: N815 - the paper's J
+    terrain_cost: float
+    risk: float
+    meeting_cell: tuple[int, int] | None
+    closed_by: np.ndarray | None
+    options: PlanOptions | None = None
+    found: bool = True
+    key_cells: np.ndarray | None = None
+    smoothed: Any = None
+    times_ms: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def closed(self) -> np.ndarray | None:
+        """Boolean mask of the cells closed by any search."""
+        return None if self.closed_by is None else self.closed_by > 0
+
+    @property
+    def length_m(self) -> float:
+        """2D length of the grid path in metres."""
+        d = np.diff(self.xy, axis=0)
+        return float(np.hypot(d[:, 0], d[:, 1]).sum())
+
+    def __repr__(self) -> str:
+        return (
+            f"PlanResult({self.planner}: {len(self.cells)} cells, {self.length_m:.2f} m, "
+            f"J={self.cost_J:.2f}, {self.search_nodes} search nodes, {self.search_time_ms:.3f} ms)"
+        )
+
+
+def _cell(name: str, value: Any) -> tuple[int, int]:
+    try:
+        r, c = value
+        if isinstance(r, float | np.floating) or isinstance(c, float | np.floating):
+            if not (float(r).is_integer() and float(c).is_integer()):
+                raise ValueError
+        return int(r), int(c)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be a (row, col) pair of integers, got {value!r}") from None
+
+
+def options_from(planner: str, vehicle: Vehicle | None, options: dict[str, Any]) -> PlanOptions:
+    """A PlanOptions from keyword options; unknown names are a clear error."""
+    names = {f.name for f in dataclasses.fields(PlanOptions)}
+    unknown = sorted(set(options) - names)
+    if unknown:
+        raise InvalidParameterError(
+            f"unknown plan option(s) {', '.join(unknown)}; known: {', '.join(sorted(names - {'planner'}))}"
+        )
+    if vehicle is not None and "safety_distance_m" not in options:
+        options = {**options, "safety_distance_m": vehicle.width_m / 2.0}
+    return PlanOptions(planner=planner, **options)
+
+
+def plan(
+    terrain: Terrain,
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    planner: str = "ta-bvns",
+    *,
+    vehicle: Vehicle | None = None,
+    smooth: bool = False,
+    smoother: str = "bezier",
+    **options: Any,
+) -> PlanResult:
+    """Plans a path from `start` to `goal` ((row, col) cells) on `terrain`.
+
+    `planner` is one of `PLANNERS`; `options` are `PlanOptions` fields. With
+    `smooth=True` the result also holds the filtered key cells and the smoothed
+    path (`result.smoothed`, see `offroad.smooth`), and `times_ms` the time of
+    each stage.
+    """
+    from offroad.config import Vehicle as _Vehicle
+
+    vehicle = _Vehicle() if vehicle is None else vehicle
+    opts = options_from(planner, vehicle, options)
+    t = terrain
+    dx, dy = t.cell_size_m
+    raw = _core.plan(
+        t.elevation,
+        t.theta,
+        t.impassable,
+        t.surface_cost,
+        t.slope_penalty,
+        t.potential,
+        float(dx),
+        float(dy),
+        _cell("start", start),
+        _cell("goal", goal),
+        opts,
+    )
+    result = _result(raw, opts, t.dem.cell_to_xy(raw["cells"]))
+    result.times_ms["search"] = result.search_time_ms
+    result.times_ms["layers"] = t.build_time_ms
+    if smooth:
+        from offroad.smoothing import smooth as _smooth
+
+        sp = _smooth(t, result, vehicle=vehicle, smoother=smoother)
+        result.smoothed = sp
+        result.key_cells = sp.key_cells
+        result.times_ms["filter"] = sp.filter_time_ms
+        result.times_ms["smooth"] = sp.smooth_time_ms
+    return result
+
+
+def _result(raw: dict[str, Any], opts: PlanOptions, xy: np.ndarray) -> PlanResult:
+    mc = raw["meeting_cell"]
+    return PlanResult(
+        planner=opts.planner,
+        cells=raw["cells"],
+        xy=xy,
+        search_nodes=raw["search_nodes"],
+        forward_nodes=raw["forward_nodes"],
+        backward_nodes=raw["backward_nodes"],
+        pushes=raw["pushes"],
+        reopenings=raw["reopenings"],
+        search_time_ms=raw["search_time_ms"],
+        cost_J=raw["cost_J"],
+        terrain_cost=raw["terrain_cost"],
+        risk=raw["risk"],
+        meeting_cell=None if mc is None else (int(mc[0]), int(mc[1])),
+        closed_by=raw["closed_by"],
+        options=opts,
+    )
+
+
+def plan_on_costmap(
+    cost: ArrayLike,
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    corner_cutting: bool = False,
+    *,
+    max_expansions: int | None = None,
+    max_time_ms: float | None = None,
+    record_closed: bool = True,
+) -> PlanResult:
+    """Exact least-cost path on your own cost raster.
+
+    Edge cost `d · (c_a + c_b) / 2` with d = 1 or √2 cells (scikit-image
+    `MCP_Geometric`'s model); NaN or inf blocks a cell; a negative cost is an
+    error. Without `corner_cutting` a diagonal move needs both orthogonal cells
+    open. `cost_J` is the path's total cost; `xy` is (col + 0.5, -(row + 0.5)).
+    """
+    a = np.asarray(cost)
+    if a.ndim != 2 or a.shape[0] == 0 or a.shape[1] == 0:
+        raise InvalidInputError(f"cost must be a non-empty 2-D array, got shape {a.shape}")
+    if not np.issubdtype(a.dtype, np.number) or np.iscomplexobj(a):
+        raise InvalidInputError(f"cost must be a real numeric array, got dtype {a.dtype}")
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    opts = PlanOptions(
+        planner="optimal", max_expansions=max_expansions, max_time_ms=max_time_ms, record_closed=record_closed
+    )
+    raw = _core.plan_on_costmap(a, _cell("start", start), _cell("goal", goal), bool(corner_cutting), opts)
+    cells = raw["cells"]
+    xy = np.column_stack([cells[:, 1] + 0.5, -(cells[:, 0] + 0.5)]).astype(np.float64)
+    result = _result(raw, opts, xy)
+    result.planner = "costmap"
+    return result
