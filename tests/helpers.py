@@ -1,0 +1,115 @@
+"""Helpers shared by the tests (data paths, small random terrains, reference checks)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+#: The shared public benchmark data, beside the repository (read at test time, never copied).
+SHARED = REPO.parent / "shared"
+MOVINGAI = SHARED / "benchmarks" / "movingai"
+
+
+def random_terrain(rng: np.random.Generator, rows: int, cols: int, dx: float = 1.0, dy: float = 1.0,
+                   obstacle_fraction: float = 0.2, relief_m: float = 2.0):
+    """A small random Terrain: smooth-ish relief, random obstacles, random surfaces."""
+    import offroad
+
+    z = rng.random((rows, cols)) * relief_m
+    z = (z + np.roll(z, 1, 0) + np.roll(z, 1, 1)) / 3.0
+    obstacles = rng.random((rows, cols)) < obstacle_fraction
+    surface = rng.integers(0, 6, size=(rows, cols))
+    dem = offroad.Dem(z, cell_size_m=(dx, dy))
+    return offroad.Terrain(dem, surface=surface, obstacles=obstacles, seed=int(rng.integers(1 << 30)))
+
+
+
+
+# --- An independent reference for the grid search (DESIGN D4, D10) -------------------------
+
+EIGHT = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
+LONG = [(dr, dc) for dr in range(-2, 3) for dc in range(-2, 3) if max(abs(dr), abs(dc)) == 2]
+
+
+def crossed_cells(dr: int, dc: int) -> list[tuple[int, int]]:
+    """Cells other than the endpoints whose closed square meets the segment between the
+    centres of (0, 0) and (dr, dc): the supercover, corner touches included."""
+    out = []
+    for r in range(min(0, dr), max(0, dr) + 1):
+        for c in range(min(0, dc), max(0, dc) + 1):
+            if (r, c) in ((0, 0), (dr, dc)):
+                continue
+            # Liang-Barsky clip of p(t) = t·(dr, dc), t in [0, 1], to the closed square.
+            t0, t1 = 0.0, 1.0
+            ok = True
+            for p, q in ((-dr, 0 - (r - 0.5)), (dr, (r + 0.5) - 0), (-dc, 0 - (c - 0.5)), (dc, (c + 0.5) - 0)):
+                if p == 0:
+                    if q < 0:
+                        ok = False
+                        break
+                    continue
+                t = q / p
+                if p < 0:
+                    t0 = max(t0, t)
+                else:
+                    t1 = min(t1, t)
+            if ok and t0 <= t1 + 1e-12:
+                out.append((r, c))
+    return out
+
+
+def move_allowed(impassable: np.ndarray, a: tuple[int, int], b: tuple[int, int]) -> bool:
+    """A move is allowed when both ends and every crossed cell are inside and passable."""
+    rows, cols = impassable.shape
+    dr, dc = b[0] - a[0], b[1] - a[1]
+    cells = [a, b] + [(a[0] + r, a[1] + c) for r, c in crossed_cells(dr, dc)]
+    return all(0 <= r < rows and 0 <= c < cols and not impassable[r, c] for r, c in cells)
+
+
+def d4_cost(terrain, a, b, risk_weight: float = 0.0) -> float:
+    """Eq. 10 (D4) for the move a → b, plus the optional risk term."""
+    dx, dy = terrain.cell_size_m
+    d = float(np.hypot((b[0] - a[0]) * dy, (b[1] - a[1]) * dx))
+    rise = max(0.0, float(terrain.elevation[b] - terrain.elevation[a]))
+    cost = terrain.surface_cost[b] * d / np.cos(terrain.theta[b]) + terrain.slope_penalty[b] * rise
+    return float(cost + risk_weight * terrain.potential[b] * d)
+
+
+def dijkstra_reference(terrain, start, goal, neighbourhood: int = 24, risk_weight: float = 0.0) -> float:
+    """Plain Dijkstra (scipy.sparse.csgraph) on the directed D4 edge costs."""
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    rows, cols = terrain.shape
+    moves = EIGHT + (LONG if neighbourhood == 24 else [])
+    src, dst, w = [], [], []
+    imp = terrain.impassable
+    for r in range(rows):
+        for c in range(cols):
+            if imp[r, c]:
+                continue
+            for dr, dc in moves:
+                b = (r + dr, c + dc)
+                if move_allowed(imp, (r, c), b):
+                    src.append(r * cols + c)
+                    dst.append(b[0] * cols + b[1])
+                    w.append(d4_cost(terrain, (r, c), b, risk_weight))
+    g = csr_matrix((w, (src, dst)), shape=(rows * cols, rows * cols))
+    dist = dijkstra(g, directed=True, indices=start[0] * cols + start[1])
+    return float(dist[goal[0] * cols + goal[1]])
+
+
+def check_path(terrain, result, long_moves: bool) -> None:
+    """Invariants of every found path (issue 3, item 7)."""
+    cells = [tuple(map(int, c)) for c in result.cells]
+    imp = terrain.impassable
+    for a, b in zip(cells, cells[1:], strict=False):
+        dr, dc = b[0] - a[0], b[1] - a[1]
+        step = max(abs(dr), abs(dc))
+        assert step >= 1, f"repeated cell {a}"
+        assert step <= (2 if long_moves else 1), f"move {a}->{b} not allowed for {result.planner}"
+        assert move_allowed(imp, a, b), f"move {a}->{b} crosses an impassable cell or cuts a corner"
+    total = sum(d4_cost(terrain, a, b) for a, b in zip(cells, cells[1:], strict=False))
+    assert np.isclose(result.terrain_cost, total, rtol=1e-9, atol=1e-9)
