@@ -152,6 +152,10 @@ def build_parser() -> argparse.ArgumentParser:
     _add_terrain_options(p)
     p.set_defaults(func=cmd_layers)
 
+    from offroad import cli_plan
+
+    cli_plan.add_parser(sub, _add_terrain_options)
+
     p = sub.add_parser(
         "demo",
         help="run the built-in paper scenario end to end and write its figures",

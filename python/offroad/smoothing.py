@@ -1,0 +1,143 @@
+"""From a grid path to a drivable one: node filtering (D11) and curvature-bounded
+smoothing (D12: the paper's cubic Bézier, or a curvature-continuous G2 blend).
+
+>>> import offroad
+>>> sc = offroad.scenarios.paper(50)
+>>> r = offroad.plan(sc.terrain, sc.start, sc.goal)
+>>> sp = offroad.smooth(sc.terrain, r)
+>>> bool(sp.feasible) == (len(sp.violations) == 0)
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from offroad import _core
+from offroad.errors import InvalidInputError
+
+if TYPE_CHECKING:
+    from offroad.config import Vehicle
+    from offroad.terrain import Terrain
+
+#: The smoother names.
+SMOOTHERS: tuple[str, ...] = ("bezier", "g2")
+
+
+@dataclass(frozen=True)
+class FilterParams:
+    """Node filtering (D11): clearance in cells, cost ratio, turn limit (None = the vehicle's)."""
+
+    clearance_cells: float = 1.0
+    cost_ratio_max: float = 1.5
+    max_turn_deg: float | None = None
+
+
+@dataclass(frozen=True)
+class SmoothParams:
+    """Smoothing (D12): the scaling factor α0 = β0 and its schedule, sample spacing, cost ratio."""
+
+    alpha0: float = 0.4
+    alpha_step: float = 0.05
+    alpha_min: float = 0.1
+    sample_spacing_m: float = 0.1
+    cost_ratio_max: float = 1.5
+    clearance_cells: float = 1.0
+
+
+@dataclass(frozen=True)
+class Violation:
+    """One failed check at one sample: kind is curvature, clearance, cost or collision."""
+
+    sample: int
+    kind: str
+    value: float
+    limit: float
+
+
+@dataclass
+class SmoothedPath:
+    """Dense samples (at most `sample_spacing_m` apart) of the smoothed path.
+
+    `xy` is m×2 in the DEM's world coordinates, `z` bilinear on the DEM,
+    `heading` in radians (0 = east, counter-clockwise), `curvature` signed 1/m,
+    `s` the arc length in metres. `feasible` is true only when every sample passes
+    every check; otherwise `violations` lists them.
+    """
+
+    smoother: str
+    xy: np.ndarray
+    z: np.ndarray
+    heading: np.ndarray
+    curvature: np.ndarray
+    s: np.ndarray
+    key_cells: np.ndarray
+    feasible: bool
+    violations: list[Violation] = field(default_factory=list)
+    filter_time_ms: float = 0.0
+    smooth_time_ms: float = 0.0
+
+    @property
+    def length_m(self) -> float:
+        """Arc length of the smoothed path, metres."""
+        return float(self.s[-1]) if len(self.s) else 0.0
+
+    def __repr__(self) -> str:
+        return (
+            f"SmoothedPath({self.smoother}: {len(self.s)} samples, {self.length_m:.2f} m, "
+            f"max |κ| {np.abs(self.curvature).max(initial=0.0):.4f} 1/m, "
+            f"{len(self.key_cells)} key cells, feasible={self.feasible})"
+        )
+
+
+def path_cells(path: Any) -> np.ndarray:
+    """The n×2 int64 cells of a PlanResult or an array of (row, col)."""
+    cells = getattr(path, "cells", path)
+    a = np.asarray(cells)
+    if a.ndim != 2 or a.shape[1] != 2 or len(a) == 0:
+        raise InvalidInputError(f"a path must be a non-empty n x 2 array of (row, col) cells, got shape {a.shape}")
+    if not np.issubdtype(a.dtype, np.integer):
+        if not np.all(np.isfinite(a)) or np.any(a != np.round(a)):
+            raise InvalidInputError("path cells must be integers (row, col)")
+    return np.ascontiguousarray(a, dtype=np.int64)
+
+
+def smooth(
+    terrain: Terrain,
+    result: Any,
+    vehicle: Vehicle | None = None,
+    smoother: str = "bezier",
+    filter_params: FilterParams | None = None,
+    smooth_params: SmoothParams | None = None,
+) -> SmoothedPath:
+    """Filters and smooths a grid path (a `PlanResult` or n×2 cells) on `terrain`."""
+    from offroad.config import Vehicle as _Vehicle
+
+    vehicle = _Vehicle() if vehicle is None else vehicle
+    filter_params = FilterParams() if filter_params is None else filter_params
+    smooth_params = SmoothParams() if smooth_params is None else smooth_params
+    cells = path_cells(result)
+    t = terrain
+    dx, dy = t.cell_size_m
+    raw = _core.smooth_path(
+        t.elevation, t.theta, t.impassable, t.surface_cost, t.slope_penalty, t.potential,
+        float(dx), float(dy), cells, vehicle, smoother, filter_params, smooth_params,
+    )
+    x0, y0 = t.dem.origin
+    xy = np.column_stack([raw["x"] + x0, raw["y"] + y0])
+    return SmoothedPath(
+        smoother=smoother,
+        xy=xy,
+        z=raw["z"],
+        heading=raw["heading"],
+        curvature=raw["curvature"],
+        s=raw["s"],
+        key_cells=raw["key_cells"],
+        feasible=bool(raw["feasible"]),
+        violations=[Violation(int(i), str(k), float(v), float(lim)) for i, k, v, lim in raw["violations"]],
+        filter_time_ms=float(raw["filter_time_ms"]),
+        smooth_time_ms=float(raw["smooth_time_ms"]),
+    )
