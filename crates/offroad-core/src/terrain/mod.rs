@@ -5,9 +5,21 @@
 //! planners, smoothers and metrics read the map only through the borrowed
 //! [`TerrainView`], which the Python binding builds straight from numpy arrays.
 
+pub mod potential;
+pub mod slope;
+pub mod undulation;
+
+mod fft;
+mod par;
+mod surface;
+mod validate;
+
+pub use potential::{compute_potential, PotentialMethod};
+pub use surface::is_blocking_code;
+
 use crate::error::Result;
 use crate::grid::{CellSize, GridShape};
-use crate::params::CostParams;
+use crate::params::{CostParams, UndulationMethod};
 
 /// The inputs of [`build_terrain`], borrowed. All slices are row-major and
 /// hold `shape.len()` cells.
@@ -130,13 +142,122 @@ impl<'a> TerrainView<'a> {
     }
 }
 
+/// Bytes per cell of the owned [`Terrain`] layers: nine `f64` layers
+/// (elevation, slope, θ, `f_r`, surface cost, `k0`, σ, roughness, potential)
+/// and three one-byte layers (impassable, surface, undulating).
+pub const LAYER_BYTES_PER_CELL: u64 = 9 * 8 + 3;
+
+/// The peak bytes [`build_terrain`] allocates for a DEM of `shape`: the
+/// output layers plus the fixed work buffers of the potential field (default
+/// FFT tile, one set per thread). No full-size temporary is allocated beyond
+/// the layers. Radii much larger than the default tile grow the tile buffers
+/// beyond this estimate. Callers can refuse a DEM before allocating.
+pub fn estimate_bytes(shape: GridShape) -> u64 {
+    let threads = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    shape.len() as u64 * LAYER_BYTES_PER_CELL + potential::fft_workspace_bytes(threads)
+}
+
 /// Builds every terrain layer from a DEM (D1–D6).
 ///
+/// Steps: validate; slope and θ (D2, `params.slope_method`); σ and roughness
+/// (D5); surface class, `f_r` (given, or sampled from `seed`), `C·f_r` and
+/// `k0` (D3); `impassable` = obstacle mask ∪ codes 6/7 ∪ below
+/// `water_level_m` ∪ steeper than `max_gradeability_percent` ∪ NaN
+/// elevation; `undulating` = passable with the measure of
+/// `params.undulation_method` above `undulation_threshold_m`; the potential
+/// field of Eq. (8) (D6).
+///
 /// # Errors
-/// [`crate::OffroadError::InvalidInput`] for an empty or one-row DEM, an
-/// all-NaN DEM, arrays of another shape, an unknown surface code or `f_r`
-/// outside (0, 1); [`crate::OffroadError::InvalidParameter`] for bad params.
+/// [`crate::OffroadError::InvalidInput`] for a DEM with fewer than 2 rows or
+/// columns, an all-NaN DEM, an infinite elevation, arrays of another shape,
+/// an unknown surface code or a given `f_r` outside (0, 1);
+/// [`crate::OffroadError::InvalidParameter`] for bad params.
+///
+/// # Example
+/// ```
+/// use offroad_core::{build_terrain, CellSize, CostParams, GridShape, TerrainInput};
+/// let elevation = [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0];
+/// let input = TerrainInput {
+///     shape: GridShape::new(3, 3),
+///     cell: CellSize::square(1.0).unwrap(),
+///     elevation: &elevation,
+///     surface: None,
+///     rolling_resistance: None,
+///     obstacles: None,
+/// };
+/// let t = build_terrain(&input, &CostParams::default(), 7).unwrap();
+/// assert_eq!(t.slope_percent[4], 0.0); // symmetric bump: fx = fy = 0
+/// // Cell (0, 1): rows (0, 0, 1) by edge replication, fx = (0 − 1)/6, fy = 0.
+/// assert!((t.slope_percent[1] - 100.0 / 6.0).abs() < 1e-12);
+/// assert!(!t.impassable[1]);
+/// ```
 pub fn build_terrain(input: &TerrainInput<'_>, params: &CostParams, seed: u64) -> Result<Terrain> {
-    let _ = (input, params, seed);
-    todo!("terrain layers: implemented by the terrain work package")
+    params.validate()?;
+    let table = surface::class_table(params);
+    validate::validate_input(input, &table)?;
+    let (shape, cell) = (input.shape, input.cell);
+    let n = shape.len();
+    let elevation = input.elevation.to_vec();
+
+    let mut slope_percent = vec![0.0; n];
+    let mut theta = vec![0.0; n];
+    slope::compute_slope(shape, cell, &elevation, params.slope_method, &mut slope_percent, &mut theta);
+
+    let mut sigma = vec![0.0; n];
+    let mut roughness = vec![0.0; n];
+    undulation::compute_undulation(shape, cell, &elevation, &mut sigma, &mut roughness);
+
+    let (mut surface, mut rolling_resistance, mut surface_cost, mut slope_penalty) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    surface::fill_surface(
+        n,
+        input.surface,
+        input.rolling_resistance,
+        params,
+        &table,
+        seed,
+        &mut surface::SurfaceLayers {
+            surface: &mut surface,
+            rolling_resistance: &mut rolling_resistance,
+            surface_cost: &mut surface_cost,
+            slope_penalty: &mut slope_penalty,
+        },
+    );
+
+    let impassable: Vec<bool> = (0..n)
+        .map(|i| {
+            let z = elevation[i];
+            z.is_nan()
+                || input.obstacles.is_some_and(|o| o[i])
+                || is_blocking_code(surface[i])
+                || params.water_level_m.is_some_and(|w| z < w)
+                || slope_percent[i] > params.max_gradeability_percent
+        })
+        .collect();
+    let measure = match params.undulation_method {
+        UndulationMethod::Sigma => &sigma,
+        UndulationMethod::Roughness => &roughness,
+    };
+    let undulating: Vec<bool> =
+        (0..n).map(|i| !impassable[i] && measure[i] > params.undulation_threshold_m).collect();
+
+    let mut potential = vec![0.0; n];
+    compute_potential(shape, cell, &impassable, &undulating, params, PotentialMethod::Auto, &mut potential);
+
+    Ok(Terrain {
+        shape,
+        cell,
+        elevation,
+        slope_percent,
+        theta,
+        impassable,
+        surface,
+        rolling_resistance,
+        surface_cost,
+        slope_penalty,
+        sigma,
+        roughness,
+        undulating,
+        potential,
+    })
 }

@@ -1,0 +1,98 @@
+//! Slope from the DEM (D2, Eq. 2–5): the paper's 3×3 window or Horn's method.
+//!
+//! The window is `Z1 Z2 Z3 / Z4 Z5 Z6 / Z7 Z8 Z9`, `Z1` at `(r−1, c−1)`.
+//! Outside the map the border cell is replicated (the index is clamped); a
+//! NaN neighbour is replaced by the centre value; a NaN centre gives NaN.
+
+use super::par::for_row_bands2;
+use crate::grid::{CellSize, GridShape};
+use crate::params::SlopeMethod;
+
+/// The 3×3 window of `(r, c)` with the D2 edge and NaN rules, `None` when
+/// the centre is NaN. `z[0]` is `Z1`, `z[8]` is `Z9`.
+#[inline]
+pub fn slope_window(shape: GridShape, elevation: &[f64], r: usize, c: usize) -> Option<[f64; 9]> {
+    let z5 = elevation[shape.idx((r, c))];
+    if z5.is_nan() {
+        return None;
+    }
+    let rows = [r.saturating_sub(1), r, (r + 1).min(shape.rows - 1)];
+    let cols = [c.saturating_sub(1), c, (c + 1).min(shape.cols - 1)];
+    let mut z = [0.0; 9];
+    for (i, &rr) in rows.iter().enumerate() {
+        let row = &elevation[rr * shape.cols..(rr + 1) * shape.cols];
+        for (j, &cc) in cols.iter().enumerate() {
+            let v = row[cc];
+            z[3 * i + j] = if v.is_nan() { z5 } else { v };
+        }
+    }
+    Some(z)
+}
+
+/// The rates of change `(fx, fy)` of a window: `fx` is the row difference
+/// over `dy` (north–south), `fy` the column difference over `dx` (east–west).
+/// Paper (Eq. 2–3): `/(6·dy)` and `/(6·dx)`; Horn: 1-2-1 weights, `/(8·…)`.
+#[inline]
+pub fn gradient(z: &[f64; 9], cell: CellSize, method: SlopeMethod) -> (f64, f64) {
+    match method {
+        SlopeMethod::Paper => (
+            ((z[0] + z[1] + z[2]) - (z[6] + z[7] + z[8])) / (6.0 * cell.dy),
+            ((z[2] + z[5] + z[8]) - (z[0] + z[3] + z[6])) / (6.0 * cell.dx),
+        ),
+        SlopeMethod::Horn => (
+            ((z[0] + 2.0 * z[1] + z[2]) - (z[6] + 2.0 * z[7] + z[8])) / (8.0 * cell.dy),
+            ((z[2] + 2.0 * z[5] + z[8]) - (z[0] + 2.0 * z[3] + z[6])) / (8.0 * cell.dx),
+        ),
+    }
+}
+
+/// Fills `slope_percent` (`100·sqrt(fx² + fy²)`, Eq. 5) and `theta`
+/// (`atan(sqrt(fx² + fy²))`, Eq. 4), both NaN where the elevation is NaN.
+/// Runs over row bands in parallel.
+///
+/// # Panics
+/// When a slice does not hold `shape.len()` cells.
+pub fn compute_slope(
+    shape: GridShape,
+    cell: CellSize,
+    elevation: &[f64],
+    method: SlopeMethod,
+    slope_percent: &mut [f64],
+    theta: &mut [f64],
+) {
+    assert_eq!(elevation.len(), shape.len());
+    assert_eq!(slope_percent.len(), shape.len());
+    assert_eq!(theta.len(), shape.len());
+    let cols = shape.cols;
+    for_row_bands2(cols, slope_percent, theta, |r0, s_band, t_band| {
+        for (k, (s, t)) in s_band.iter_mut().zip(t_band.iter_mut()).enumerate() {
+            let (r, c) = (r0 + k / cols, k % cols);
+            if let Some(z) = slope_window(shape, elevation, r, c) {
+                let (fx, fy) = gradient(&z, cell, method);
+                let g = (fx * fx + fy * fy).sqrt();
+                *s = 100.0 * g;
+                *t = g.atan();
+            } else {
+                *s = f64::NAN;
+                *t = f64::NAN;
+            }
+        }
+    });
+}
+
+#[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these tests
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edges_replicate_and_nan_takes_centre() {
+        // 2×2 map: every window is built from replicated border cells.
+        let shape = GridShape::new(2, 2);
+        let e = [1.0, 2.0, 3.0, f64::NAN];
+        let z = slope_window(shape, &e, 0, 0).unwrap();
+        // Rows (0, 0, 1), cols (0, 0, 1); the NaN at (1, 1) becomes Z5 = 1.
+        assert_eq!(z, [1.0, 1.0, 2.0, 1.0, 1.0, 2.0, 3.0, 3.0, 1.0]);
+        assert!(slope_window(shape, &e, 1, 1).is_none());
+    }
+}
