@@ -2,8 +2,19 @@
 //! (DESIGN "The planners"): `astar-2d`, `astar-3d`, `ta-astar`, `ta-bvns`,
 //! `optimal`; and [`plan_on_costmap`] for a user's own cost raster.
 
-use crate::error::{OffroadError, Result};
-use crate::grid::Cell;
+mod astar;
+pub mod cost;
+mod costmap;
+pub mod moves;
+mod ta;
+
+use std::time::Instant;
+
+pub use astar::optimal_moves;
+
+use crate::error::{bad_param, OffroadError, Result};
+use crate::grid::{Cell, GridShape};
+use crate::search::{BiOutcome, Counters, Limits, Outcome};
 use crate::terrain::TerrainView;
 
 /// Which planner to run.
@@ -87,6 +98,10 @@ pub struct PlanOptions {
     pub max_time_ms: Option<f64>,
     /// Keep the mask of closed cells in the result.
     pub record_closed: bool,
+    /// Move set of `optimal`: 24 (default) = the 8 neighbours plus the 16
+    /// long moves of the 5×5 ring, a superset of every planner's moves (so
+    /// no planner can beat `optimal` on `J`); 8 = plain 8-connected.
+    pub optimal_neighbourhood: u8,
 }
 
 impl Default for PlanOptions {
@@ -106,7 +121,122 @@ impl Default for PlanOptions {
             max_expansions: None,
             max_time_ms: None,
             record_closed: true,
+            optimal_neighbourhood: 24,
         }
+    }
+}
+
+impl PlanOptions {
+    /// The search limits of these options.
+    pub fn limits(&self) -> Limits {
+        Limits { max_expansions: self.max_expansions, max_time_ms: self.max_time_ms }
+    }
+}
+
+/// Checks every option; the message names the first bad field.
+///
+/// # Errors
+/// [`OffroadError::InvalidParameter`]: a negative or non-finite weight,
+/// `G` or safety distance, `max_time_ms <= 0`, `max_expansions = 0`, an
+/// `optimal_neighbourhood` other than 8 or 24.
+pub fn validate_options(opts: &PlanOptions) -> Result<()> {
+    for (name, v) in [
+        ("alpha", opts.alpha),
+        ("beta", opts.beta),
+        ("gamma", opts.gamma),
+        ("w", opts.w),
+        ("safety_distance_m", opts.safety_distance_m),
+        ("risk_weight", opts.risk_weight),
+        ("g_balance", opts.g_balance.unwrap_or(0.0)),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(bad_param(format!("{name} must be a finite number >= 0, got {v}")));
+        }
+    }
+    if let Some(ms) = opts.max_time_ms {
+        if !(ms.is_finite() && ms > 0.0) {
+            return Err(bad_param(format!("max_time_ms must be a finite number > 0, got {ms}")));
+        }
+    }
+    if opts.max_expansions == Some(0) {
+        return Err(bad_param("max_expansions must be at least 1"));
+    }
+    if !matches!(opts.optimal_neighbourhood, 8 | 24) {
+        return Err(bad_param(format!(
+            "optimal_neighbourhood must be 8 or 24, got {}",
+            opts.optimal_neighbourhood
+        )));
+    }
+    Ok(())
+}
+
+/// What a search produced, before the path's costs are summed.
+#[derive(Debug, Clone)]
+pub(crate) struct Searched {
+    path: Option<Vec<usize>>,
+    forward: Counters,
+    backward: Counters,
+    meeting: Option<usize>,
+    closed: Vec<u8>,
+}
+
+impl Searched {
+    fn mask(shape: GridShape, record: bool, f: impl Fn(usize) -> u8) -> Vec<u8> {
+        if record {
+            (0..shape.len()).map(f).collect()
+        } else {
+            Vec::new()
+        }
+    }
+
+    pub(crate) fn from_unidirectional(out: &Outcome, shape: GridShape, record: bool) -> Self {
+        Self {
+            path: out.found.map(|g| out.frontier.path_to(g)),
+            forward: out.frontier.counters,
+            backward: Counters::default(),
+            meeting: None,
+            closed: Self::mask(shape, record, |i| u8::from(out.frontier.is_closed(i))),
+        }
+    }
+
+    pub(crate) fn from_bidirectional(out: &BiOutcome, shape: GridShape, record: bool) -> Self {
+        Self {
+            path: out.path(),
+            forward: out.forward.counters,
+            backward: out.backward.counters,
+            meeting: out.meeting,
+            closed: Self::mask(shape, record, |i| {
+                u8::from(out.forward.is_closed(i)) | (u8::from(out.backward.is_closed(i)) << 1)
+            }),
+        }
+    }
+
+    /// The result with zero costs (the caller sums them).
+    ///
+    /// # Errors
+    /// [`OffroadError::NoPath`] when the search found none.
+    pub(crate) fn into_result(
+        self,
+        shape: GridShape,
+        start: Cell,
+        goal: Cell,
+        clock: Instant,
+    ) -> Result<PlanResult> {
+        let path = self.path.ok_or(OffroadError::NoPath(start, goal))?;
+        Ok(PlanResult {
+            cells: path.into_iter().map(|i| shape.cell(i)).collect(),
+            search_nodes: self.forward.closed + self.backward.closed,
+            forward_nodes: self.forward.closed,
+            backward_nodes: self.backward.closed,
+            pushes: self.forward.pushes + self.backward.pushes,
+            reopenings: self.forward.reopenings + self.backward.reopenings,
+            cost_j: 0.0,
+            terrain_cost: 0.0,
+            risk: 0.0,
+            meeting_cell: self.meeting.map(|m| shape.cell(m)),
+            closed: self.closed,
+            search_time_ms: clock.elapsed().as_secs_f64() * 1e3,
+        })
     }
 }
 
@@ -140,29 +270,104 @@ pub struct PlanResult {
     pub search_time_ms: f64,
 }
 
-/// Plans a path from `start` to `goal` (row, col) on the terrain.
+/// Plans a path from `start` to `goal` (row, col) on the terrain with the
+/// planner of `opts.planner` (DESIGN "The planners"). `start == goal` gives a
+/// one-cell path of zero cost. Whatever the planner's own step cost, the
+/// result's `terrain_cost` is `Σ` D4 over the path's moves, `risk` is
+/// `Σ P(b)·d` and `cost_j = terrain_cost + risk_weight·risk`.
+///
+/// ```
+/// use offroad_core::planners::{plan, PlanOptions, PlannerKind};
+/// use offroad_core::{CellSize, GridShape, TerrainView};
+/// // A flat, open 3×3 map of unit surface cost.
+/// let shape = GridShape::new(3, 3);
+/// let zero = vec![0.0; 9];
+/// let one = vec![1.0; 9];
+/// let open = vec![false; 9];
+/// let cell = CellSize::square(1.0).unwrap();
+/// let view = TerrainView::new(shape, cell, &zero, &zero, &open, &one, &zero, &zero).unwrap();
+/// let opts = PlanOptions { planner: PlannerKind::Astar2d, ..PlanOptions::default() };
+/// let res = plan(&view, (0, 0), (2, 2), &opts).unwrap();
+/// assert_eq!(res.cells, vec![(0, 0), (1, 1), (2, 2)]);
+/// assert!((res.terrain_cost - 2.0 * 2f64.sqrt()).abs() < 1e-12);
+/// ```
 ///
 /// # Errors
-/// Start or goal outside the map or blocked, no path, timeout, bad options.
+/// `StartOutsideMap` / `GoalOutsideMap`, `StartBlocked` / `GoalBlocked`,
+/// `NoPath`, `Timeout` (a limit hit first), `InvalidParameter` (bad options),
+/// `InvalidInput` (a passable cell with a non-finite or negative layer value).
 pub fn plan(view: &TerrainView<'_>, start: Cell, goal: Cell, opts: &PlanOptions) -> Result<PlanResult> {
-    let _ = (view, start, goal, opts);
-    todo!("planners: implemented by the planners work package")
+    validate_options(opts)?;
+    let shape = view.shape;
+    cost::check_endpoints(shape, view.impassable, start, goal)?;
+    let (min_surface, min_potential) = cost::check_layers(view)?;
+    let clock = Instant::now();
+    let searched = if start == goal {
+        trivial(shape, start, opts.record_closed)
+    } else {
+        match opts.planner {
+            PlannerKind::Astar2d => astar::astar_2d(view, start, goal, opts)?,
+            PlannerKind::Astar3d => astar::astar_3d(view, start, goal, opts)?,
+            PlannerKind::Optimal => astar::optimal(view, start, goal, opts, min_surface, min_potential)?,
+            PlannerKind::TaAstar => ta::run(view, start, goal, opts, ta::Mechanisms::NONE)?,
+            PlannerKind::TaBvns => ta::run(
+                view,
+                start,
+                goal,
+                opts,
+                ta::Mechanisms {
+                    bidirectional: opts.bidirectional,
+                    variable_neighbourhood: opts.variable_neighbourhood,
+                    exponential_weighting: opts.exponential_weighting,
+                },
+            )?,
+        }
+    };
+    let mut res = searched.into_result(shape, start, goal, clock)?;
+    let costs = cost::path_costs(view, &res.cells, opts.risk_weight);
+    res.terrain_cost = costs.terrain;
+    res.risk = costs.risk;
+    res.cost_j = costs.j;
+    Ok(res)
+}
+
+/// The search of `start == goal`: the start alone, closed once.
+fn trivial(shape: GridShape, start: Cell, record: bool) -> Searched {
+    let s = shape.idx(start);
+    Searched {
+        path: Some(vec![s]),
+        forward: Counters { closed: 1, pushes: 1, reopenings: 0 },
+        backward: Counters::default(),
+        meeting: None,
+        closed: Searched::mask(shape, record, |i| u8::from(i == s)),
+    }
 }
 
 /// Exact least-cost path on a user's cost raster: edge cost
 /// `d·(c_a + c_b)/2` (scikit-image `MCP_Geometric`'s model), d in cells
-/// (1 or √2); a non-finite or negative cost blocks the cell.
+/// (1 or √2); a NaN or infinite cost blocks the cell. A* with the consistent
+/// heuristic `min finite cost × octile distance`. With `corner_cutting`
+/// false a diagonal needs both orthogonal cells unblocked. `cost_j` and
+/// `terrain_cost` are the path's total cost; `risk` is 0.
+///
+/// ```
+/// use offroad_core::planners::{plan_on_costmap, PlanOptions};
+/// use offroad_core::GridShape;
+/// let cost = [1.0, 1.0, 1.0, f64::NAN, 1.0, 1.0];
+/// let res = plan_on_costmap(&cost, GridShape::new(2, 3), (0, 0), (1, 2), false, &PlanOptions::default()).unwrap();
+/// assert_eq!(res.cells, vec![(0, 0), (0, 1), (1, 2)]);
+/// assert!((res.cost_j - (1.0 + 2f64.sqrt())).abs() < 1e-12);
+/// ```
 ///
 /// # Errors
-/// As [`plan`].
+/// As [`plan`]; `InvalidInput` for a negative cost or a wrong length.
 pub fn plan_on_costmap(
     cost: &[f64],
-    shape: crate::grid::GridShape,
+    shape: GridShape,
     start: Cell,
     goal: Cell,
     corner_cutting: bool,
     opts: &PlanOptions,
 ) -> Result<PlanResult> {
-    let _ = (cost, shape, start, goal, corner_cutting, opts);
-    todo!("planners: implemented by the planners work package")
+    costmap::run(cost, shape, start, goal, corner_cutting, opts)
 }

@@ -1,0 +1,87 @@
+//! [`super::plan_on_costmap`]: the exact least-cost path on a user's own
+//! cost raster, scikit-image `MCP_Geometric`'s model: the move `a → b` of
+//! `d` cells (1 or √2) costs `d·(c_a + c_b)/2`.
+
+use super::moves::{compile, Move, EIGHT};
+use super::{PlanOptions, PlanResult, Searched};
+use crate::error::{invalid, Result};
+use crate::grid::{Cell, CellSize, GridShape};
+use crate::search::best_first;
+
+/// Octile distance in cells (1 straight, √2 diagonal) from index `a` to `b`.
+#[inline]
+pub(super) fn octile(shape: GridShape, a: usize, b: Cell) -> f64 {
+    let (r, c) = shape.cell(a);
+    let (dr, dc) = (r.abs_diff(b.0) as f64, c.abs_diff(b.1) as f64);
+    let (lo, hi) = if dr < dc { (dr, dc) } else { (dc, dr) };
+    hi - lo + std::f64::consts::SQRT_2 * lo
+}
+
+/// Blocked mask and least finite cost of a cost raster.
+fn blocked_and_min(cost: &[f64]) -> Result<(Vec<bool>, f64)> {
+    let mut min = f64::INFINITY;
+    let mut blocked = Vec::with_capacity(cost.len());
+    for (i, &c) in cost.iter().enumerate() {
+        if c < 0.0 {
+            return Err(invalid(format!("cost raster has a negative cost {c} at index {i}")));
+        }
+        let b = !c.is_finite();
+        if !b {
+            min = min.min(c);
+        }
+        blocked.push(b);
+    }
+    Ok((blocked, min))
+}
+
+/// See [`super::plan_on_costmap`].
+pub(super) fn run(
+    cost: &[f64],
+    shape: GridShape,
+    start: Cell,
+    goal: Cell,
+    corner_cutting: bool,
+    opts: &PlanOptions,
+) -> Result<PlanResult> {
+    super::validate_options(opts)?;
+    if shape.is_empty() {
+        return Err(invalid("cost raster is empty"));
+    }
+    shape.check_len("cost", cost)?;
+    let (blocked, min_cost) = blocked_and_min(cost)?;
+    super::cost::check_endpoints(shape, &blocked, start, goal)?;
+    let clock = std::time::Instant::now();
+    let unit = CellSize::square(1.0)?;
+    let mut moves: Vec<Move> = compile(&EIGHT, shape, unit);
+    if corner_cutting {
+        for m in &mut moves {
+            m.crossed.clear(); // a diagonal only needs its end cell
+        }
+    }
+    let h = if min_cost.is_finite() { min_cost } else { 0.0 };
+    let goal_i = shape.idx(goal);
+    let out = best_first(
+        shape.len(),
+        shape.idx(start),
+        |i, buf| {
+            let (r, c) = (i / shape.cols, i % shape.cols);
+            let ci = cost[i];
+            for mv in &moves {
+                if let Some(j) = mv.apply(shape, r, c, &blocked) {
+                    buf.push((j, mv.dist_m * 0.5 * (ci + cost[j])));
+                }
+            }
+        },
+        |m, g, _| g + h * octile(shape, m, goal),
+        |i| i == goal_i,
+        true,
+        &opts.limits(),
+    )?;
+    let searched = Searched::from_unidirectional(&out, shape, opts.record_closed);
+    let total = out.found.map_or(0.0, |gi| out.frontier.g(gi));
+    let mut res = searched.into_result(shape, start, goal, clock)?;
+    res.terrain_cost = total;
+    res.cost_j = total;
+    res.risk = 0.0;
+    Ok(res)
+}

@@ -1,0 +1,147 @@
+//! The paper's terrain-adaptive planners: `ta-astar` and `ta-bvns`
+//! (TA-BVNS-A*), one search with three switches (all off = `ta-astar`):
+//!
+//! - `bidirectional` (D9): forward and backward searches alternate, each
+//!   guided by the node the other selected last, through
+//!   [`crate::search::bidirectional`];
+//! - `variable_neighbourhood` (D10): when all 8 neighbours are inside and
+//!   passable, add the 3 (axis-parallel) or 5 (quadrant) ring moves toward the
+//!   search's current target;
+//! - `exponential_weighting` (D7): `h` is multiplied by `e^{h·G}`.
+//!
+//! `g` is the D4 cost; the priority is D7, `f = α·g + β·[e^{h·G}]·h + γ·P(n)`,
+//! with the D8 heuristic `h = Euclid(n, target) + w·r(parent → n)`. Closed
+//! nodes are never re-opened (Algorithm 1: "M ∉ Closed").
+
+use super::cost::{d4_step, hazards_near_segment};
+use super::moves::{compile, vn_extra, Move, EIGHT};
+use super::{PlanOptions, Searched};
+use crate::error::Result;
+use crate::grid::Cell;
+use crate::search::{best_first, bidirectional};
+use crate::terrain::TerrainView;
+
+/// The switches of the terrain-adaptive search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Mechanisms {
+    pub bidirectional: bool,
+    pub variable_neighbourhood: bool,
+    pub exponential_weighting: bool,
+}
+
+impl Mechanisms {
+    /// All three off: `ta-astar`.
+    pub const NONE: Self =
+        Self { bidirectional: false, variable_neighbourhood: false, exponential_weighting: false };
+}
+
+/// The compiled moves and priority parameters of one run.
+struct Ta<'v, 'a> {
+    view: &'v TerrainView<'a>,
+    eight: Vec<Move>,
+    /// The ring moves, for looking up the D10 extras by `(dr, dc)`.
+    ring: Vec<Move>,
+    vn: bool,
+    exp: bool,
+    alpha: f64,
+    beta: f64,
+    gamma: f64,
+    w: f64,
+    g_balance: f64,
+    safety_m: f64,
+}
+
+impl Ta<'_, '_> {
+    /// The allowed moves from `i` toward `target`: the 8 neighbours, plus the
+    /// D10 extras when all 8 are inside and passable. Calls `visit(j, d_m)`.
+    #[inline]
+    fn moves_from(&self, i: usize, target: usize, mut visit: impl FnMut(usize, f64)) {
+        let shape = self.view.shape;
+        let blocked = self.view.impassable;
+        let (r, c) = (i / shape.cols, i % shape.cols);
+        let mut all_open = true;
+        for mv in &self.eight {
+            match mv.apply(shape, r, c, blocked) {
+                Some(j) => visit(j, mv.dist_m),
+                None => all_open = false,
+            }
+        }
+        // `all_open` also fails when a diagonal is refused for a blocked
+        // orthogonal, which is itself one of the 8: the same condition.
+        if !(self.vn && all_open) {
+            return;
+        }
+        let (tr, tc) = shape.cell(target);
+        let extras = vn_extra(tr as isize - r as isize, tc as isize - c as isize);
+        for &(dr, dc) in extras {
+            if let Some(mv) = self.ring.iter().find(|m| m.dr == dr && m.dc == dc) {
+                if let Some(j) = mv.apply(shape, r, c, blocked) {
+                    visit(j, mv.dist_m);
+                }
+            }
+        }
+    }
+
+    /// D7 priority of `m` reached from `parent` with cost `g`, toward `target`.
+    #[inline]
+    fn priority(&self, m: usize, g: f64, parent: usize, target: usize) -> f64 {
+        let shape = self.view.shape;
+        let (mc, pc, tc) = (shape.cell(m), shape.cell(parent), shape.cell(target));
+        let r = if parent == m { 0 } else { hazards_near_segment(self.view, pc, mc, self.safety_m) };
+        let h = self.view.cell.dist_m(mc, tc) + self.w * f64::from(r);
+        let weight = if self.exp { (h * self.g_balance).exp() } else { 1.0 };
+        self.alpha * g + self.beta * weight * h + self.gamma * self.view.potential[m]
+    }
+}
+
+/// Runs `ta-astar` / `ta-bvns` with the given mechanisms.
+pub(super) fn run(
+    view: &TerrainView<'_>,
+    start: Cell,
+    goal: Cell,
+    opts: &PlanOptions,
+    mech: Mechanisms,
+) -> Result<Searched> {
+    let shape = view.shape;
+    let map_m = (shape.rows as f64 * view.cell.dy).max(shape.cols as f64 * view.cell.dx);
+    let ta = Ta {
+        view,
+        eight: compile(&EIGHT, shape, view.cell),
+        ring: compile(&super::moves::RING16, shape, view.cell),
+        vn: mech.variable_neighbourhood,
+        exp: mech.exponential_weighting,
+        alpha: opts.alpha,
+        beta: opts.beta,
+        gamma: opts.gamma,
+        w: opts.w,
+        g_balance: opts.g_balance.unwrap_or(1.0 / map_m),
+        safety_m: opts.safety_distance_m,
+    };
+    let (s, t) = (shape.idx(start), shape.idx(goal));
+    let limits = opts.limits();
+    if !mech.bidirectional {
+        let out = best_first(
+            shape.len(),
+            s,
+            |i, buf| ta.moves_from(i, t, |j, d| buf.push((j, d4_step(view, i, j, d)))),
+            |m, g, p| ta.priority(m, g, p, t),
+            |i| i == t,
+            false,
+            &limits,
+        )?;
+        return Ok(Searched::from_unidirectional(&out, shape, opts.record_closed));
+    }
+    let out = bidirectional(
+        shape.len(),
+        s,
+        t,
+        false,
+        &limits,
+        |i, target, buf| ta.moves_from(i, target, |j, d| buf.push((j, d4_step(view, i, j, d)))),
+        // Backward: the vehicle drives j → i, so the edge pays D4 of j → i.
+        |i, target, buf| ta.moves_from(i, target, |j, d| buf.push((j, d4_step(view, j, i, d)))),
+        |m, g, p, target| ta.priority(m, g, p, target),
+        |m, g, p, target| ta.priority(m, g, p, target),
+    )?;
+    Ok(Searched::from_bidirectional(&out, shape, opts.record_closed))
+}
