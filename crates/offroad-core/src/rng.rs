@@ -1,7 +1,7 @@
-//! A tiny deterministic random number generator (SplitMix64), so that seeded
+//! A tiny deterministic random number generator (`SplitMix64`), so that seeded
 //! layers (e.g. sampled rolling resistance, D3) are bit-identical everywhere.
 
-/// SplitMix64 (Steele, Lea, Flood 2014): fast, well mixed, fully reproducible.
+/// `SplitMix64` (Steele, Lea, Flood 2014): fast, well mixed, fully reproducible.
 #[derive(Debug, Clone)]
 pub struct SplitMix64 {
     state: u64,

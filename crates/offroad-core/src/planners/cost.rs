@@ -141,7 +141,7 @@ pub fn check_layers(view: &TerrainView<'_>) -> Result<(f64, f64)> {
         );
         let bad = if !h.is_finite() {
             Some(("elevation", h))
-        } else if !(t >= 0.0 && t < std::f64::consts::FRAC_PI_2) {
+        } else if !(0.0..std::f64::consts::FRAC_PI_2).contains(&t) {
             Some(("theta", t))
         } else if !(s.is_finite() && s >= 0.0) {
             Some(("surface_cost", s))
@@ -166,6 +166,7 @@ pub fn check_layers(view: &TerrainView<'_>) -> Result<(f64, f64)> {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values on hand-checkable inputs
 mod tests {
     use super::*;
     use crate::grid::CellSize;

@@ -68,6 +68,8 @@ impl PlannerKind {
 }
 
 /// Options of [`plan`], with the paper's defaults.
+// Plain data with one switch per mechanism (STYLE habit 4), not a state machine.
+#[allow(clippy::struct_excessive_bools)]
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanOptions {
     /// Which planner.

@@ -214,7 +214,8 @@ mod tests {
 
     #[test]
     fn crossed_cells_of_the_extras_in_all_8_directions() {
-        let expect: [((isize, isize), Vec<Vec<(isize, isize)>>); 8] = [
+        type Cells = Vec<(isize, isize)>;
+        let expect: [((isize, isize), Vec<Cells>); 8] = [
             ((-1, 0), vec![vec![(-1, -1), (-1, 0)], vec![(-1, 0)], vec![(-1, 0), (-1, 1)]]),
             ((1, 0), vec![vec![(1, -1), (1, 0)], vec![(1, 0)], vec![(1, 0), (1, 1)]]),
             ((0, 1), vec![vec![(-1, 1), (0, 1)], vec![(0, 1)], vec![(0, 1), (1, 1)]]),
