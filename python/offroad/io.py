@@ -1,0 +1,398 @@
+"""DEM input and layer output: ``.npy``, ``.npz``, ESRI ASCII grid and GeoTIFF (D1).
+
+The only module that imports rasterio (STYLE habit 7), and only inside the
+functions that need it. Every failure to read raises
+:class:`~offroad.errors.InvalidInputError` naming the path; every write is atomic
+(a temporary file in the target directory, then ``os.replace``), so a failed
+write never leaves a half-written file behind.
+
+Formats read by :func:`load_dem`, chosen by the file suffix:
+
+- ``.npy``: a 2-D array, 1 m cells, origin ``(0, 0)``, no CRS.
+- ``.npz``: the array ``elevation`` (or else the first array that is not
+  metadata); optional arrays
+  ``cell_size_m`` (one number or ``(dx, dy)``), ``origin`` ``(x0, y0)`` of the
+  top-left corner and ``crs`` (a string).
+- ``.asc``: ESRI ASCII grid, parsed here by :func:`read_asc`: ``ncols``,
+  ``nrows``, ``xllcorner|xllcenter``, ``yllcorner|yllcenter``, ``cellsize``
+  or ``dx``+``dy``, optional ``NODATA_value``; nodata becomes NaN.
+- anything else (``.tif``, ``.tiff``, ``.vrt``, …): a raster opened by rasterio;
+  band 1 is the elevation and further bands are ignored (a DEM has one
+  meaningful band; GDAL tools make the same choice by default). Nodata becomes NaN, the
+  CRS and transform are kept, rotated or sheared transforms are rejected, and a
+  geographic CRS (degrees) gets its cell size converted to metres at the DEM's
+  centre latitude on the WGS84 ellipsoid (``Dem.crs_cell_size`` keeps degrees).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import warnings
+import zipfile
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+import numpy.typing as npt
+
+from offroad.dem import Dem
+from offroad.errors import InvalidInputError
+
+if TYPE_CHECKING:
+    from offroad.terrain import Terrain
+
+__all__ = [
+    "load_dem",
+    "metres_per_degree",
+    "read_asc",
+    "write_asc",
+    "write_geotiff",
+    "write_layers",
+]
+
+#: WGS84 semi-major axis (m) and first eccentricity squared.
+_WGS84_A_M = 6_378_137.0
+_WGS84_E2 = 6.694_379_990_14e-3
+
+
+def metres_per_degree(lat_deg: float) -> tuple[float, float]:
+    """Length in metres of one degree of longitude and of latitude at ``lat_deg``, WGS84.
+
+    Uses the ellipsoid's radii of curvature: the parallel's radius ``N·cos φ`` and
+    the meridian's ``M = a(1−e²)/(1−e² sin² φ)^{3/2}``.
+
+    >>> [round(v, 1) for v in metres_per_degree(0.0)]
+    [111319.5, 110574.3]
+    >>> [round(v, 1) for v in metres_per_degree(45.0)]
+    [78846.8, 111131.8]
+    """
+    phi = math.radians(lat_deg)
+    w = 1.0 - _WGS84_E2 * math.sin(phi) ** 2
+    n = _WGS84_A_M / math.sqrt(w)
+    m = _WGS84_A_M * (1.0 - _WGS84_E2) / w**1.5
+    rad = math.pi / 180.0
+    return (n * math.cos(phi) * rad, m * rad)
+
+
+def load_dem(path: str | os.PathLike[str]) -> Dem:
+    """Reads a DEM from ``.npy``, ``.npz``, ``.asc`` or any raster rasterio opens.
+
+    Raises:
+        InvalidInputError: the file is missing, unreadable, corrupt, not a
+            raster, has a rotated/sheared transform, or holds an invalid DEM;
+            the message names the path.
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise InvalidInputError(f"{p}: no such file")
+    suffix = p.suffix.lower()
+    reader: Callable[[Path], Dem]
+    reader = {".npy": _load_npy, ".npz": _load_npz, ".asc": read_asc}.get(suffix, _load_raster)
+    try:
+        return reader(p)
+    except InvalidInputError as exc:
+        msg = str(exc)
+        raise InvalidInputError(msg if msg.startswith(str(p)) else f"{p}: {msg}") from None
+
+
+def _load_npy(p: Path) -> Dem:
+    try:
+        with open(p, "rb") as fh:  # our own handle: np.load leaks it on corrupt files
+            arr = np.load(fh, allow_pickle=False)
+    except (OSError, ValueError, EOFError) as exc:
+        raise InvalidInputError(f"{p}: not a readable .npy array ({exc})") from None
+    return Dem(arr)
+
+
+_NPZ_META = ("cell_size_m", "origin", "crs")
+
+
+def _load_npz(p: Path) -> Dem:
+    try:
+        with open(p, "rb") as fh, np.load(fh, allow_pickle=False) as z:
+            data = {k: z[k] for k in z.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+        raise InvalidInputError(f"{p}: not a readable .npz archive ({exc})") from None
+    grids = [k for k in data if k not in _NPZ_META]
+    if "elevation" not in data and not grids:
+        raise InvalidInputError(f"{p}: the .npz archive holds no elevation array")
+    elevation = data["elevation"] if "elevation" in data else data[grids[0]]
+    cell = data.get("cell_size_m", 1.0)
+    origin = data.get("origin", (0.0, 0.0))
+    crs = data.get("crs")
+    return Dem(
+        elevation,
+        cell_size_m=np.asarray(cell).tolist(),
+        origin=np.asarray(origin).tolist(),
+        crs=None if crs is None else str(crs.item() if crs.shape == () else crs),
+    )
+
+
+# ---------------------------------------------------------------- ESRI ASCII grid
+
+_ASC_KEYS = (
+    "ncols",
+    "nrows",
+    "xllcorner",
+    "xllcenter",
+    "yllcorner",
+    "yllcenter",
+    "cellsize",
+    "dx",
+    "dy",
+    "nodata_value",
+)
+
+
+def read_asc(path: str | os.PathLike[str]) -> Dem:
+    """Parses an ESRI ASCII grid strictly; nodata cells become NaN.
+
+    Header lines are ``key value`` (keys case-insensitive, any order, each at most
+    once); then exactly ``nrows × ncols`` numbers, row 0 north.
+
+    Raises:
+        InvalidInputError: a missing, duplicate or unknown header key, a bad
+            number, or too few/many values (truncated or corrupt file).
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="ascii")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InvalidInputError(f"{p}: cannot read as an ASCII grid ({exc})") from None
+    tokens = text.split()
+    header: dict[str, float] = {}
+    i = 0
+    while i < len(tokens) and tokens[i][:1].isalpha():
+        key = tokens[i].lower()
+        if key not in _ASC_KEYS:
+            raise InvalidInputError(f"{p}: unknown ASCII grid header key '{tokens[i]}'")
+        if key in header:
+            raise InvalidInputError(f"{p}: header key '{tokens[i]}' appears twice")
+        if i + 1 >= len(tokens):
+            raise InvalidInputError(f"{p}: header key '{tokens[i]}' has no value")
+        header[key] = _asc_number(p, tokens[i + 1], key)
+        i += 2
+    for need in ("ncols", "nrows"):
+        if need not in header:
+            raise InvalidInputError(f"{p}: the ASCII grid header lacks '{need}'")
+    ncols, nrows = header["ncols"], header["nrows"]
+    if ncols != int(ncols) or nrows != int(nrows) or ncols < 1 or nrows < 1:
+        raise InvalidInputError(f"{p}: ncols and nrows must be positive integers")
+    dx, dy = _asc_cell_size(p, header)
+    x_ll = _asc_pick(p, header, "xllcorner", "xllcenter", -0.5 * dx)
+    y_ll = _asc_pick(p, header, "yllcorner", "yllcenter", -0.5 * dy)
+    rows, cols = int(nrows), int(ncols)
+    body = tokens[i:]
+    if len(body) != rows * cols:
+        what = "truncated" if len(body) < rows * cols else "corrupt"
+        raise InvalidInputError(
+            f"{p}: {what} ASCII grid: expected {rows} × {cols} = {rows * cols} values, "
+            f"found {len(body)}"
+        )
+    try:
+        values = np.array(body, dtype=np.float64).reshape(rows, cols)
+    except ValueError:
+        bad = next(t for t in body if not _is_float(t))
+        raise InvalidInputError(f"{p}: corrupt ASCII grid: '{bad}' is not a number") from None
+    if "nodata_value" in header:
+        values[values == header["nodata_value"]] = np.nan
+    return Dem(values, cell_size_m=(dx, dy), origin=(x_ll, y_ll + rows * dy))
+
+
+def _is_float(token: str) -> bool:
+    try:
+        float(token)
+    except ValueError:
+        return False
+    return True
+
+
+def _asc_number(p: Path, token: str, key: str) -> float:
+    if not _is_float(token):
+        raise InvalidInputError(f"{p}: header '{key}' has a non-numeric value '{token}'")
+    return float(token)
+
+
+def _asc_cell_size(p: Path, header: dict[str, float]) -> tuple[float, float]:
+    if "cellsize" in header:
+        if "dx" in header or "dy" in header:
+            raise InvalidInputError(f"{p}: give either 'cellsize' or 'dx'/'dy', not both")
+        return (header["cellsize"], header["cellsize"])
+    if "dx" in header and "dy" in header:
+        return (header["dx"], header["dy"])
+    raise InvalidInputError(f"{p}: the ASCII grid header lacks 'cellsize' (or 'dx' and 'dy')")
+
+
+def _asc_pick(p: Path, header: dict[str, float], corner: str, center: str, shift: float) -> float:
+    """The lower-left corner coordinate from either the corner or the centre key."""
+    if (corner in header) == (center in header):
+        raise InvalidInputError(
+            f"{p}: the ASCII grid header needs exactly one of {corner}/{center}"
+        )
+    return header[corner] if corner in header else header[center] + shift
+
+
+def write_asc(path: str | os.PathLike[str], dem: Dem, nodata: float = -9999.0) -> Path:
+    """Writes ``dem`` as an ESRI ASCII grid (NaN → ``nodata``), atomically; returns the path.
+
+    Values are written with 17 significant digits, so reading back is exact. The
+    CRS is not stored (the format has none).
+    """
+    p = Path(path)
+    if np.any(dem.elevation == nodata):
+        raise InvalidInputError(f"{p}: the elevation contains the nodata value {nodata:g}")
+    dx, dy = dem.crs_cell_size
+    left, bottom, _, _ = dem.bounds
+    rows, cols = dem.shape
+    size = f"cellsize {dx!r}\n" if dx == dy else f"dx {dx!r}\ndy {dy!r}\n"
+    head = (
+        f"ncols {cols}\nnrows {rows}\nxllcorner {left!r}\nyllcorner {bottom!r}\n"
+        f"{size}NODATA_value {nodata!r}\n"
+    )
+    values = np.where(np.isnan(dem.elevation), nodata, dem.elevation)
+    with _atomic(p) as tmp:
+        with open(tmp, "w", encoding="ascii") as f:
+            f.write(head)
+            np.savetxt(f, values, fmt="%.17g")
+    return p
+
+
+# ---------------------------------------------------------------- GeoTIFF (rasterio)
+
+
+def _load_raster(p: Path) -> Dem:
+    import rasterio
+    from rasterio.errors import NotGeoreferencedWarning, RasterioError
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", NotGeoreferencedWarning)
+            src = rasterio.open(p)
+        with src:
+            if src.count < 1:
+                raise InvalidInputError(f"{p}: the raster has no bands")
+            band = src.read(1, masked=True)
+            transform = src.transform
+            crs = src.crs
+    except RasterioError as exc:
+        raise InvalidInputError(f"{p}: not a readable raster ({exc})") from None
+    if not np.issubdtype(band.dtype, np.number) or np.issubdtype(band.dtype, np.complexfloating):
+        raise InvalidInputError(f"{p}: band 1 has non-real type {band.dtype}")
+    elevation = band.astype(np.float64).filled(np.nan)
+    if transform.is_identity and crs is None:
+        # No georeferencing at all (a plain TIFF): 1 m cells, local frame (D1).
+        return Dem(elevation)
+    a, b, c, d, e, f = (float(v) for v in tuple(transform)[:6])
+    if b != 0.0 or d != 0.0:
+        raise InvalidInputError(
+            f"{p}: rotated or sheared transform (b={b:g}, d={d:g}); "
+            "only north-up rasters are supported: warp it first (gdalwarp)"
+        )
+    if a <= 0.0 or e >= 0.0:
+        raise InvalidInputError(
+            f"{p}: the transform is not north-up (pixel width {a:g}, height {e:g}); "
+            "row 0 must be north and column 0 west (D1)"
+        )
+    crs_cell = (a, -e)
+    cell_m = crs_cell
+    crs_str = None
+    if crs is not None:
+        crs_str = crs.to_string() or crs.to_wkt()
+        if crs.is_geographic:
+            rows = elevation.shape[0]
+            lat = f + e * rows / 2.0
+            lon_m, lat_m = metres_per_degree(lat)
+            cell_m = (a * lon_m, -e * lat_m)
+        else:
+            unit, factor = crs.linear_units_factor
+            cell_m = (a * factor, -e * factor) if unit else crs_cell
+    return Dem(elevation, cell_size_m=cell_m, origin=(c, f), crs=crs_str, crs_cell_size=crs_cell)
+
+
+def write_geotiff(
+    path: str | os.PathLike[str],
+    array: npt.ArrayLike,
+    dem: Dem,
+    nodata: float | None = None,
+) -> Path:
+    """Writes one layer as a single-band GeoTIFF with ``dem``'s CRS and transform.
+
+    Bool arrays are written as uint8 (0/1) and float16 as float32; other numeric
+    types keep their dtype. The write is atomic. Returns the path.
+
+    Raises:
+        InvalidInputError: the array's shape differs from ``dem.shape`` or its
+            type cannot be written.
+    """
+    import rasterio
+    from rasterio.errors import CRSError, NotGeoreferencedWarning, RasterioError
+    from rasterio.transform import Affine
+
+    p = Path(path)
+    arr = np.asarray(array)
+    if arr.shape != dem.shape:
+        raise InvalidInputError(f"{p}: the layer has shape {arr.shape}, the DEM {dem.shape}")
+    if arr.dtype == np.bool_:
+        arr = arr.astype(np.uint8)
+    elif arr.dtype == np.float16:
+        arr = arr.astype(np.float32)
+    if not (np.issubdtype(arr.dtype, np.integer) or np.issubdtype(arr.dtype, np.floating)):
+        raise InvalidInputError(f"{p}: cannot write a layer of type {arr.dtype}")
+    profile = {
+        "driver": "GTiff",
+        "height": arr.shape[0],
+        "width": arr.shape[1],
+        "count": 1,
+        "dtype": arr.dtype.name,
+        "crs": dem.crs,
+        "transform": Affine(*dem.transform),
+        "nodata": nodata,
+    }
+    with _atomic(p) as tmp:
+        try:
+            with warnings.catch_warnings():
+                # A local DEM's transform (1, 0, 0, 0, -1, 0) is GDAL's default; fine.
+                warnings.simplefilter("ignore", NotGeoreferencedWarning)
+                with rasterio.open(tmp, "w", **profile) as dst:
+                    dst.write(arr, 1)
+        except (RasterioError, CRSError) as exc:
+            raise InvalidInputError(f"{p}: cannot write GeoTIFF ({exc})") from None
+    return p
+
+
+def write_layers(terrain: Terrain, out_dir: str | os.PathLike[str]) -> list[Path]:
+    """Writes every layer of ``terrain`` as ``<out_dir>/<name>.tif``; returns the paths.
+
+    Float layers that hold NaN (nodata elevation, ``f_r`` on water/obstacles) get
+    NaN as their nodata value; ``out_dir`` is created if needed.
+    """
+    from offroad.terrain import LAYER_NAMES
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name in LAYER_NAMES:
+        layer = terrain.layer(name)
+        has_nan = np.issubdtype(layer.dtype, np.floating) and bool(np.isnan(layer).any())
+        nodata = math.nan if has_nan else None
+        paths.append(write_geotiff(out / f"{name}.tif", layer, terrain.dem, nodata=nodata))
+    return paths
+
+
+@contextmanager
+def _atomic(path: Path) -> Iterator[Path]:
+    """Yields a temporary path next to ``path``; on success it replaces ``path``."""
+    if not path.parent.is_dir():
+        raise InvalidInputError(f"{path}: the directory {path.parent} does not exist")
+    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
