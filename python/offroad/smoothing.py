@@ -29,23 +29,26 @@ SMOOTHERS: tuple[str, ...] = ("bezier", "g2")
 
 @dataclass(frozen=True)
 class FilterParams:
-    """Node filtering (D11): clearance in cells, cost ratio, turn limit (None = the vehicle's)."""
+    """Node filtering (D11): clearance in cells, cost ratio, turn limit (None = the
+    vehicle's max steering angle) and the sampling step of the cost integral."""
 
     clearance_cells: float = 1.0
     cost_ratio_max: float = 1.5
     max_turn_deg: float | None = None
+    cost_step_cells: float = 0.25
 
 
 @dataclass(frozen=True)
 class SmoothParams:
-    """Smoothing (D12): the scaling factor α0 = β0 and its schedule, sample spacing, cost ratio."""
+    """Smoothing (D12): sample spacing, the schedule of α0 = β0 (start, step, minimum),
+    clearance in cells and the allowed cost ratio against the polyline."""
 
-    alpha0: float = 0.4
+    sample_spacing_m: float = 0.1
+    alpha_start: float = 0.4
     alpha_step: float = 0.05
     alpha_min: float = 0.1
-    sample_spacing_m: float = 0.1
-    cost_ratio_max: float = 1.5
     clearance_cells: float = 1.0
+    cost_ratio_max: float = 1.5
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 mod config;
 mod errors;
 mod planning;
+mod smoothing;
 mod terrain;
 
 /// The native module. Its public face is the `offroad` package.
@@ -21,5 +22,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(terrain::terrain_bytes_estimate, m)?)?;
     m.add_function(wrap_pyfunction!(planning::plan, m)?)?;
     m.add_function(wrap_pyfunction!(planning::plan_on_costmap, m)?)?;
+    m.add_function(wrap_pyfunction!(smoothing::smooth_path, m)?)?;
+    m.add_function(wrap_pyfunction!(smoothing::evaluate_cells, m)?)?;
+    m.add_function(wrap_pyfunction!(smoothing::evaluate_points, m)?)?;
     Ok(())
 }

@@ -1,0 +1,221 @@
+//! `smooth_path`, `evaluate_cells`, `evaluate_points`: a path (numpy) → core
+//! filtering, smoothing and metrics → dicts.
+
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
+use offroad_core::grid::{Cell, CellSize, GridShape};
+use offroad_core::metrics::{self, PathMetrics};
+use offroad_core::smooth::{self, FilterParams, SmoothParams, Smoother, ViolationKind};
+use offroad_core::terrain::TerrainView;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors::{guard, to_py, InvalidInputError};
+use crate::terrain::slice2;
+
+/// The six layers a view needs, as read-only numpy arrays.
+pub struct Layers<'py> {
+    elevation: PyReadonlyArray2<'py, f64>,
+    theta: PyReadonlyArray2<'py, f64>,
+    impassable: PyReadonlyArray2<'py, bool>,
+    surface_cost: PyReadonlyArray2<'py, f64>,
+    slope_penalty: PyReadonlyArray2<'py, f64>,
+    potential: PyReadonlyArray2<'py, f64>,
+    cell: CellSize,
+}
+
+impl<'py> Layers<'py> {
+    fn view(&self) -> PyResult<TerrainView<'_>> {
+        let s = self.elevation.shape();
+        TerrainView::new(
+            GridShape::new(s[0], s[1]),
+            self.cell,
+            slice2(&self.elevation, "elevation")?,
+            slice2(&self.theta, "theta")?,
+            slice2(&self.impassable, "impassable")?,
+            slice2(&self.surface_cost, "surface_cost")?,
+            slice2(&self.slope_penalty, "slope_penalty")?,
+            slice2(&self.potential, "potential")?,
+        )
+        .map_err(to_py)
+    }
+}
+
+fn field<'py, T: pyo3::conversion::FromPyObjectOwned<'py>>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<T> {
+    obj.getattr(name)?.extract::<T>().map_err(Into::into)
+}
+
+fn cells_of(a: &PyReadonlyArray2<'_, i64>, shape: GridShape) -> PyResult<Vec<Cell>> {
+    let s = a.shape();
+    if s[1] != 2 || s[0] == 0 {
+        return Err(InvalidInputError::new_err(format!(
+            "a path must be a non-empty n x 2 array of (row, col), got shape ({}, {})",
+            s[0], s[1]
+        )));
+    }
+    let flat = slice2(a, "path")?;
+    flat.chunks_exact(2)
+        .map(|p| match (usize::try_from(p[0]), usize::try_from(p[1])) {
+            (Ok(r), Ok(c)) if r < shape.rows && c < shape.cols => Ok((r, c)),
+            _ => Err(InvalidInputError::new_err(format!(
+                "path cell ({}, {}) is outside the map of {} rows x {} columns",
+                p[0], p[1], shape.rows, shape.cols
+            ))),
+        })
+        .collect()
+}
+
+fn kind_name(k: ViolationKind) -> &'static str {
+    match k {
+        ViolationKind::Curvature => "curvature",
+        ViolationKind::Clearance => "clearance",
+        ViolationKind::Cost => "cost",
+        ViolationKind::Collision => "collision",
+    }
+}
+
+fn array1<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyAny> {
+    v.into_pyarray(py).into_any()
+}
+
+fn cells_array<'py>(py: Python<'py>, cells: &[Cell]) -> PyResult<Bound<'py, PyAny>> {
+    let flat: Vec<i64> = cells.iter().flat_map(|&(r, c)| [r as i64, c as i64]).collect();
+    let a = Array2::from_shape_vec((cells.len(), 2), flat).map_err(|e| InvalidInputError::new_err(e.to_string()))?;
+    Ok(a.into_pyarray(py).into_any())
+}
+
+/// Filters and smooths a grid path. Returns a dict (see `offroad.smoothing`).
+#[pyfunction]
+#[pyo3(signature = (elevation, theta, impassable, surface_cost, slope_penalty, potential, dx, dy, cells, vehicle, smoother, filter_params, smooth_params))]
+#[allow(clippy::needless_pass_by_value)]
+pub fn smooth_path<'py>(
+    py: Python<'py>,
+    elevation: PyReadonlyArray2<'py, f64>,
+    theta: PyReadonlyArray2<'py, f64>,
+    impassable: PyReadonlyArray2<'py, bool>,
+    surface_cost: PyReadonlyArray2<'py, f64>,
+    slope_penalty: PyReadonlyArray2<'py, f64>,
+    potential: PyReadonlyArray2<'py, f64>,
+    dx: f64,
+    dy: f64,
+    cells: PyReadonlyArray2<'py, i64>,
+    vehicle: &Bound<'py, PyAny>,
+    smoother: &str,
+    filter_params: &Bound<'py, PyAny>,
+    smooth_params: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cell = CellSize::new(dx, dy).map_err(to_py)?;
+    let layers = Layers { elevation, theta, impassable, surface_cost, slope_penalty, potential, cell };
+    let view = layers.view()?;
+    let path = cells_of(&cells, view.shape)?;
+    let vehicle = crate::config::vehicle(vehicle)?;
+    let smoother = Smoother::parse(smoother).map_err(to_py)?;
+    let filter = FilterParams {
+        clearance_cells: field(filter_params, "clearance_cells")?,
+        cost_ratio_max: field(filter_params, "cost_ratio_max")?,
+        max_turn_deg: field(filter_params, "max_turn_deg")?,
+        cost_step_cells: field(filter_params, "cost_step_cells")?,
+    };
+    let params = SmoothParams {
+        sample_spacing_m: field(smooth_params, "sample_spacing_m")?,
+        alpha_start: field(smooth_params, "alpha_start")?,
+        alpha_step: field(smooth_params, "alpha_step")?,
+        alpha_min: field(smooth_params, "alpha_min")?,
+        clearance_cells: field(smooth_params, "clearance_cells")?,
+        cost_ratio_max: field(smooth_params, "cost_ratio_max")?,
+    };
+    let r = py.detach(|| guard(|| smooth::smooth_path(&view, &path, &vehicle, smoother, &filter, &params)))?;
+    let d = PyDict::new(py);
+    d.set_item("key_cells", cells_array(py, &r.key_cells)?)?;
+    d.set_item("x", array1(py, r.x))?;
+    d.set_item("y", array1(py, r.y))?;
+    d.set_item("z", array1(py, r.z))?;
+    d.set_item("heading", array1(py, r.heading))?;
+    d.set_item("curvature", array1(py, r.curvature))?;
+    d.set_item("s", array1(py, r.s))?;
+    d.set_item("feasible", r.feasible)?;
+    let v: Vec<(usize, &str, f64, f64)> =
+        r.violations.iter().map(|v| (v.sample, kind_name(v.kind), v.value, v.limit)).collect();
+    d.set_item("violations", v)?;
+    d.set_item("filter_time_ms", r.filter_time_ms)?;
+    d.set_item("smooth_time_ms", r.smooth_time_ms)?;
+    Ok(d)
+}
+
+fn metrics_dict<'py>(py: Python<'py>, m: PathMetrics) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("length_2d_m", m.length_2d_m)?;
+    d.set_item("length_3d_m", m.length_3d_m)?;
+    d.set_item("max_slope_percent", m.max_slope_percent)?;
+    d.set_item("max_turn_deg", m.max_turn_deg)?;
+    d.set_item("max_curvature", m.max_curvature)?;
+    d.set_item("max_steering_deg", m.max_steering_deg)?;
+    d.set_item("terrain_cost", m.terrain_cost)?;
+    d.set_item("cost_J", m.cost_j)?;
+    d.set_item("risk", m.risk)?;
+    d.set_item("min_clearance_m", m.min_clearance_m)?;
+    d.set_item("profile_s", array1(py, m.profile_s))?;
+    d.set_item("profile_kappa", array1(py, m.profile_kappa))?;
+    Ok(d)
+}
+
+/// Metrics of a grid path with the exact D4 cost of each move.
+#[pyfunction]
+#[pyo3(signature = (elevation, theta, impassable, surface_cost, slope_penalty, potential, dx, dy, cells, vehicle, risk_weight))]
+#[allow(clippy::needless_pass_by_value)]
+pub fn evaluate_cells<'py>(
+    py: Python<'py>,
+    elevation: PyReadonlyArray2<'py, f64>,
+    theta: PyReadonlyArray2<'py, f64>,
+    impassable: PyReadonlyArray2<'py, bool>,
+    surface_cost: PyReadonlyArray2<'py, f64>,
+    slope_penalty: PyReadonlyArray2<'py, f64>,
+    potential: PyReadonlyArray2<'py, f64>,
+    dx: f64,
+    dy: f64,
+    cells: PyReadonlyArray2<'py, i64>,
+    vehicle: &Bound<'py, PyAny>,
+    risk_weight: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cell = CellSize::new(dx, dy).map_err(to_py)?;
+    let layers = Layers { elevation, theta, impassable, surface_cost, slope_penalty, potential, cell };
+    let view = layers.view()?;
+    let path = cells_of(&cells, view.shape)?;
+    let vehicle = crate::config::vehicle(vehicle)?;
+    let m = py.detach(|| guard(|| metrics::evaluate_cells(&view, &path, &vehicle, risk_weight)))?;
+    metrics_dict(py, m)
+}
+
+/// Metrics of a polyline of points in local metres (origin = the DEM's top-left corner).
+#[pyfunction]
+#[pyo3(signature = (elevation, theta, impassable, surface_cost, slope_penalty, potential, dx, dy, points, vehicle, risk_weight))]
+#[allow(clippy::needless_pass_by_value)]
+pub fn evaluate_points<'py>(
+    py: Python<'py>,
+    elevation: PyReadonlyArray2<'py, f64>,
+    theta: PyReadonlyArray2<'py, f64>,
+    impassable: PyReadonlyArray2<'py, bool>,
+    surface_cost: PyReadonlyArray2<'py, f64>,
+    slope_penalty: PyReadonlyArray2<'py, f64>,
+    potential: PyReadonlyArray2<'py, f64>,
+    dx: f64,
+    dy: f64,
+    points: PyReadonlyArray2<'py, f64>,
+    vehicle: &Bound<'py, PyAny>,
+    risk_weight: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cell = CellSize::new(dx, dy).map_err(to_py)?;
+    let layers = Layers { elevation, theta, impassable, surface_cost, slope_penalty, potential, cell };
+    let view = layers.view()?;
+    let s = points.shape();
+    if s[1] != 2 || s[0] == 0 {
+        return Err(InvalidInputError::new_err(format!(
+            "points must be a non-empty n x 2 array, got shape ({}, {})",
+            s[0], s[1]
+        )));
+    }
+    let pts: Vec<(f64, f64)> = slice2(&points, "points")?.chunks_exact(2).map(|p| (p[0], p[1])).collect();
+    let vehicle = crate::config::vehicle(vehicle)?;
+    let m = py.detach(|| guard(|| metrics::evaluate(&view, &pts, &vehicle, risk_weight)))?;
+    metrics_dict(py, m)
+}
