@@ -1,1 +1,215 @@
-//! Path metrics (D13) (owned by the smoothing work package).
+//! Path metrics (D13) of a polyline in the local metric frame of D1 (origin 0,
+//! see [`crate::smooth::cell_center`]), or of a grid path with the exact D4
+//! step cost per move.
+//!
+//! Conventions, chosen here and used by every table:
+//! - A step `p_{i−1} → p_i` is charged on the cell under its end `p_i`:
+//!   `P_surface·d·sec θ + k0·max(0, z_i − z_{i−1})` (D4) and risk `P·d` (D6).
+//!   For a grid path this is exactly the sum of D4 over its moves. A path that
+//!   enters an impassable cell has infinite terrain cost.
+//! - Curvature at an interior vertex is the signed turn angle divided by the
+//!   mean length of its two segments (positive = left); 0 at both ends. For a
+//!   raw grid path this discrete κ is large (a 45° turn over 1 m gives
+//!   ≈ 0.65 1/m, i.e. a "steering angle" of ≈ 61° for L = 2.8 m): the paper's
+//!   "max steering angle" for raw grid paths is the turn angle
+//!   (`max_turn_deg`, 45° or 90°), while `max_steering_deg = atan(L·max κ)` is
+//!   the meaningful figure for dense smoothed paths.
+//! - `min_clearance_m` is the smallest distance from a path vertex to the
+//!   square of the nearest impassable cell (0 on such a cell, `∞` when the map
+//!   has none).
+
+use crate::error::{invalid, Result};
+use crate::grid::Cell;
+use crate::params::Vehicle;
+use crate::smooth::{cell_center, elevation_at, point_to_cell};
+use crate::terrain::TerrainView;
+
+/// The metrics of one path (D13).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathMetrics {
+    /// Planar length, metres.
+    pub length_2d_m: f64,
+    /// Length over the terrain, `Σ sqrt(d² + Δz²)`, metres.
+    pub length_3d_m: f64,
+    /// Largest `100·tan θ` of the cells under the path's vertices, percent.
+    pub max_slope_percent: f64,
+    /// Largest turn between consecutive segments, degrees.
+    pub max_turn_deg: f64,
+    /// Largest `|κ|` of the discrete curvature profile, 1/m.
+    pub max_curvature: f64,
+    /// `atan(L·max_curvature)` in degrees, `L` the wheelbase.
+    pub max_steering_deg: f64,
+    /// `Σ` D4 step cost (Eq. 10).
+    pub terrain_cost: f64,
+    /// `∫ P ds`: potential of the cell under each step's end × step length.
+    pub risk: f64,
+    /// `terrain_cost + risk_weight·risk`.
+    pub cost_j: f64,
+    /// Distance from the path to the nearest impassable cell's square, metres.
+    pub min_clearance_m: f64,
+    /// Arc length at each vertex, metres.
+    pub profile_s: Vec<f64>,
+    /// Signed discrete curvature at each vertex, 1/m.
+    pub profile_kappa: Vec<f64>,
+}
+
+/// Distance from `p` to the closed square of `cell`.
+fn dist_to_square(view: &TerrainView<'_>, p: (f64, f64), cell: Cell) -> f64 {
+    let c = cell_center(cell, view.cell);
+    let ex = ((p.0 - c.0).abs() - 0.5 * view.cell.dx).max(0.0);
+    let ey = ((p.1 - c.1).abs() - 0.5 * view.cell.dy).max(0.0);
+    ex.hypot(ey)
+}
+
+/// Smallest distance from any vertex to an impassable cell's square: a ring
+/// search around each vertex, cut off at the best distance found so far.
+fn min_clearance(view: &TerrainView<'_>, pts: &[(f64, f64)], cells: &[Cell]) -> f64 {
+    if !view.impassable.iter().any(|&b| b) {
+        return f64::INFINITY;
+    }
+    let (rows, cols) = (view.shape.rows as isize, view.shape.cols as isize);
+    let min_side = view.cell.dx.min(view.cell.dy);
+    let mut best = f64::INFINITY;
+    for (&p, &(r0, c0)) in pts.iter().zip(cells) {
+        let (r0, c0) = (r0 as isize, c0 as isize);
+        for ring in 0..rows.max(cols) {
+            if (ring - 1).max(0) as f64 * min_side >= best {
+                break;
+            }
+            for r in (r0 - ring)..=(r0 + ring) {
+                for c in (c0 - ring)..=(c0 + ring) {
+                    let on_ring = (r - r0).abs() == ring || (c - c0).abs() == ring;
+                    if on_ring && view.shape.contains(r, c) {
+                        let cell = (r as usize, c as usize);
+                        if view.impassable[view.shape.idx(cell)] {
+                            best = best.min(dist_to_square(view, p, cell));
+                        }
+                    }
+                }
+            }
+        }
+        if best == 0.0 {
+            break;
+        }
+    }
+    best
+}
+
+/// Signed angle from direction `a` to direction `b`, radians.
+fn signed_turn(a: (f64, f64), b: (f64, f64)) -> f64 {
+    (a.0 * b.1 - a.1 * b.0).atan2(a.0 * b.0 + a.1 * b.1)
+}
+
+/// The common core: vertices, the cell under each, and the elevation used.
+fn metrics_of(
+    view: &TerrainView<'_>,
+    pts: &[(f64, f64)],
+    cells: &[Cell],
+    z: &[f64],
+    vehicle: &Vehicle,
+    risk_weight: f64,
+) -> PathMetrics {
+    let n = pts.len();
+    let seg: Vec<(f64, f64)> = pts.windows(2).map(|w| (w[1].0 - w[0].0, w[1].1 - w[0].1)).collect();
+    let len: Vec<f64> = seg.iter().map(|v| (v.0 * v.0 + v.1 * v.1).sqrt()).collect();
+    let (mut l2, mut l3, mut terrain, mut risk) = (0.0, 0.0, 0.0, 0.0);
+    let mut profile_s = vec![0.0; n];
+    for i in 1..n {
+        let (d, dz) = (len[i - 1], z[i] - z[i - 1]);
+        l2 += d;
+        l3 += d.hypot(if dz.is_finite() { dz } else { 0.0 });
+        profile_s[i] = l2;
+        let b = view.shape.idx(cells[i]);
+        let climb = if dz.is_finite() { dz.max(0.0) } else { 0.0 };
+        let step = view.surface_cost[b] * d / view.theta[b].cos() + view.slope_penalty[b] * climb;
+        terrain += if view.passable(b) && step.is_finite() { step } else { f64::INFINITY };
+        risk += view.potential[b] * d;
+    }
+    let mut profile_kappa = vec![0.0; n];
+    let mut max_turn = 0.0f64;
+    for i in 1..n.saturating_sub(1) {
+        if len[i - 1] > 0.0 && len[i] > 0.0 {
+            let phi = signed_turn(seg[i - 1], seg[i]);
+            max_turn = max_turn.max(phi.abs().to_degrees());
+            profile_kappa[i] = phi / (0.5 * (len[i - 1] + len[i]));
+        }
+    }
+    let max_curvature = profile_kappa.iter().fold(0.0f64, |m, k| m.max(k.abs()));
+    let max_slope_percent =
+        cells.iter().map(|&c| 100.0 * view.theta[view.shape.idx(c)].tan()).fold(0.0f64, f64::max);
+    PathMetrics {
+        length_2d_m: l2,
+        length_3d_m: l3,
+        max_slope_percent,
+        max_turn_deg: max_turn,
+        max_curvature,
+        max_steering_deg: vehicle.steering_deg(max_curvature),
+        terrain_cost: terrain,
+        risk,
+        cost_j: terrain + risk_weight * risk,
+        min_clearance_m: min_clearance(view, pts, cells),
+        profile_s,
+        profile_kappa,
+    }
+}
+
+fn check_common(vehicle: &Vehicle, risk_weight: f64, n: usize) -> Result<()> {
+    vehicle.validate()?;
+    if !(risk_weight.is_finite() && risk_weight >= 0.0) {
+        return Err(crate::error::bad_param(format!("risk_weight must be >= 0, got {risk_weight}")));
+    }
+    if n == 0 {
+        return Err(invalid("the path is empty"));
+    }
+    Ok(())
+}
+
+/// Metrics (D13) of a polyline of points in local metres; `z` is bilinear on
+/// the DEM and each step is charged on the cell under its end.
+///
+/// # Errors
+/// [`crate::OffroadError::InvalidInput`] for an empty path or a point off the
+/// map; [`crate::OffroadError::InvalidParameter`] for a bad vehicle or a
+/// negative `risk_weight`.
+pub fn evaluate(
+    view: &TerrainView<'_>,
+    points: &[(f64, f64)],
+    vehicle: &Vehicle,
+    risk_weight: f64,
+) -> Result<PathMetrics> {
+    check_common(vehicle, risk_weight, points.len())?;
+    let cells = points
+        .iter()
+        .map(|&(x, y)| {
+            point_to_cell(x, y, view).ok_or_else(|| invalid(format!("point ({x}, {y}) is off the map")))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let z: Vec<f64> = points.iter().map(|&p| elevation_at(view, p)).collect();
+    Ok(metrics_of(view, points, &cells, &z, vehicle, risk_weight))
+}
+
+/// Metrics (D13) of a grid path, with the exact D4 cost of each move
+/// (`H` of the cells, not interpolated); geometry through cell centres.
+///
+/// # Errors
+/// [`crate::OffroadError::InvalidInput`] for an empty path, a cell outside the
+/// map or a move longer than 2 cells along an axis; as [`evaluate`] otherwise.
+pub fn evaluate_cells(
+    view: &TerrainView<'_>,
+    cells: &[Cell],
+    vehicle: &Vehicle,
+    risk_weight: f64,
+) -> Result<PathMetrics> {
+    check_common(vehicle, risk_weight, cells.len())?;
+    if let Some(c) = cells.iter().find(|c| c.0 >= view.shape.rows || c.1 >= view.shape.cols) {
+        return Err(invalid(format!("path cell {c:?} is outside the map")));
+    }
+    for w in cells.windows(2) {
+        if w[0].0.abs_diff(w[1].0).max(w[0].1.abs_diff(w[1].1)) > 2 {
+            return Err(invalid(format!("path move {:?} -> {:?} is longer than 2 cells", w[0], w[1])));
+        }
+    }
+    let pts: Vec<(f64, f64)> = cells.iter().map(|&c| cell_center(c, view.cell)).collect();
+    let z: Vec<f64> = cells.iter().map(|&c| view.elevation[view.shape.idx(c)]).collect();
+    Ok(metrics_of(view, &pts, cells, &z, vehicle, risk_weight))
+}

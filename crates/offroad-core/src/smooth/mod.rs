@@ -1,1 +1,275 @@
-//! Node filtering (D11) and curvature-bounded smoothing (D12) (owned by the smoothing work package).
+//! Post-processing of a grid path (Sec. 5): node filtering (D11), then a
+//! curvature-bounded smoother — the paper's Bézier curves (D12) or a
+//! curvature-continuous G2 alternative — and an independent re-check of every
+//! output sample, so that a path is never reported feasible when it is not.
+//!
+//! Everything works in the local metric frame of D1 with origin 0 (x east,
+//! y north, cell `(r, c)` centred at `((c + 0.5)·dx, −(r + 0.5)·dy)`); the
+//! Python side adds the DEM origin.
+//!
+//! ```
+//! use offroad_core::{grid::{CellSize, GridShape}, params::Vehicle, TerrainView};
+//! use offroad_core::smooth::{smooth_path, FilterParams, SmoothParams, Smoother};
+//! let shape = GridShape::new(3, 40);
+//! let (z, zero, open) = (vec![0.0; 120], vec![0.0; 120], vec![false; 120]);
+//! let cost = vec![1.0; 120];
+//! let view = TerrainView::new(shape, CellSize::square(1.0).unwrap(), &z, &zero, &open, &cost, &zero, &zero).unwrap();
+//! let cells: Vec<_> = (0..40).map(|c| (1, c)).collect();
+//! let out = smooth_path(&view, &cells, &Vehicle::default(), Smoother::G2,
+//!                       &FilterParams::default(), &SmoothParams::default()).unwrap();
+//! assert_eq!(out.key_cells, vec![(1, 0), (1, 39)]);
+//! assert!(out.feasible);
+//! assert!((out.s.last().unwrap() - 39.0).abs() < 1e-9);
+//! ```
+
+mod bezier;
+mod check;
+mod cubic;
+mod filter;
+mod g2;
+mod geom;
+
+pub use bezier::paper_cubic;
+pub use check::{Violation, ViolationKind};
+pub use cubic::CubicBezier;
+pub use filter::{filter_nodes, FilterParams};
+pub use g2::{g2_blend, g2_c4};
+pub use geom::{cell_center, point_to_cell};
+
+pub(crate) use geom::{elevation_at, Point};
+
+use crate::error::{bad_param, invalid, OffroadError, Result};
+use crate::grid::Cell;
+use crate::params::Vehicle;
+use crate::terrain::TerrainView;
+use std::time::Instant;
+
+/// Which smoother to run after filtering.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Smoother {
+    /// The paper's one cubic per filtered segment (D12): G1, curvature jumps at joints.
+    #[default]
+    Bezier,
+    /// Corner blends of two zero-end-curvature cubics: curvature continuous (G2).
+    G2,
+}
+
+impl Smoother {
+    /// Every smoother name.
+    pub const NAMES: [&'static str; 2] = ["bezier", "g2"];
+
+    /// Parses `"bezier"` or `"g2"`.
+    ///
+    /// # Errors
+    /// [`OffroadError::UnknownName`] for any other name.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "bezier" => Ok(Self::Bezier),
+            "g2" => Ok(Self::G2),
+            _ => Err(OffroadError::UnknownName {
+                kind: "smoother",
+                name: name.to_string(),
+                choices: Self::NAMES.join(", "),
+            }),
+        }
+    }
+
+    /// The smoother's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Bezier => "bezier",
+            Self::G2 => "g2",
+        }
+    }
+}
+
+impl std::str::FromStr for Smoother {
+    type Err = OffroadError;
+    fn from_str(s: &str) -> Result<Self> {
+        Self::parse(s)
+    }
+}
+
+/// Parameters of the smoothers (D12), with the paper's defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmoothParams {
+    /// Largest distance between consecutive output samples, metres.
+    pub sample_spacing_m: f64,
+    /// First value of `α0 = β0` (Eq. 17–18).
+    pub alpha_start: f64,
+    /// Amount `α0` is lowered by after a failed check.
+    pub alpha_step: f64,
+    /// Smallest `α0` tried.
+    pub alpha_min: f64,
+    /// Clearance in cells: no impassable cell centre strictly closer than
+    /// `clearance_cells·max(dx, dy)` metres to any sample.
+    pub clearance_cells: f64,
+    /// A piece's terrain cost per metre may be at most this many times that
+    /// of the polyline it replaces.
+    pub cost_ratio_max: f64,
+}
+
+impl Default for SmoothParams {
+    fn default() -> Self {
+        Self {
+            sample_spacing_m: 0.1,
+            alpha_start: 0.4,
+            alpha_step: 0.05,
+            alpha_min: 0.1,
+            clearance_cells: 1.0,
+            cost_ratio_max: 1.5,
+        }
+    }
+}
+
+impl SmoothParams {
+    /// Checks every value; the message names the first bad field.
+    ///
+    /// # Errors
+    /// [`OffroadError::InvalidParameter`] naming the field.
+    pub fn validate(&self) -> Result<()> {
+        let pos = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(bad_param(format!("{name} must be a finite positive number, got {v}")))
+            }
+        };
+        pos("sample_spacing_m", self.sample_spacing_m)?;
+        pos("alpha_start", self.alpha_start)?;
+        pos("alpha_step", self.alpha_step)?;
+        pos("alpha_min", self.alpha_min)?;
+        if self.alpha_min > self.alpha_start {
+            return Err(bad_param(format!(
+                "alpha_min {} must not exceed alpha_start {}",
+                self.alpha_min, self.alpha_start
+            )));
+        }
+        if !(self.clearance_cells.is_finite() && self.clearance_cells >= 0.0) {
+            return Err(bad_param(format!("clearance_cells must be >= 0, got {}", self.clearance_cells)));
+        }
+        if !(self.cost_ratio_max.is_finite() && self.cost_ratio_max >= 1.0) {
+            return Err(bad_param(format!("cost_ratio_max must be >= 1, got {}", self.cost_ratio_max)));
+        }
+        Ok(())
+    }
+}
+
+/// The smoothed path: dense samples and an honest verdict.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmoothResult {
+    /// Key nodes kept by filtering (D11), start first, goal last.
+    pub key_cells: Vec<Cell>,
+    /// Sample x, metres east of the DEM origin.
+    pub x: Vec<f64>,
+    /// Sample y, metres north of the DEM origin (negative inside the map).
+    pub y: Vec<f64>,
+    /// Sample elevation, bilinear on the DEM, metres.
+    pub z: Vec<f64>,
+    /// Heading, radians, 0 = east, counter-clockwise positive.
+    pub heading: Vec<f64>,
+    /// Signed curvature, 1/m (positive = left); `±∞` at a corner left sharp.
+    pub curvature: Vec<f64>,
+    /// Arc length from the start, metres (sum of sample-to-sample distances).
+    pub s: Vec<f64>,
+    /// True only when `violations` is empty.
+    pub feasible: bool,
+    /// Every failed check of the independent re-check, in sample order.
+    pub violations: Vec<Violation>,
+    /// Wall time of node filtering, milliseconds.
+    pub filter_time_ms: f64,
+    /// Wall time of smoothing and re-checking, milliseconds.
+    pub smooth_time_ms: f64,
+}
+
+/// Checks a grid path: non-empty, inside the map, no repeated cell, moves at
+/// most 2 cells along each axis (the long moves of D10).
+fn validate_cells(view: &TerrainView<'_>, cells: &[Cell]) -> Result<()> {
+    if cells.is_empty() {
+        return Err(invalid("the path is empty"));
+    }
+    if let Some(c) = cells.iter().find(|c| c.0 >= view.shape.rows || c.1 >= view.shape.cols) {
+        return Err(invalid(format!(
+            "path cell {c:?} is outside the map of {} rows x {} columns",
+            view.shape.rows, view.shape.cols
+        )));
+    }
+    for (i, w) in cells.windows(2).enumerate() {
+        let (dr, dc) = (w[0].0.abs_diff(w[1].0), w[0].1.abs_diff(w[1].1));
+        if dr.max(dc) > 2 || dr + dc == 0 {
+            return Err(invalid(format!(
+                "path move {i} from {:?} to {:?} is not a grid move (at most 2 cells along each axis, D10)",
+                w[0], w[1]
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Filters a grid path (D11), smooths it with `smoother` and re-checks every
+/// sample (D12). The samples start exactly at the start cell's centre and end
+/// exactly at the goal cell's centre, at most `sample_spacing_m` apart.
+///
+/// # Errors
+/// [`OffroadError::InvalidInput`] for an empty path, a cell outside the map,
+/// a repeated cell or a jump of more than 2 cells;
+/// [`OffroadError::InvalidParameter`] for bad parameters or vehicle.
+pub fn smooth_path(
+    view: &TerrainView<'_>,
+    cells: &[Cell],
+    vehicle: &Vehicle,
+    smoother: Smoother,
+    filter: &FilterParams,
+    params: &SmoothParams,
+) -> Result<SmoothResult> {
+    validate_cells(view, cells)?;
+    params.validate()?;
+    let t0 = Instant::now();
+    let key_idx = filter_nodes(view, cells, vehicle, filter)?;
+    let filter_time_ms = t0.elapsed().as_secs_f64() * 1e3;
+
+    let t1 = Instant::now();
+    let key_cells: Vec<Cell> = key_idx.iter().map(|&i| cells[i]).collect();
+    let keys: Vec<Point> = key_cells.iter().map(|&c| cell_center(c, view.cell)).collect();
+    let lim = check::Limits {
+        max_curvature: vehicle.max_curvature_per_m,
+        clearance_m: params.clearance_cells * view.cell.dx.max(view.cell.dy),
+        cost_ratio_max: params.cost_ratio_max,
+    };
+    let (track, _left_unsmoothed) = match smoother {
+        Smoother::Bezier => bezier::smooth_bezier(view, &keys, params, &lim),
+        Smoother::G2 => g2::smooth_g2(view, &keys, params, &lim),
+    };
+    let violations = check::recheck(view, &track, &lim);
+    let n = track.samples.len();
+    let (mut x, mut y, mut z) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut heading, mut curvature, mut s) =
+        (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    let mut acc = 0.0;
+    for (i, smp) in track.samples.iter().enumerate() {
+        if i > 0 {
+            let q = track.samples[i - 1].p;
+            acc += (smp.p.0 - q.0).hypot(smp.p.1 - q.1);
+        }
+        x.push(smp.p.0);
+        y.push(smp.p.1);
+        z.push(elevation_at(view, smp.p));
+        heading.push(smp.heading);
+        curvature.push(smp.kappa);
+        s.push(acc);
+    }
+    let smooth_time_ms = t1.elapsed().as_secs_f64() * 1e3;
+    Ok(SmoothResult {
+        key_cells,
+        x,
+        y,
+        z,
+        heading,
+        curvature,
+        s,
+        feasible: violations.is_empty(),
+        violations,
+        filter_time_ms,
+        smooth_time_ms,
+    })
+}

@@ -1,0 +1,83 @@
+//! The paper's Bézier smoother (D12, Sec. 5.2, Eq. 15–18).
+//!
+//! One cubic per filtered segment `K_{i+1} → K_{i+2}`: `P0 = K_{i+1}`,
+//! `P3 = K_{i+2}`, `P1 = P0 + α0·L·T0`, `P2 = P3 − β0·L·T3`, with `T0` the
+//! direction of the previous segment (the driving direction on entering) and
+//! `T3` the segment's own direction (on leaving); the first segment uses its
+//! own direction for both, so it is straight. Each curve therefore leaves along
+//! the previous chord and arrives along its own chord: consecutive curves share
+//! the tangent at every joint (G1), but not the curvature, which jumps there.
+//! `α0 = β0` starts at 0.4 and is lowered by 0.05 down to 0.1 while a check
+//! fails; when no factor passes, the segment stays straight, which leaves a
+//! sharp corner at its start that the re-check reports.
+
+use super::check::{piece_ok, Limits};
+use super::cubic::{CubicBezier, Track};
+use super::geom::{cost_per_m, samples_cost_per_m, Point};
+use super::SmoothParams;
+use crate::terrain::TerrainView;
+
+fn unit(a: Point, b: Point) -> Point {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let l = dx.hypot(dy);
+    (dx / l, dy / l)
+}
+
+/// The cubic of Eq. (15)–(18) for `p0 → p3` with tangents `t0`, `t3` and
+/// factors `alpha` (= α0) and `beta` (= β0).
+pub fn paper_cubic(p0: Point, p3: Point, t0: Point, t3: Point, alpha: f64, beta: f64) -> CubicBezier {
+    let l = (p3.0 - p0.0).hypot(p3.1 - p0.1);
+    let p1 = (p0.0 + alpha * l * t0.0, p0.1 + alpha * l * t0.1);
+    let p2 = (p3.0 - beta * l * t3.0, p3.1 - beta * l * t3.1);
+    CubicBezier { p: [p0, p1, p2, p3] }
+}
+
+/// The factors tried, in order: `alpha_start, alpha_start − alpha_step, …`
+/// down to `alpha_min` (inclusive, up to rounding).
+pub(crate) fn factors(params: &SmoothParams) -> Vec<f64> {
+    let mut out = Vec::new();
+    let mut k = 0usize;
+    loop {
+        let f = params.alpha_start - k as f64 * params.alpha_step;
+        if f < params.alpha_min - 1e-9 {
+            break;
+        }
+        out.push(f);
+        k += 1;
+    }
+    out
+}
+
+/// Smooths the key points with one cubic per segment (D12). Returns the track
+/// and the number of segments left straight.
+pub(crate) fn smooth_bezier(
+    view: &TerrainView<'_>,
+    keys: &[Point],
+    params: &SmoothParams,
+    lim: &Limits,
+) -> (Track, usize) {
+    let start_heading =
+        if keys.len() > 1 { (keys[1].1 - keys[0].1).atan2(keys[1].0 - keys[0].0) } else { 0.0 };
+    let mut track = Track::start(keys[0], start_heading);
+    let mut straight = 0;
+    let facs = factors(params);
+    for i in 0..keys.len().saturating_sub(1) {
+        let (p0, p3) = (keys[i], keys[i + 1]);
+        let t3 = unit(p0, p3);
+        let t0 = if i == 0 { t3 } else { unit(keys[i - 1], p0) };
+        let reference = cost_per_m(view, &[p0, p3], params.sample_spacing_m);
+        let chosen = facs.iter().find_map(|&f| {
+            let samples = paper_cubic(p0, p3, t0, t3, f, f).sample(params.sample_spacing_m);
+            piece_ok(view, &samples, reference, lim).then_some(samples)
+        });
+        if let Some(samples) = chosen {
+            track.push(&samples, reference);
+        } else {
+            straight += 1;
+            let samples = CubicBezier::line(p0, p3).sample(params.sample_spacing_m);
+            let own: Vec<Point> = samples.iter().map(|s| s.p).collect();
+            track.push(&samples, samples_cost_per_m(view, &own));
+        }
+    }
+    (track, straight)
+}

@@ -1,0 +1,138 @@
+//! The curvature-continuous (G2) smoother: straight lines along the filtered
+//! polyline, and at each corner a symmetric pair of cubic Béziers whose
+//! curvature is 0 at both ends (Yang & Sukkarieh, "An analytical
+//! continuous-curvature path-smoothing algorithm", IEEE T-RO 26(3), 2010).
+//!
+//! Corner `W`, incoming unit `u1`, outgoing unit `u2`, half turn `ψ = |φ|/2`,
+//! blend size `d`: the first cubic is `B0 = W − d·u1`, `B1 = B0 + g·u1`,
+//! `B2 = B1 + h·u1`, `B3 = B2 + e·cos ψ·m` (`m` the mean heading, `e = d − g − h`);
+//! the second mirrors it through the corner's bisector. `B0, B1, B2` are
+//! collinear, so `κ = 0` where the blend meets the lines; the two cubics share
+//! tangent and curvature at `B3`, so κ is continuous along the whole path. With
+//! the constants below κ grows monotonically to its maximum
+//! `c4·sin ψ / (d·cos² ψ)` at `B3`. The blend starts as large as the legs allow
+//! and shrinks while a check fails (never below the size `κ_max` needs); when
+//! no size passes, the corner stays sharp and is reported.
+
+use super::check::{piece_ok, Limits};
+use super::cubic::{CubicBezier, Sample, Track};
+use super::geom::{cost_per_m, samples_cost_per_m, Point};
+use super::SmoothParams;
+use crate::terrain::TerrainView;
+
+/// `c1` of Yang & Sukkarieh (2010).
+const C1: f64 = 7.2364;
+/// Factor by which a failing blend is shrunk.
+const SHRINK: f64 = 0.8;
+/// Turns below this (radians) are straight: no blend.
+const STRAIGHT_RAD: f64 = 1e-9;
+
+fn c2() -> f64 {
+    0.4 * (6f64.sqrt() - 1.0)
+}
+fn c3() -> f64 {
+    (c2() + 4.0) / (C1 + 6.0)
+}
+
+/// `c4` with `κ_max = c4·sin ψ / (d·cos² ψ)`, from the control points
+/// (`κ(1) = 2h·sin ψ / (3e²·cos² ψ)`), ≈ 1.1228.
+pub fn g2_c4() -> f64 {
+    let e = 1.0 - c3() * (1.0 + c2());
+    2.0 * c3() / (3.0 * e * e)
+}
+
+/// The two cubics blending the corner `w` (incoming unit `u1`, outgoing unit
+/// `u2`) with size `d` metres: the blend runs from `w − d·u1` to `w + d·u2`.
+pub fn g2_blend(w: Point, u1: Point, u2: Point, d: f64) -> [CubicBezier; 2] {
+    let (g, h) = (c2() * c3() * d, c3() * d);
+    let e = d - g - h;
+    let (mx, my) = (u1.0 + u2.0, u1.1 + u2.1);
+    let ml = mx.hypot(my);
+    let m = (mx / ml, my / ml);
+    let cos_psi = u1.0 * m.0 + u1.1 * m.1;
+    let at = |u: Point, s: f64| (w.0 + s * u.0, w.1 + s * u.1);
+    let (b0, b1, b2) = (at(u1, -d), at(u1, -(d - g)), at(u1, -e));
+    let b3 = (b2.0 + e * cos_psi * m.0, b2.1 + e * cos_psi * m.1);
+    let (e0, e1, e2) = (at(u2, d), at(u2, d - g), at(u2, e));
+    [CubicBezier { p: [b0, b1, b2, b3] }, CubicBezier { p: [b3, e2, e1, e0] }]
+}
+
+fn unit(a: Point, b: Point) -> Point {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let l = dx.hypot(dy);
+    (dx / l, dy / l)
+}
+
+fn dist(a: Point, b: Point) -> f64 {
+    (b.0 - a.0).hypot(b.1 - a.1)
+}
+
+fn line_samples(a: Point, b: Point, spacing: f64) -> Vec<Sample> {
+    CubicBezier::line(a, b).sample(spacing)
+}
+
+fn push_line(view: &TerrainView<'_>, track: &mut Track, a: Point, b: Point, spacing: f64) {
+    if dist(a, b) > 1e-9 {
+        let s = line_samples(a, b, spacing);
+        let own: Vec<Point> = s.iter().map(|q| q.p).collect();
+        track.push(&s, samples_cost_per_m(view, &own));
+    }
+}
+
+/// Smooths the key points with G2 corner blends. Returns the track and the
+/// number of corners left sharp.
+pub(crate) fn smooth_g2(
+    view: &TerrainView<'_>,
+    keys: &[Point],
+    params: &SmoothParams,
+    lim: &Limits,
+) -> (Track, usize) {
+    let spacing = params.sample_spacing_m;
+    let start_heading =
+        if keys.len() > 1 { (keys[1].1 - keys[0].1).atan2(keys[1].0 - keys[0].0) } else { 0.0 };
+    let mut track = Track::start(keys[0], start_heading);
+    let mut sharp = 0;
+    let mut cur = keys[0];
+    let m = keys.len();
+    for i in 1..m.saturating_sub(1) {
+        let w = keys[i];
+        let (u1, u2) = (unit(keys[i - 1], w), unit(w, keys[i + 1]));
+        let phi = (u1.0 * u2.1 - u1.1 * u2.0).atan2(u1.0 * u2.0 + u1.1 * u2.1);
+        if phi.abs() < STRAIGHT_RAD {
+            continue;
+        }
+        let psi = phi.abs() / 2.0;
+        let share_out = if i + 2 == m { 1.0 } else { 0.5 };
+        let d_max = dist(cur, w).min(share_out * dist(w, keys[i + 1]));
+        let d_need = g2_c4() * psi.sin() / (lim.max_curvature * psi.cos().powi(2));
+        let mut sizes = Vec::new();
+        let mut d = d_max;
+        while d > d_need && d > 1e-6 {
+            sizes.push(d);
+            d *= SHRINK;
+        }
+        if d_need <= d_max {
+            sizes.push(d_need);
+        }
+        let chosen = sizes.iter().find_map(|&d| {
+            let [a, b] = g2_blend(w, u1, u2, d);
+            let mut samples = a.sample(spacing);
+            samples.extend_from_slice(&b.sample(spacing)[1..]);
+            let reference = cost_per_m(view, &[a.p[0], w, b.p[3]], spacing);
+            piece_ok(view, &samples, reference, lim).then_some((samples, reference))
+        });
+        if let Some((samples, reference)) = chosen {
+            push_line(view, &mut track, cur, samples[0].p, spacing);
+            cur = samples[samples.len() - 1].p;
+            track.push(&samples, reference);
+        } else {
+            sharp += 1;
+            push_line(view, &mut track, cur, w, spacing);
+            cur = w;
+        }
+    }
+    if m > 1 {
+        push_line(view, &mut track, cur, keys[m - 1], spacing);
+    }
+    (track, sharp)
+}

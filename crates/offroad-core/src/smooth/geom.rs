@@ -1,0 +1,276 @@
+//! Geometry on the local metric frame of D1 (origin 0): cell centres, the cell
+//! under a point, bilinear elevation, supercover and clearance tests of a
+//! segment, and the sampled D4 terrain cost of a polyline.
+//!
+//! Frame: the centre of cell `(r, c)` is `x = (c + 0.5)·dx`, `y = −(r + 0.5)·dy`
+//! (x east, y north). Internally we also use "cell units" `u = x / dx`,
+//! `v = −y / dy`, in which cell `(r, c)` is the closed square `[c, c+1] × [r, r+1]`.
+
+use crate::grid::{Cell, CellSize};
+use crate::terrain::TerrainView;
+
+/// Tolerance (in cell units) that makes the supercover closed: a segment that
+/// touches a cell's edge or corner counts as crossing it (D11 test 1).
+const TOUCH_EPS: f64 = 1e-9;
+
+/// A point of the local metric frame, metres.
+pub type Point = (f64, f64);
+
+/// Centre of `cell` in the local metric frame of D1 with origin 0:
+/// `x = (c + 0.5)·dx`, `y = −(r + 0.5)·dy`.
+///
+/// ```
+/// use offroad_core::{grid::CellSize, smooth::cell_center};
+/// let cs = CellSize::new(2.0, 1.0).unwrap();
+/// assert_eq!(cell_center((3, 1), cs), (3.0, -3.5));
+/// ```
+pub fn cell_center(cell: Cell, cell_size: CellSize) -> Point {
+    ((cell.1 as f64 + 0.5) * cell_size.dx, -(cell.0 as f64 + 0.5) * cell_size.dy)
+}
+
+/// The cell under the point `(x, y)` of the local metric frame, or `None`
+/// outside the map (or for a non-finite coordinate). Cell `(r, c)` owns
+/// `c·dx ≤ x < (c+1)·dx` and `r·dy ≤ −y < (r+1)·dy`.
+pub fn point_to_cell(x: f64, y: f64, view: &TerrainView<'_>) -> Option<Cell> {
+    let u = x / view.cell.dx;
+    let v = -y / view.cell.dy;
+    if !(u.is_finite() && v.is_finite()) || u < 0.0 || v < 0.0 {
+        return None;
+    }
+    let (r, c) = (v.floor() as usize, u.floor() as usize);
+    (r < view.shape.rows && c < view.shape.cols).then_some((r, c))
+}
+
+/// Row-major index of the cell under a point, if inside the map.
+pub(crate) fn index_at(view: &TerrainView<'_>, p: Point) -> Option<usize> {
+    point_to_cell(p.0, p.1, view).map(|c| view.shape.idx(c))
+}
+
+/// Elevation at a point, bilinear between the four surrounding cell centres
+/// (clamped at the map border). Nodata (NaN) corners are skipped; a point
+/// whose four corners are all nodata gets NaN.
+pub(crate) fn elevation_at(view: &TerrainView<'_>, p: Point) -> f64 {
+    let (rows, cols) = (view.shape.rows, view.shape.cols);
+    let fr = (-p.1 / view.cell.dy - 0.5).clamp(0.0, (rows - 1) as f64);
+    let fc = (p.0 / view.cell.dx - 0.5).clamp(0.0, (cols - 1) as f64);
+    let r0 = (fr.floor() as usize).min(rows.saturating_sub(2));
+    let c0 = (fc.floor() as usize).min(cols.saturating_sub(2));
+    let (tr, tc) = (fr - r0 as f64, fc - c0 as f64);
+    let (r1, c1) = ((r0 + 1).min(rows - 1), (c0 + 1).min(cols - 1));
+    let corners = [
+        (r0, c0, (1.0 - tr) * (1.0 - tc)),
+        (r0, c1, (1.0 - tr) * tc),
+        (r1, c0, tr * (1.0 - tc)),
+        (r1, c1, tr * tc),
+    ];
+    let (mut sum, mut wsum) = (0.0, 0.0);
+    for (r, c, w) in corners {
+        let h = view.elevation[view.shape.idx((r, c))];
+        if h.is_finite() && w > 0.0 {
+            sum += w * h;
+            wsum += w;
+        }
+    }
+    if wsum > 0.0 {
+        sum / wsum
+    } else {
+        index_at(view, p).map_or(f64::NAN, |i| view.elevation[i])
+    }
+}
+
+fn to_units(view: &TerrainView<'_>, p: Point) -> (f64, f64) {
+    (p.0 / view.cell.dx, -p.1 / view.cell.dy)
+}
+
+/// The `v` range of the segment `a → b` (cell units) restricted to `u ∈ [lo, hi]`.
+fn v_range(a: (f64, f64), b: (f64, f64), lo: f64, hi: f64) -> Option<(f64, f64)> {
+    let (umin, umax) = (a.0.min(b.0), a.0.max(b.0));
+    let (lo, hi) = (lo.max(umin), hi.min(umax));
+    if lo > hi {
+        return None;
+    }
+    let du = b.0 - a.0;
+    if du.abs() < 1e-12 {
+        return Some((a.1.min(b.1), a.1.max(b.1)));
+    }
+    let v_at = |u: f64| a.1 + (u - a.0) / du * (b.1 - a.1);
+    let (v1, v2) = (v_at(lo), v_at(hi));
+    Some((v1.min(v2), v1.max(v2)))
+}
+
+/// Calls `f(r, c)` for every cell (possibly outside the map, hence signed)
+/// whose closed square the segment `a → b` touches: the supercover, with edge
+/// and corner touches counting on both sides (D4, D11 test 1). Stops early and
+/// returns false as soon as `f` does.
+fn for_supercover(
+    view: &TerrainView<'_>,
+    a: Point,
+    b: Point,
+    mut f: impl FnMut(isize, isize) -> bool,
+) -> bool {
+    let (a, b) = (to_units(view, a), to_units(view, b));
+    let (umin, umax) = (a.0.min(b.0), a.0.max(b.0));
+    let c_first = (umin - TOUCH_EPS).ceil() as isize - 1;
+    let c_last = (umax + TOUCH_EPS).floor() as isize;
+    for c in c_first..=c_last {
+        let Some((vlo, vhi)) = v_range(a, b, c as f64 - TOUCH_EPS, c as f64 + 1.0 + TOUCH_EPS) else {
+            continue;
+        };
+        let r_first = (vlo - TOUCH_EPS).ceil() as isize - 1;
+        let r_last = (vhi + TOUCH_EPS).floor() as isize;
+        for r in r_first..=r_last {
+            if !f(r, c) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// True when every cell the segment crosses (supercover) is inside the map
+/// and passable (D11 test 1).
+pub(crate) fn segment_passable(view: &TerrainView<'_>, a: Point, b: Point) -> bool {
+    for_supercover(view, a, b, |r, c| {
+        view.shape.contains(r, c) && view.passable(view.shape.idx((r as usize, c as usize)))
+    })
+}
+
+/// Distance in metres from point `p` to the segment `a → b`.
+pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
+    let (ux, uy) = (b.0 - a.0, b.1 - a.1);
+    let len2 = ux * ux + uy * uy;
+    let t = if len2 > 0.0 { (((p.0 - a.0) * ux + (p.1 - a.1) * uy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let (qx, qy) = (a.0 + t * ux, a.1 + t * uy);
+    ((p.0 - qx).powi(2) + (p.1 - qy).powi(2)).sqrt()
+}
+
+/// True when no impassable cell centre lies strictly closer than
+/// `clearance_m` to the segment `a → b` (D11 test 2; a centre at exactly the
+/// clearance passes, so a path along a wall of a one-cell corridor is clear).
+/// Only the cells whose centres can be that close are visited.
+pub(crate) fn segment_clear(view: &TerrainView<'_>, a: Point, b: Point, clearance_m: f64) -> bool {
+    if clearance_m <= 0.0 {
+        return true;
+    }
+    let (ua, ub) = (to_units(view, a), to_units(view, b));
+    let (ru, rv) = (clearance_m / view.cell.dx, clearance_m / view.cell.dy);
+    let (umin, umax) = (ua.0.min(ub.0), ua.0.max(ub.0));
+    let c_first = ((umin - ru - 0.5).floor() as isize).max(0);
+    let c_last = ((umax + ru - 0.5).ceil() as isize).min(view.shape.cols as isize - 1);
+    for c in c_first..=c_last {
+        let uc = c as f64 + 0.5;
+        let Some((vlo, vhi)) = v_range(ua, ub, uc - ru, uc + ru) else {
+            continue;
+        };
+        let r_first = ((vlo - rv - 0.5).floor() as isize).max(0);
+        let r_last = ((vhi + rv - 0.5).ceil() as isize).min(view.shape.rows as isize - 1);
+        for r in r_first..=r_last {
+            let cell = (r as usize, c as usize);
+            if view.impassable[view.shape.idx(cell)]
+                && point_segment_distance(cell_center(cell, view.cell), a, b) < clearance_m - 1e-9
+            {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// True when the point lies on a passable cell of the map (no collision).
+pub(crate) fn point_passable(view: &TerrainView<'_>, p: Point) -> bool {
+    index_at(view, p).is_some_and(|i| view.passable(i))
+}
+
+/// Distance from `p` to the nearest impassable cell centre within `radius_m`,
+/// or `None` when there is none that close.
+pub(crate) fn nearest_blocked_centre(view: &TerrainView<'_>, p: Point, radius_m: f64) -> Option<f64> {
+    let (u, v) = to_units(view, p);
+    let (ru, rv) = (radius_m / view.cell.dx, radius_m / view.cell.dy);
+    let c_first = ((u - ru - 0.5).floor() as isize).max(0);
+    let c_last = ((u + ru - 0.5).ceil() as isize).min(view.shape.cols as isize - 1);
+    let r_first = ((v - rv - 0.5).floor() as isize).max(0);
+    let r_last = ((v + rv - 0.5).ceil() as isize).min(view.shape.rows as isize - 1);
+    let mut best: Option<f64> = None;
+    for r in r_first..=r_last {
+        for c in c_first..=c_last {
+            let cell = (r as usize, c as usize);
+            if view.impassable[view.shape.idx(cell)] {
+                let q = cell_center(cell, view.cell);
+                let d = ((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt();
+                if d <= radius_m && best.is_none_or(|b| d < b) {
+                    best = Some(d);
+                }
+            }
+        }
+    }
+    best
+}
+
+/// D4 cost of one sample step `a → b` (elevations `za`, `zb`), charged on the
+/// cell under `b`: `P_surface·d·sec θ + k0·max(0, zb − za)`. Infinite when `b`
+/// is off the map, impassable, or the cell's cost is not finite.
+pub(crate) fn step_cost(view: &TerrainView<'_>, a: Point, b: Point, za: f64, zb: f64) -> f64 {
+    let Some(i) = index_at(view, b) else { return f64::INFINITY };
+    if !view.passable(i) {
+        return f64::INFINITY;
+    }
+    let d = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+    let climb = (zb - za).max(0.0);
+    let climb = if climb.is_finite() { climb } else { 0.0 };
+    let cost = view.surface_cost[i] * d / view.theta[i].cos() + view.slope_penalty[i] * climb;
+    if cost.is_finite() {
+        cost
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Sampled D4 cost and 2D length of the polyline through `pts`, each edge cut
+/// into equal steps of at most `step_m` (D11 test 3, D12 cost check).
+pub(crate) fn polyline_cost(view: &TerrainView<'_>, pts: &[Point], step_m: f64) -> (f64, f64) {
+    let (mut cost, mut len) = (0.0, 0.0);
+    for w in pts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let d = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+        let n = ((d / step_m).ceil() as usize).max(1);
+        let mut prev = a;
+        let mut zp = elevation_at(view, a);
+        for j in 1..=n {
+            let t = j as f64 / n as f64;
+            let q = if j == n { b } else { (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)) };
+            let zq = elevation_at(view, q);
+            cost += step_cost(view, prev, q, zp, zq);
+            prev = q;
+            zp = zq;
+        }
+        len += d;
+    }
+    (cost, len)
+}
+
+/// Cost per metre of [`polyline_cost`] (0 for a zero-length polyline).
+pub(crate) fn cost_per_m(view: &TerrainView<'_>, pts: &[Point], step_m: f64) -> f64 {
+    let (c, l) = polyline_cost(view, pts, step_m);
+    if l > 0.0 {
+        c / l
+    } else {
+        0.0
+    }
+}
+
+/// Cost per metre along consecutive dense samples (no further subdivision).
+pub(crate) fn samples_cost_per_m(view: &TerrainView<'_>, pts: &[Point]) -> f64 {
+    let (mut cost, mut len) = (0.0, 0.0);
+    let mut zp = pts.first().map_or(0.0, |&p| elevation_at(view, p));
+    for w in pts.windows(2) {
+        let zq = elevation_at(view, w[1]);
+        cost += step_cost(view, w[0], w[1], zp, zq);
+        len += ((w[1].0 - w[0].0).powi(2) + (w[1].1 - w[0].1).powi(2)).sqrt();
+        zp = zq;
+    }
+    if len > 0.0 {
+        cost / len
+    } else {
+        0.0
+    }
+}
