@@ -1,0 +1,279 @@
+"""Figures of the terrain layers, drawn as the paper draws its maps (Fig. 5-8).
+
+The only module that imports matplotlib (STYLE habit 7), lazily. Every plotting
+function takes an optional ``ax`` and returns the axes it drew on; with
+``ax=None`` it makes a new figure through pyplot (for interactive use).
+:func:`write_layer_figures` never touches pyplot: it draws on standalone
+``Figure`` objects rendered by Agg and writes each PNG atomically.
+
+Axes are in metres from the map's west and south edges (``x`` east, ``y``
+north), so a 50 m map spans 0…50 m; :func:`cells_to_plot_xy` maps ``(row, col)``
+cells (a path, a start) into that frame (D1: row 0 is the north edge).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+from offroad._atomic import atomic_path
+from offroad.config import OBSTACLE_CODE, WATER_CODE
+from offroad.errors import InvalidInputError
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from offroad.terrain import Terrain
+
+__all__ = [
+    "SURFACE_COLOURS",
+    "cells_to_plot_xy",
+    "plot_layer",
+    "plot_map",
+    "plot_surface_3d",
+    "write_layer_figures",
+]
+
+#: Map colour of each surface code: dirt green, gravel grey, sand yellow (Sec. 7.1),
+#: water blue, trees dark green.
+SURFACE_COLOURS: dict[int, str] = {
+    0: "#c9c9c4",  # smooth gravel
+    1: "#a9a9a3",  # compacted gravel
+    2: "#8c8c86",  # washboard gravel
+    3: "#9dc46a",  # firm dirt
+    4: "#6fa84a",  # dirt
+    5: "#ecd67a",  # sand
+    WATER_CODE: "#3a78c9",
+    OBSTACLE_CODE: "#1f4a1c",
+}
+_UNKNOWN_COLOUR = "#d98cd9"
+
+#: Label, unit and colour map of each layer :func:`plot_layer` draws.
+_LAYER_STYLE: dict[str, tuple[str, str, str]] = {
+    "elevation": ("Elevation", "m", "terrain"),
+    "slope_percent": ("Slope", "%", "magma_r"),
+    "theta": ("Slope angle θ", "rad", "magma_r"),
+    "rolling_resistance": ("Rolling resistance f_r", "-", "YlOrBr"),
+    "surface_cost": ("Surface cost C·f_r", "-", "YlOrBr"),
+    "slope_penalty": ("Slope penalty k0", "per m climbed", "YlOrBr"),
+    "sigma": ("3×3 elevation σ", "m", "viridis"),
+    "roughness": ("Roughness (plane residual σ)", "m", "viridis"),
+    "potential": ("Repulsive potential P (log scale)", "-", "inferno"),
+    "impassable": ("Impassable", "bool", "Greys"),
+    "undulating": ("Undulating", "bool", "Greys"),
+}
+
+
+def cells_to_plot_xy(terrain: Terrain, cells: npt.ArrayLike) -> np.ndarray:
+    """``(row, col)`` cells → ``(x, y)`` metres in the plots' frame (cell centres).
+
+    >>> import numpy as np
+    >>> from offroad import Terrain
+    >>> cells_to_plot_xy(Terrain(np.zeros((4, 3))), [[0, 0], [3, 2]]).tolist()
+    [[0.5, 3.5], [2.5, 0.5]]
+    """
+    rc = np.asarray(cells, dtype=np.float64)
+    if rc.ndim != 2 or rc.shape[1] != 2:
+        raise InvalidInputError(f"cells must have shape (n, 2), got {rc.shape}")
+    rows = terrain.shape[0]
+    dx, dy = terrain.cell_size_m
+    return np.stack([(rc[:, 1] + 0.5) * dx, (rows - rc[:, 0] - 0.5) * dy], axis=1)
+
+
+def _extent(terrain: Terrain) -> tuple[float, float, float, float]:
+    rows, cols = terrain.shape
+    dx, dy = terrain.cell_size_m
+    return (0.0, cols * dx, 0.0, rows * dy)
+
+
+def _new_axes(ax: Axes | None, **subplot_kw: Any) -> Axes:
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    _, new = plt.subplots(figsize=(7, 6), subplot_kw=subplot_kw or None)
+    return new
+
+
+def _hillshade(terrain: Terrain) -> np.ndarray:
+    from matplotlib.colors import LightSource
+
+    z = np.array(terrain.elevation, dtype=np.float64)
+    z[np.isnan(z)] = np.nanmin(z)
+    dx, dy = terrain.cell_size_m
+    return LightSource(azdeg=315, altdeg=45).hillshade(z, vert_exag=2.0, dx=dx, dy=dy)
+
+
+def _too_steep(terrain: Terrain) -> np.ndarray:
+    return terrain.slope_percent > terrain.params.max_gradeability_percent
+
+
+def map_rgb(terrain: Terrain) -> np.ndarray:
+    """The map image, ``(rows, cols, 3)`` floats in 0…1: surface colours shaded by
+    the hillshade, water and trees flat, too-steep cells darkened."""
+    from matplotlib.colors import to_rgb
+
+    surface = terrain.surface
+    rgb = np.empty((*terrain.shape, 3))
+    rgb[:] = to_rgb(_UNKNOWN_COLOUR)
+    for code, colour in SURFACE_COLOURS.items():
+        rgb[surface == code] = to_rgb(colour)
+    shade = _hillshade(terrain)[..., None]
+    flat = np.isin(surface, (WATER_CODE, OBSTACLE_CODE)) | np.isnan(terrain.elevation)
+    rgb = np.where(flat[..., None], rgb, rgb * (0.45 + 0.65 * shade))
+    rgb[_too_steep(terrain) & ~flat] *= 0.45
+    rgb[np.isnan(terrain.elevation)] = 1.0  # nodata: white
+    return np.clip(rgb, 0.0, 1.0)
+
+
+def plot_map(
+    terrain: Terrain,
+    ax: Axes | None = None,
+    *,
+    start: tuple[int, int] | None = None,
+    goal: tuple[int, int] | None = None,
+    legend: bool = True,
+) -> Axes:
+    """The 2-D map as in the paper: hillshaded elevation blended with surface colours
+    (dirt green, gravel grey, sand yellow), water blue, trees dark green, too-steep
+    cells dark and hatched, undulating cells dotted; optional start/goal markers."""
+    from matplotlib.patches import Patch
+
+    ax = _new_axes(ax)
+    extent = _extent(terrain)
+    ax.imshow(map_rgb(terrain), extent=extent, origin="upper", interpolation="nearest")
+    rows, cols = terrain.shape
+    dx, dy = terrain.cell_size_m
+    xs = (np.arange(cols) + 0.5) * dx
+    ys = (rows - np.arange(rows) - 0.5) * dy
+    hatched = [
+        (_too_steep(terrain), "////", "too steep"),
+        (terrain.undulating, "....", "undulating"),
+    ]
+    for mask, hatch, _ in hatched:
+        if mask.any():
+            ax.contourf(
+                xs, ys, mask.astype(float), levels=[0.5, 1.5], colors="none", hatches=[hatch]
+            )
+    for cell, marker, label in ((start, "o", "start"), (goal, "*", "goal")):
+        if cell is not None:
+            ((x, y),) = cells_to_plot_xy(terrain, [cell])
+            ax.plot(x, y, marker, color="red", markersize=11, markeredgecolor="k", label=label)
+    ax.set_xlim(extent[0], extent[1])
+    ax.set_ylim(extent[2], extent[3])
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal")
+    if legend:
+        names = terrain.params.surface_names()
+        present = np.unique(terrain.surface)
+        handles = [
+            Patch(
+                facecolor=SURFACE_COLOURS.get(int(c), _UNKNOWN_COLOUR),
+                label=names.get(int(c), f"code {c}"),
+            )
+            for c in present
+        ]
+        handles += [
+            Patch(facecolor="white", edgecolor="k", hatch=h, label=lab)
+            for mask, h, lab in hatched
+            if mask.any()
+        ]
+        handles += ax.get_legend_handles_labels()[0]
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    return ax
+
+
+def plot_layer(terrain: Terrain, name: str, ax: Axes | None = None) -> Axes:
+    """One layer as an image with a colourbar and units; the potential on a log scale
+    (it spans 0 … about 5·10⁵, D6). ``name`` is one of the keys of the style table:
+    elevation, slope_percent, theta, rolling_resistance, surface_cost,
+    slope_penalty, sigma, roughness, potential, impassable, undulating."""
+    from matplotlib.colors import LogNorm
+
+    if name not in _LAYER_STYLE:
+        raise InvalidInputError(
+            f"cannot plot layer '{name}'; choose one of: {', '.join(_LAYER_STYLE)}"
+        )
+    title, unit, cmap = _LAYER_STYLE[name]
+    data = np.asarray(terrain.layer(name), dtype=np.float64)
+    norm = None
+    if name == "potential":
+        positive = data[data > 0]
+        vmax = float(positive.max()) if positive.size else 1.0
+        vmin = max(float(positive.min()) if positive.size else 1.0, vmax * 1e-9)
+        norm = LogNorm(vmin=vmin, vmax=vmax, clip=True)
+        data = np.where(data > 0, data, vmin)
+    ax = _new_axes(ax)
+    img = ax.imshow(
+        data, extent=_extent(terrain), origin="upper", cmap=cmap, norm=norm, interpolation="nearest"
+    )
+    bar = ax.figure.colorbar(img, ax=ax, shrink=0.85)
+    label = title if unit in ("bool", "-") else f"{title} ({unit})"
+    bar.set_label(label)
+    ax.set_title(label)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal")
+    return ax
+
+
+def plot_surface_3d(terrain: Terrain, ax: Axes | None = None, *, max_cells: int = 120) -> Axes:
+    """The DEM as a 3-D surface coloured like :func:`plot_map` (the paper's 3-D maps).
+
+    ``ax`` must be a 3-D axes (``projection="3d"``); grids larger than
+    ``max_cells`` per side are subsampled for drawing speed.
+    """
+    ax = _new_axes(ax, projection="3d")
+    if not hasattr(ax, "plot_surface"):
+        raise InvalidInputError("plot_surface_3d needs a 3-D axes (projection='3d')")
+    rows, cols = terrain.shape
+    step = max(1, int(np.ceil(max(rows, cols) / max_cells)))
+    dx, dy = terrain.cell_size_m
+    x = (np.arange(0, cols, step) + 0.5) * dx
+    y = (rows - np.arange(0, rows, step) - 0.5) * dy
+    xx, yy = np.meshgrid(x, y)
+    z = np.array(terrain.elevation[::step, ::step], dtype=np.float64)
+    z[np.isnan(z)] = np.nanmin(z)
+    colours = map_rgb(terrain)[::step, ::step]
+    ax.plot_surface(xx, yy, z, facecolors=colours, rstride=1, cstride=1, linewidth=0, shade=False)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("elevation (m)")
+    ax.view_init(elev=45, azim=-60)
+    return ax
+
+
+def _save(fig: Figure, path: Path) -> Path:
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=110, bbox_inches="tight")
+    return path
+
+
+def write_layer_figures(terrain: Terrain, out_dir: str | os.PathLike[str]) -> list[Path]:
+    """Writes ``map.png``, ``slope.png``, ``roughness.png``, ``potential.png`` and
+    ``surface3d.png`` into ``out_dir`` (created if needed); returns their paths."""
+    from matplotlib.figure import Figure
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    jobs: list[tuple[str, Any]] = [
+        ("map.png", lambda ax: plot_map(terrain, ax)),
+        ("slope.png", lambda ax: plot_layer(terrain, "slope_percent", ax)),
+        ("roughness.png", lambda ax: plot_layer(terrain, "roughness", ax)),
+        ("potential.png", lambda ax: plot_layer(terrain, "potential", ax)),
+    ]
+    for name, draw in jobs:
+        fig = Figure(figsize=(7.5, 6))
+        draw(fig.add_subplot())
+        paths.append(_save(fig, out / name))
+    fig = Figure(figsize=(8, 6.5))
+    plot_surface_3d(terrain, fig.add_subplot(projection="3d"))
+    paths.append(_save(fig, out / "surface3d.png"))
+    return paths
