@@ -30,14 +30,18 @@ from offroad.errors import (
     UnknownNameError,
 )
 from offroad.io import load_dem, write_geotiff
+from offroad.metrics import PathMetrics, evaluate
 from offroad.planning import PLANNERS, PlanOptions, PlanResult, plan, plan_on_costmap
+from offroad.smoothing import SMOOTHERS, FilterParams, SmoothedPath, SmoothParams, Violation, smooth
 from offroad.terrain import LAYER_NAMES, Terrain
 
 __all__ = [
     "LAYER_NAMES",
     "PLANNERS",
+    "SMOOTHERS",
     "CostParams",
     "Dem",
+    "FilterParams",
     "GoalBlockedError",
     "GoalOutsideMapError",
     "InternalError",
@@ -46,9 +50,12 @@ __all__ = [
     "NoPathError",
     "OffroadError",
     "PlannerTimeoutError",
+    "PathMetrics",
     "PlanOptions",
     "PlanResult",
     "PlanningError",
+    "SmoothParams",
+    "SmoothedPath",
     "StartBlockedError",
     "StartOutsideMapError",
     "SurfaceClass",
@@ -56,10 +63,13 @@ __all__ = [
     "TooLargeError",
     "UnknownNameError",
     "Vehicle",
+    "Violation",
     "__version__",
+    "evaluate",
     "load_dem",
     "plan",
     "plan_on_costmap",
     "scenarios",
+    "smooth",
     "write_geotiff",
 ]
