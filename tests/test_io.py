@@ -313,3 +313,49 @@ def test_write_geotiff_nodata_tag(tmp_path: Path) -> None:
     write_geotiff(tmp_path / "nan.tif", layer, dem, nodata=math.nan)
     back = load_dem(tmp_path / "nan.tif")
     assert np.isnan(back.elevation).sum() == 1 and math.isnan(back.elevation[2, 2])
+
+
+# ------------------------------------------------------------------ a real DEM
+
+
+def _paper_slope_percent(z: np.ndarray, dx: float, dy: float) -> np.ndarray:
+    """D2 reference: 3×3 row/column differences over 6·dy and 6·dx, edges replicated."""
+    p = np.pad(z, 1, mode="edge")
+    fx = (p[:-2, 2:] + p[1:-1, 2:] + p[2:, 2:] - p[:-2, :-2] - p[1:-1, :-2] - p[2:, :-2]) / (6 * dx)
+    fy = (p[:-2, :-2] + p[:-2, 1:-1] + p[:-2, 2:] - p[2:, :-2] - p[2:, 1:-1] - p[2:, 2:]) / (6 * dy)
+    return 100.0 * np.hypot(fx, fy)
+
+
+def test_jacksboro_dem_loads_with_metre_cells_and_builds_layers(tmp_path: Path) -> None:
+    from matplotlib import cbook
+    from offroad import LAYER_NAMES, Terrain
+
+    src = cbook.get_sample_data("jacksboro_fault_dem.npz")
+    elevation = np.asarray(src["elevation"])  # int16 metres, row 0 north
+    deg_x, deg_y = float(src["dx"]), float(src["dy"])  # 3 arc-seconds
+    west = float(src["xmin"])
+    north = max(float(src["ymin"]), float(src["ymax"]))
+    assert deg_x == pytest.approx(3 / 3600) and elevation.shape == (344, 403)
+    t = Affine(deg_x, 0.0, west, 0.0, -deg_y, north)
+    path = _tif(tmp_path / "jacksboro.tif", elevation, t, "EPSG:4326")
+
+    dem = load_dem(path)
+    assert dem.crs == "EPSG:4326"
+    # Centre latitude ≈ 36.59°: 3″ of longitude ≈ 74.5 m, 3″ of latitude ≈ 92.5 m.
+    lat = north - deg_y * elevation.shape[0] / 2
+    assert lat == pytest.approx(36.5896, abs=1e-4)
+    dx, dy = dem.cell_size_m
+    assert dx == pytest.approx(74.5, abs=0.3) and dy == pytest.approx(92.5, abs=0.3)
+    # Independent spherical estimate (R = 6371 km) agrees to better than 0.5 %.
+    sphere = math.radians(6_371_000.0) / 1200
+    assert dx == pytest.approx(sphere * math.cos(math.radians(lat)), rel=5e-3)
+    assert dy == pytest.approx(sphere, rel=5e-3)
+
+    terrain = Terrain(dem)
+    for name in LAYER_NAMES:
+        assert terrain.layer(name).shape == elevation.shape, name
+    np.testing.assert_allclose(
+        terrain.slope_percent, _paper_slope_percent(elevation.astype(float), dx, dy), rtol=1e-9
+    )
+    assert 5.0 < float(np.median(terrain.slope_percent)) < 40.0
+    assert np.isfinite(terrain.potential).all()
