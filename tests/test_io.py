@@ -359,3 +359,25 @@ def test_jacksboro_dem_loads_with_metre_cells_and_builds_layers(tmp_path: Path) 
     )
     assert 5.0 < float(np.median(terrain.slope_percent)) < 40.0
     assert np.isfinite(terrain.potential).all()
+
+
+def test_write_layers_writes_every_layer_georeferenced(tmp_path: Path) -> None:
+    from offroad import LAYER_NAMES, Terrain
+    from offroad.io import write_layers
+
+    z = RNG.normal(10.0, 1.0, size=(6, 7))
+    z[0, 0] = np.nan  # nodata: NaN in the float layers must survive
+    dem = Dem(z, cell_size_m=(2.0, 3.0), origin=(300.0, 600.0), crs="EPSG:32614")
+    terrain = Terrain(dem)
+    paths = write_layers(terrain, tmp_path / "layers")
+    assert [p.name for p in paths] == [f"{n}.tif" for n in LAYER_NAMES]
+    for name, p in zip(LAYER_NAMES, paths, strict=True):
+        with rasterio.open(p) as src:
+            assert src.crs.to_string() == "EPSG:32614"
+            assert tuple(src.transform)[:6] == dem.transform
+            data = src.read(1, masked=True).astype(np.float64).filled(np.nan)
+        layer = terrain.layer(name)
+        expected = layer.astype(np.float64)
+        np.testing.assert_array_equal(data, expected, err_msg=name)
+        if layer.dtype == np.bool_:
+            assert src.dtypes[0] == "uint8"
