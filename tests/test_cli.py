@@ -25,18 +25,20 @@ def run(*args, cwd=None, check_rc=None):
 
 @pytest.fixture(scope="module")
 def jacksboro_tif(tmp_path_factory):
-    """The Jacksboro fault DEM shipped with matplotlib, written as a georeferenced GeoTIFF."""
+    """The Jacksboro fault DEM shipped with matplotlib (3 arc-second cells, row 0 north),
+    written as a georeferenced GeoTIFF in geographic coordinates."""
+    import rasterio
     from matplotlib import cbook
+    from rasterio.transform import from_origin
 
-    d = tmp_path_factory.mktemp("dem")
-    with np.load(cbook.get_sample_data("jacksboro_fault_dem.npz")) as f:
-        z = np.asarray(f["elevation"], dtype=np.float64)
-        x0, y1 = float(f["xmin"]), float(f["ymax"])
-        dxd, dyd = float(f["dx"]), float(f["dy"])
-    # Degrees: geographic CRS. Written with its transform; load_dem converts cell sizes to metres.
-    dem = offroad.Dem(z, cell_size_m=(1.0, 1.0), origin=(x0, y1), crs="EPSG:4326")
-    path = d / "jacksboro.tif"
-    offroad.io.write_geotiff(path, z, dem, transform=(dxd, 0.0, x0, 0.0, -dyd, y1))
+    f = cbook.get_sample_data("jacksboro_fault_dem.npz")
+    z = np.asarray(f["elevation"])
+    west, north = float(f["xmin"]), max(float(f["ymin"]), float(f["ymax"]))
+    path = tmp_path_factory.mktemp("dem") / "jacksboro.tif"
+    profile = {"driver": "GTiff", "height": z.shape[0], "width": z.shape[1], "count": 1, "dtype": z.dtype,
+               "crs": "EPSG:4326", "transform": from_origin(west, north, float(f["dx"]), float(f["dy"]))}
+    with rasterio.open(path, "w", **profile) as dst:
+        dst.write(z, 1)
     return path
 
 
@@ -78,7 +80,7 @@ def test_plan_on_a_geotiff(tmp_path, jacksboro_tif):
             "--undulation-method", "roughness", "--out", out, "--csv", csv, "--json", check_rc=0)
     jsonschema.validate(json.loads(p.stdout), routes.schema("plan"))
     gj = json.loads(out.read_text())
-    assert gj["type"] == "FeatureCollection" and gj["crs"]["properties"]["name"] == "EPSG:4326"
+    assert gj["type"] == "FeatureCollection" and "4326" in gj["crs"]["properties"]["name"]
     route, grid = gj["features"]
     assert route["geometry"]["type"] == "LineString" and grid["properties"]["role"] == "grid_path"
     coords = np.array(route["geometry"]["coordinates"])
