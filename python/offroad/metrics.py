@@ -58,7 +58,7 @@ def evaluate(terrain: Terrain, path: Any, vehicle: Vehicle | None = None, risk_w
     """Metrics of `path`: a PlanResult, a SmoothedPath, an n×2 integer array of
     (row, col) cells, or an n×2 float array of world (x, y) points."""
     from offroad.config import Vehicle as _Vehicle
-    from offroad.smoothing import SmoothedPath
+    from offroad.smoothing import SmoothedPath, world_to_local
 
     vehicle = _Vehicle() if vehicle is None else vehicle
     t = terrain
@@ -84,7 +84,6 @@ def evaluate(terrain: Terrain, path: Any, vehicle: Vehicle | None = None, risk_w
         pts = np.asarray(points, dtype=np.float64)
         if not np.all(np.isfinite(pts)):
             raise InvalidInputError("path points must be finite")
-        x0, y0 = t.dem.origin
-        local = np.ascontiguousarray(np.column_stack([pts[:, 0] - x0, pts[:, 1] - y0]))
+        local = world_to_local(t.dem, pts)
         raw = _core.evaluate_points(*layers, local, vehicle, float(risk_weight))
     return PathMetrics(**raw)

@@ -96,6 +96,22 @@ class SmoothedPath:
         )
 
 
+def local_to_world(dem: Any, local: np.ndarray) -> np.ndarray:
+    """Core-frame metres (origin at the top-left corner, y up) → the DEM's world coordinates.
+
+    The core works in metres; a DEM whose CRS is in other units (degrees, feet) scales back."""
+    (dx, dy), (cx, cy) = dem.cell_size_m, dem.crs_cell_size
+    x0, y0 = dem.origin
+    return np.column_stack([x0 + local[:, 0] * (cx / dx), y0 + local[:, 1] * (cy / dy)])
+
+
+def world_to_local(dem: Any, xy: np.ndarray) -> np.ndarray:
+    """The inverse of `local_to_world`."""
+    (dx, dy), (cx, cy) = dem.cell_size_m, dem.crs_cell_size
+    x0, y0 = dem.origin
+    return np.ascontiguousarray(np.column_stack([(xy[:, 0] - x0) * (dx / cx), (xy[:, 1] - y0) * (dy / cy)]))
+
+
 def path_cells(path: Any) -> np.ndarray:
     """The n×2 int64 cells of a PlanResult or an array of (row, col)."""
     cells = getattr(path, "cells", path)
@@ -129,8 +145,7 @@ def smooth(
         t.elevation, t.theta, t.impassable, t.surface_cost, t.slope_penalty, t.potential,
         float(dx), float(dy), cells, vehicle, smoother, filter_params, smooth_params,
     )
-    x0, y0 = t.dem.origin
-    xy = np.column_stack([raw["x"] + x0, raw["y"] + y0])
+    xy = local_to_world(t.dem, np.column_stack([raw["x"], raw["y"]]))
     return SmoothedPath(
         smoother=smoother,
         xy=xy,
