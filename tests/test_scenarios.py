@@ -152,3 +152,12 @@ def test_bad_size_is_rejected(bad: object) -> None:
 def test_bad_seed_is_rejected() -> None:
     with pytest.raises(InvalidParameterError, match="seed"):
         paper(50, seed=-1)
+
+
+def test_docs_table_is_current() -> None:
+    from pathlib import Path
+
+    from offroad.scenarios import scenarios_markdown
+
+    doc = Path(__file__).resolve().parents[1] / "docs" / "scenarios.md"
+    assert scenarios_markdown() in doc.read_text(encoding="utf-8")

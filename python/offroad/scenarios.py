@@ -184,7 +184,7 @@ def _generate(
     elevation = 0.8 + hills * (1.0 - flat)
 
     # Rough patches: noisy ground, tapered at the rim.
-    reserved = (corridor <= half_width + 1) | (near_ends < 4) | (flat > 0)
+    reserved = (corridor <= half_width + 1) | (near_ends < 4) | (rho < 2.0)
     rough = np.zeros((n, n), dtype=bool)
     placed = 0
     for _ in range(400):
@@ -207,15 +207,15 @@ def _generate(
         placed += 1
     elevation = elevation * (1.0 - bowl) - 0.2 * bowl
 
-    # Tree blocks: rectangles, half of them near the diagonal (they force detours).
+    # Tree blocks: rectangles; every other try near the diagonal (they force detours).
     trees = np.zeros((n, n), dtype=bool)
     blocked = reserved | rough
     placed, wanted = 0, 4 + 3 * round(s)
-    for _ in range(2000):
+    for attempt in range(2000):
         if placed >= wanted:
             break
         h, w = (rng.uniform(0.07, 0.18, size=2) * size).round().astype(int) + 1
-        if placed % 2 == 0:
+        if attempt % 2 == 0:
             along, off = rng.uniform(0.15, 0.85) * n, rng.uniform(-0.1, 0.1) * n
             r0 = int(along + off / math.sqrt(2) - h / 2)
             c0 = int(along - off / math.sqrt(2) - w / 2)
