@@ -28,17 +28,16 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 import warnings
 import zipfile
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
 
+from offroad._atomic import atomic_path
 from offroad.dem import Dem
 from offroad.errors import InvalidInputError
 
@@ -254,7 +253,7 @@ def write_asc(path: str | os.PathLike[str], dem: Dem, nodata: float = -9999.0) -
         f"{size}NODATA_value {nodata!r}\n"
     )
     values = np.where(np.isnan(dem.elevation), nodata, dem.elevation)
-    with _atomic(p) as tmp:
+    with atomic_path(p) as tmp:
         with open(tmp, "w", encoding="ascii") as f:
             f.write(head)
             np.savetxt(f, values, fmt="%.17g")
@@ -352,7 +351,7 @@ def write_geotiff(
         "transform": Affine(*dem.transform),
         "nodata": nodata,
     }
-    with _atomic(p) as tmp:
+    with atomic_path(p) as tmp:
         try:
             with warnings.catch_warnings():
                 # A local DEM's transform (1, 0, 0, 0, -1, 0) is GDAL's default; fine.
@@ -381,18 +380,3 @@ def write_layers(terrain: Terrain, out_dir: str | os.PathLike[str]) -> list[Path
         nodata = math.nan if has_nan else None
         paths.append(write_geotiff(out / f"{name}.tif", layer, terrain.dem, nodata=nodata))
     return paths
-
-
-@contextmanager
-def _atomic(path: Path) -> Iterator[Path]:
-    """Yields a temporary path next to ``path``; on success it replaces ``path``."""
-    if not path.parent.is_dir():
-        raise InvalidInputError(f"{path}: the directory {path.parent} does not exist")
-    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    tmp = Path(name)
-    try:
-        yield tmp
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
