@@ -360,19 +360,6 @@ PUBLISHED: dict[tuple[int, str], tuple[float, float, float | None, float, int, f
     (200, FILTERED): (73.46, 3.88, None, 32.60, 1709, 269.33),
 }
 
-#: The figures `offroad.figures.write_figures` writes, with their captions.
-FIGURES: tuple[tuple[str, str], ...] = (
-    ("fig05_astar-2d.png", "Fig. 5 style: A* on the 2-D map (obstacles only), searched cells cyan"),
-    ("fig06_astar-3d.png", "Fig. 6 style: 3D-A*"),
-    ("fig07_ta-astar.png", "Fig. 7 style: TA-A*"),
-    ("fig08_ta-bvns.png", "Fig. 8 style: TA-BVNS-A* (forward and backward searches)"),
-    ("fig08b_optimal.png", "Beyond the paper: the exact optimal path on the same cost"),
-    ("fig10_smoothing.png", "Fig. 10 style: TA-BVNS-A* before (red) and after filtering + smoothing (blue)"),
-    ("fig11_efficiency.png", "Fig. 11 style: time (bars, ± std) and search nodes (log, right axis)"),
-    ("fig12_curvature.png", "Fig. 12 style: curvature κ(s) of the raw paths and the smoothed path"),
-)
-
-
 def _f(v: Any, digits: int = 2) -> str:
     if v is None:
         return "–"
@@ -474,6 +461,8 @@ def results_markdown(rows: Sequence[dict[str, Any]], meta: dict[str, Any], figur
     ratios = [PUBLISHED[(r["map_size_m"], r["planner"])][0] / r["time_ms_mean"]
               for r in rows if (r["map_size_m"], r["planner"]) in PUBLISHED and r["time_ms_mean"] > 0]
     speed = f"{min(ratios):,.0f}× to {max(ratios):,.0f}×" if ratios else "not comparable to"
+    from offroad.figures import FIGURES
+
     lines = [
         "# The paper's Tables 2-4 and Figures 5-12 on our maps",
         "",
