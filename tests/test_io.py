@@ -381,3 +381,33 @@ def test_write_layers_writes_every_layer_georeferenced(tmp_path: Path) -> None:
         np.testing.assert_array_equal(data, expected, err_msg=name)
         if layer.dtype == np.bool_:
             assert src.dtypes[0] == "uint8"
+
+
+def test_load_raster_like_checks_the_grid(tmp_path: Path) -> None:
+    from offroad.io import load_raster_like
+
+    t = Affine(2.0, 0.0, 500000.0, 0.0, -3.0, 4100000.0)
+    dem = Dem(ELEV, cell_size_m=(2.0, 3.0), origin=(500000.0, 4100000.0), crs="EPSG:32614")
+    codes = np.arange(24, dtype=np.uint8).reshape(4, 6) % 6
+    codes[0, 0] = 255
+    _tif(tmp_path / "s.tif", codes, t, "EPSG:32614", nodata=255)
+    got = load_raster_like(tmp_path / "s.tif", dem, "surface")
+    assert got.flags.writeable and math.isnan(got[0, 0])
+    np.testing.assert_array_equal(got[codes != 255], codes[codes != 255])
+    # A bare .npy of the right shape is accepted (no georeferencing to compare).
+    np.save(tmp_path / "m.npy", np.ones((4, 6)))
+    np.testing.assert_array_equal(load_raster_like(tmp_path / "m.npy", dem), np.ones((4, 6)))
+    np.save(tmp_path / "small.npy", np.ones((3, 6)))
+    with pytest.raises(InvalidInputError, match=r"the obstacles raster has shape \(3, 6\)"):
+        load_raster_like(tmp_path / "small.npy", dem, "obstacles")
+    _tif(tmp_path / "crs.tif", codes, t, "EPSG:32633")
+    with pytest.raises(InvalidInputError, match="CRS EPSG:32633 differs"):
+        load_raster_like(tmp_path / "crs.tif", dem, "surface")
+    _tif(
+        tmp_path / "shift.tif",
+        codes,
+        Affine(2.0, 0.0, 500010.0, 0.0, -3.0, 4100000.0),
+        "EPSG:32614",
+    )
+    with pytest.raises(InvalidInputError, match="grid"):
+        load_raster_like(tmp_path / "shift.tif", dem, "surface")

@@ -46,6 +46,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "load_dem",
+    "load_raster_like",
     "metres_per_degree",
     "read_asc",
     "write_asc",
@@ -129,6 +130,37 @@ def _load_npz(p: Path) -> Dem:
         origin=np.asarray(origin).tolist(),
         crs=None if crs is None else str(crs.item() if crs.shape == () else crs),
     )
+
+
+def load_raster_like(path: str | os.PathLike[str], dem: Dem, what: str = "raster") -> np.ndarray:
+    """Reads a companion raster (surface codes, an obstacle mask) on ``dem``'s grid.
+
+    Any format :func:`load_dem` reads; returns band 1 as a writable float64 array
+    with NaN at nodata cells. The raster must have ``dem.shape``; when both carry
+    a CRS they must agree, and when both are georeferenced their transforms too.
+
+    Raises:
+        InvalidInputError: unreadable file, another shape, CRS or grid; the message
+            names ``what`` and the path.
+    """
+    other = load_dem(path)
+    p = Path(path)
+    if other.shape != dem.shape:
+        raise InvalidInputError(
+            f"{p}: the {what} raster has shape {other.shape}, the DEM {dem.shape}"
+        )
+    if dem.crs is not None and other.crs is not None:
+        if other.crs != dem.crs:
+            raise InvalidInputError(
+                f"{p}: the {what} raster's CRS {other.crs} differs from the DEM's {dem.crs}"
+            )
+        scale = max(abs(v) for v in dem.transform) or 1.0
+        if not np.allclose(other.transform, dem.transform, rtol=1e-9, atol=1e-9 * scale):
+            raise InvalidInputError(
+                f"{p}: the {what} raster's grid {other.transform} differs from the DEM's "
+                f"{dem.transform}"
+            )
+    return np.array(other.elevation)
 
 
 # ---------------------------------------------------------------- ESRI ASCII grid

@@ -35,8 +35,11 @@ __all__ = [
     "cells_to_plot_xy",
     "plot_layer",
     "plot_map",
+    "plot_route",
     "plot_surface_3d",
+    "world_to_plot_xy",
     "write_layer_figures",
+    "write_route_figure",
 ]
 
 #: Map colour of each surface code: dirt green, gravel grey, sand yellow (Sec. 7.1),
@@ -85,6 +88,28 @@ def cells_to_plot_xy(terrain: Terrain, cells: npt.ArrayLike) -> np.ndarray:
     return np.stack([(rc[:, 1] + 0.5) * dx, (rows - rc[:, 0] - 0.5) * dy], axis=1)
 
 
+def world_to_plot_xy(terrain: Terrain, xy: npt.ArrayLike) -> np.ndarray:
+    """World ``(x, y)`` in the DEM's CRS (e.g. a smoothed path) → the plots' frame.
+
+    >>> import numpy as np
+    >>> from offroad import Dem, Terrain
+    >>> t = Terrain(Dem(np.zeros((4, 3)), cell_size_m=2.0, origin=(100.0, 50.0)))
+    >>> world_to_plot_xy(t, [[101.0, 49.0], [105.0, 43.0]]).tolist()
+    [[1.0, 7.0], [5.0, 1.0]]
+    """
+    pts = np.asarray(xy, dtype=np.float64)
+    if pts.ndim != 2 or pts.shape[1] != 2:
+        raise InvalidInputError(f"xy must have shape (n, 2), got {pts.shape}")
+    dem = terrain.dem
+    sx, sy = dem.crs_cell_size
+    x0, y0 = dem.origin
+    dx, dy = terrain.cell_size_m
+    rows = terrain.shape[0]
+    col = (pts[:, 0] - x0) / sx
+    row = (y0 - pts[:, 1]) / sy
+    return np.stack([col * dx, (rows - row) * dy], axis=1)
+
+
 def _extent(terrain: Terrain) -> tuple[float, float, float, float]:
     rows, cols = terrain.shape
     dx, dy = terrain.cell_size_m
@@ -111,6 +136,14 @@ def _hillshade(terrain: Terrain) -> np.ndarray:
 
 def _too_steep(terrain: Terrain) -> np.ndarray:
     return terrain.slope_percent > terrain.params.max_gradeability_percent
+
+
+def _hatched(terrain: Terrain) -> list[tuple[np.ndarray, str, str]]:
+    """The masks drawn hatched on the map: (mask, hatch pattern, legend label)."""
+    return [
+        (_too_steep(terrain), "////", "too steep"),
+        (np.asarray(terrain.undulating), "....", "undulating"),
+    ]
 
 
 def map_rgb(terrain: Terrain) -> np.ndarray:
@@ -142,7 +175,6 @@ def plot_map(
     """The 2-D map as in the paper: hillshaded elevation blended with surface colours
     (dirt green, gravel grey, sand yellow), water blue, trees dark green, too-steep
     cells dark and hatched, undulating cells dotted; optional start/goal markers."""
-    from matplotlib.patches import Patch
 
     ax = _new_axes(ax)
     extent = _extent(terrain)
@@ -151,10 +183,7 @@ def plot_map(
     dx, dy = terrain.cell_size_m
     xs = (np.arange(cols) + 0.5) * dx
     ys = (rows - np.arange(rows) - 0.5) * dy
-    hatched = [
-        (_too_steep(terrain), "////", "too steep"),
-        (terrain.undulating, "....", "undulating"),
-    ]
+    hatched = _hatched(terrain)
     for mask, hatch, _ in hatched:
         if mask.any():
             ax.contourf(
@@ -170,23 +199,74 @@ def plot_map(
     ax.set_ylabel("y (m)")
     ax.set_aspect("equal")
     if legend:
-        names = terrain.params.surface_names()
-        present = np.unique(terrain.surface)
-        handles = [
-            Patch(
-                facecolor=SURFACE_COLOURS.get(int(c), _UNKNOWN_COLOUR),
-                label=names.get(int(c), f"code {c}"),
-            )
-            for c in present
-        ]
-        handles += [
-            Patch(facecolor="white", edgecolor="k", hatch=h, label=lab)
-            for mask, h, lab in hatched
-            if mask.any()
-        ]
-        handles += ax.get_legend_handles_labels()[0]
-        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+        _map_legend(terrain, ax)
     return ax
+
+
+def _map_legend(terrain: Terrain, ax: Axes) -> None:
+    from matplotlib.patches import Patch
+
+    names = terrain.params.surface_names()
+    handles: list[Any] = [
+        Patch(
+            facecolor=SURFACE_COLOURS.get(int(c), _UNKNOWN_COLOUR),
+            label=names.get(int(c), f"code {c}"),
+        )
+        for c in np.unique(terrain.surface)
+    ]
+    hatched = _hatched(terrain)
+    handles += [
+        Patch(facecolor="white", edgecolor="k", hatch=h, label=lab)
+        for mask, h, lab in hatched
+        if mask.any()
+    ]
+    handles += ax.get_legend_handles_labels()[0]
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+
+
+def plot_route(
+    terrain: Terrain,
+    result: Any,
+    smoothed: Any = None,
+    ax: Axes | None = None,
+    *,
+    legend: bool = True,
+) -> Axes:
+    """:func:`plot_map` with a planned route on top: the grid path of ``result``
+    (anything with ``cells``, n×2 ``(row, col)``, e.g. a ``PlanResult``) and,
+    if given, the smoothed path (anything with ``xy`` in world coordinates)."""
+    cells = np.asarray(getattr(result, "cells", result))
+    ax = _new_axes(ax)
+    if len(cells):
+        plot_map(terrain, ax, start=tuple(cells[0]), goal=tuple(cells[-1]), legend=False)
+        grid = cells_to_plot_xy(terrain, cells)
+        name = getattr(result, "planner", "grid path")
+        from matplotlib import patheffects
+
+        outline = [patheffects.Stroke(linewidth=3.8, foreground="k"), patheffects.Normal()]
+        ax.plot(
+            grid[:, 0], grid[:, 1], "-", color="white", lw=2.2, label=name, path_effects=outline
+        )
+    else:
+        plot_map(terrain, ax, legend=False)
+    if smoothed is not None and len(smoothed.xy):
+        sm = world_to_plot_xy(terrain, smoothed.xy)
+        label = f"smoothed ({getattr(smoothed, 'smoother', 'smoothed')})"
+        ax.plot(sm[:, 0], sm[:, 1], "-", color="#d7191c", lw=1.8, label=label)
+    if legend:
+        _map_legend(terrain, ax)
+    return ax
+
+
+def write_route_figure(
+    path: str | os.PathLike[str], terrain: Terrain, result: Any, smoothed: Any = None
+) -> Path:
+    """Writes :func:`plot_route` as a PNG at ``path`` (atomically); returns the path."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(8, 6.5))
+    plot_route(terrain, result, smoothed, fig.add_subplot())
+    return _save(fig, Path(path))
 
 
 def plot_layer(terrain: Terrain, name: str, ax: Axes | None = None) -> Axes:
