@@ -66,9 +66,8 @@ def git_commit() -> str:
 def metadata(seed: int, quick: bool) -> dict[str, Any]:
     """Seed, commit, host, CPU, cores, memory, versions and the date of this run."""
     import numpy as np
-    import scipy
-
     import offroad
+    import scipy
 
     mem_kib = 0
     try:

@@ -28,10 +28,18 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import _common  # noqa: E402
+import _common
 
 SEED = 20261215
-FLOAT_LAYERS = ("slope_percent", "theta", "sigma", "roughness", "surface_cost", "slope_penalty", "potential")
+FLOAT_LAYERS = (
+    "slope_percent",
+    "theta",
+    "sigma",
+    "roughness",
+    "surface_cost",
+    "slope_penalty",
+    "potential",
+)
 BOOL_LAYERS = ("impassable", "undulating")
 # Agreement tolerances (absolute; the potential's relative to its maximum).
 TOL_ABS = 1e-9
@@ -107,7 +115,9 @@ def worker(spec: dict) -> dict:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--quick", action="store_true", help="small sizes (256, 512, 1024), one build each")
+    ap.add_argument(
+        "--quick", action="store_true", help="small sizes (256, 512, 1024), one build each"
+    )
     ap.add_argument("--worker", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.worker:
@@ -119,7 +129,10 @@ def main() -> int:
     sizes = (256, 512, 1024) if args.quick else (1024, 2048, 4096)
     repeats = 1 if args.quick else 3
     meta = _common.metadata(SEED, args.quick)
-    print(f"bench_layers: {meta['cpu']} ({meta['cores']} cores), commit {meta['git_commit'][:12]}, seed {SEED}")
+    print(
+        f"bench_layers: {meta['cpu']} ({meta['cores']} cores), "
+        f"commit {meta['git_commit'][:12]}, seed {SEED}"
+    )
     runs = []
     with tempfile.TemporaryDirectory(prefix="offroad-bench-") as tmp:
         for n in sizes:
@@ -128,7 +141,13 @@ def main() -> int:
             np.savez(path, **make_dem(n, SEED + n))
             gen_ms = (time.perf_counter() - t0) * 1e3
             for cpus, reference in ((None, True), (1, False)):
-                spec = {"path": str(path), "size": n, "repeats": repeats, "cpus": cpus, "reference": reference}
+                spec = {
+                    "path": str(path),
+                    "size": n,
+                    "repeats": repeats,
+                    "cpus": cpus,
+                    "reference": reference,
+                }
                 r = _common.run_worker(Path(__file__), spec)
                 r["generate_ms"] = gen_ms
                 runs.append(r)
@@ -139,13 +158,20 @@ def main() -> int:
                 if reference:
                     line += (
                         f", numpy/scipy {r['reference_ms']['total']:8.1f} ms, "
-                        f"{r['build_bytes_per_cell']:.1f} B/cell (+DEM {r['total_bytes_per_cell']:.1f}), "
+                        f"{r['build_bytes_per_cell']:.1f} B/cell "
+                        f"(+DEM {r['total_bytes_per_cell']:.1f}), "
                         f"agree={r['agree']}"
                     )
                 print(line, flush=True)
             path.unlink()
     summary = summarise(runs, sizes)
-    payload = {"benchmark": "layers", "meta": meta, "sizes": list(sizes), "runs": runs, "summary": summary}
+    payload = {
+        "benchmark": "layers",
+        "meta": meta,
+        "sizes": list(sizes),
+        "runs": runs,
+        "summary": summary,
+    }
     out = _common.write_results("layers-quick" if args.quick else "layers", payload)
     print_summary(summary, sizes)
     print(f"raw results: {out}")
@@ -184,8 +210,11 @@ def summarise(runs: list[dict], sizes: tuple[int, ...]) -> dict:
 
 def print_summary(s: dict, sizes: tuple[int, ...]) -> None:
     """Prints the per-size table and the targets with PASS/FAIL."""
-    print(f"\n{'size':>6} {'ours ms':>9} {'1-cpu ms':>9} {'numpy ms':>9} {'speed-up':>9} {'1-cpu':>7} "
-          f"{'B/cell':>7} {'+DEM':>7}  agree")
+    print(
+        f"\n{'size':>6} {'ours ms':>9} {'1-cpu ms':>9} {'numpy ms':>9} "
+        f"{'speed-up':>9} {'1-cpu':>7} "
+        f"{'B/cell':>7} {'+DEM':>7}  agree"
+    )
     for n in sizes:
         e = s["per_size"].get(str(n))
         if e is None:
@@ -193,20 +222,33 @@ def print_summary(s: dict, sizes: tuple[int, ...]) -> None:
             continue
         one = f"{e['ours_1cpu_ms']:9.1f}" if e["ours_1cpu_ms"] else f"{'n/a':>9}"
         sp1 = f"{e['speedup_1cpu']:6.2f}×" if e["speedup_1cpu"] else f"{'n/a':>7}"
-        print(f"{n:>6} {e['ours_ms']:9.1f} {one} {e['numpy_ms']:9.1f} {e['speedup']:8.2f}× {sp1} "
-              f"{e['build_bytes_per_cell']:7.1f} {e['total_bytes_per_cell']:7.1f}  {e['agree']}")
+        print(
+            f"{n:>6} {e['ours_ms']:9.1f} {one} {e['numpy_ms']:9.1f} {e['speedup']:8.2f}× {sp1} "
+            f"{e['build_bytes_per_cell']:7.1f} {e['total_bytes_per_cell']:7.1f}  {e['agree']}"
+        )
     big = s["per_size"].get(str(sizes[-1]))
     if big is None:
         return
     checks = [
         (f"time {sizes[-1]}² ≤ 3000 ms", big["ours_ms"], big["ours_ms"] <= 3000.0),
-        (f"memory {sizes[-1]}² ≤ 96 B/cell (build)", big["build_bytes_per_cell"], big["build_bytes_per_cell"] <= 96),
+        (
+            f"memory {sizes[-1]}² ≤ 96 B/cell (build)",
+            big["build_bytes_per_cell"],
+            big["build_bytes_per_cell"] <= 96,
+        ),
         (f"speed-up vs numpy/scipy at {sizes[-1]}² ≥ 3×", big["speedup"], big["speedup"] >= 3.0),
-        ("layers agree with numpy/scipy (all sizes)", None, all(e["agree"] for e in s["per_size"].values())),
+        (
+            "layers agree with numpy/scipy (all sizes)",
+            None,
+            all(e["agree"] for e in s["per_size"].values()),
+        ),
     ]
     if "ratio_big_small" in s:
         r = s["ratio_big_small"]
-        checks.insert(1, (f"time {sizes[-1]}²/{sizes[0]}² ≤ 20× (cells ×{s['cells_ratio']:.0f})", r, r <= 20.0))
+        checks.insert(
+            1,
+            (f"time {sizes[-1]}²/{sizes[0]}² ≤ 20× (cells ×{s['cells_ratio']:.0f})", r, r <= 20.0),
+        )
     for name, value, ok in checks:
         v = "" if value is None else f"{value:.2f}"
         print(f"  {'PASS' if ok else 'FAIL'}  {name}: {v}")

@@ -17,9 +17,8 @@ import math
 import time
 
 import numpy as np
-from scipy import ndimage, signal
-
 from offroad.config import PAPER_SURFACES, CostParams
+from scipy import ndimage, signal
 
 
 def make_dem(n: int, seed: int) -> dict[str, np.ndarray]:
@@ -66,7 +65,12 @@ def make_dem(n: int, seed: int) -> dict[str, np.ndarray]:
     lo = np.array([s.fr_min for s in PAPER_SURFACES])
     hi = np.array([s.fr_max for s in PAPER_SURFACES])
     fr = lo[surface] + (hi - lo)[surface] * rng.random((n, n))
-    return {"elevation": np.ascontiguousarray(z), "surface": surface, "rolling_resistance": fr, "obstacles": obstacles}
+    return {
+        "elevation": np.ascontiguousarray(z),
+        "surface": surface,
+        "rolling_resistance": fr,
+        "obstacles": obstacles,
+    }
 
 
 def _shifted(padded: np.ndarray, dr: int, dc: int, rows: int, cols: int) -> np.ndarray:
@@ -139,16 +143,31 @@ def sigma_roughness(z: np.ndarray, dx: float, dy: float) -> tuple[np.ndarray, np
     rows, cols = z.shape
     sigma, rough = np.empty_like(z), np.empty_like(z)
     zc = z[1:-1, 1:-1]
-    w = {(dr, dc): z[1 + dr : rows - 1 + dr, 1 + dc : cols - 1 + dc] - zc for dr in (-1, 0, 1) for dc in (-1, 0, 1)}
+    w = {
+        (dr, dc): z[1 + dr : rows - 1 + dr, 1 + dc : cols - 1 + dc] - zc
+        for dr in (-1, 0, 1)
+        for dc in (-1, 0, 1)
+    }
     mw = sum(w.values()) / 9.0
     sww = sum((wi - mw) ** 2 for wi in w.values())
-    b = (sum(w[(dr, 1)] for dr in (-1, 0, 1)) - sum(w[(dr, -1)] for dr in (-1, 0, 1))) * dx / (6.0 * dx * dx)
-    c = (sum(w[(1, dc)] for dc in (-1, 0, 1)) - sum(w[(-1, dc)] for dc in (-1, 0, 1))) * dy / (6.0 * dy * dy)
+    b = (
+        (sum(w[(dr, 1)] for dr in (-1, 0, 1)) - sum(w[(dr, -1)] for dr in (-1, 0, 1)))
+        * dx
+        / (6.0 * dx * dx)
+    )
+    c = (
+        (sum(w[(1, dc)] for dc in (-1, 0, 1)) - sum(w[(-1, dc)] for dc in (-1, 0, 1)))
+        * dy
+        / (6.0 * dy * dy)
+    )
     ss = sum(((wi - mw) - b * (dc * dx) - c * (dr * dy)) ** 2 for (dr, dc), wi in w.items())
     sigma[1:-1, 1:-1] = np.sqrt(sww / 9.0)
     rough[1:-1, 1:-1] = np.sqrt(ss / 9.0)
     top, bottom = _sigma_roughness_general(z[:2], dx, dy), _sigma_roughness_general(z[-2:], dx, dy)
-    left, right = _sigma_roughness_general(z[:, :2], dx, dy), _sigma_roughness_general(z[:, -2:], dx, dy)
+    left, right = (
+        _sigma_roughness_general(z[:, :2], dx, dy),
+        _sigma_roughness_general(z[:, -2:], dx, dy),
+    )
     for out, k in ((sigma, 0), (rough, 1)):
         out[0, :], out[-1, :] = top[k][0], bottom[k][-1]
         out[:, 0], out[:, -1] = left[k][:, 0], right[k][:, -1]
