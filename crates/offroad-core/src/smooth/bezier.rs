@@ -48,18 +48,16 @@ pub(crate) fn factors(params: &SmoothParams) -> Vec<f64> {
     out
 }
 
-/// Smooths the key points with one cubic per segment (D12). Returns the track
-/// and the number of segments left straight.
+/// Smooths the key points with one cubic per segment (D12).
 pub(crate) fn smooth_bezier(
     view: &TerrainView<'_>,
     keys: &[Point],
     params: &SmoothParams,
     lim: &Limits,
-) -> (Track, usize) {
+) -> Track {
     let start_heading =
         if keys.len() > 1 { (keys[1].1 - keys[0].1).atan2(keys[1].0 - keys[0].0) } else { 0.0 };
     let mut track = Track::start(keys[0], start_heading);
-    let mut straight = 0;
     let facs = factors(params);
     for i in 0..keys.len().saturating_sub(1) {
         let (p0, p3) = (keys[i], keys[i + 1]);
@@ -73,11 +71,10 @@ pub(crate) fn smooth_bezier(
         if let Some(samples) = chosen {
             track.push(&samples, reference);
         } else {
-            straight += 1;
             let samples = CubicBezier::line(p0, p3).sample(params.sample_spacing_m);
             let own: Vec<Point> = samples.iter().map(|s| s.p).collect();
             track.push(&samples, samples_cost_per_m(view, &own));
         }
     }
-    (track, straight)
+    track
 }

@@ -79,19 +79,17 @@ fn push_line(view: &TerrainView<'_>, track: &mut Track, a: Point, b: Point, spac
     }
 }
 
-/// Smooths the key points with G2 corner blends. Returns the track and the
-/// number of corners left sharp.
+/// Smooths the key points with G2 corner blends (sharp where none passes).
 pub(crate) fn smooth_g2(
     view: &TerrainView<'_>,
     keys: &[Point],
     params: &SmoothParams,
     lim: &Limits,
-) -> (Track, usize) {
+) -> Track {
     let spacing = params.sample_spacing_m;
     let start_heading =
         if keys.len() > 1 { (keys[1].1 - keys[0].1).atan2(keys[1].0 - keys[0].0) } else { 0.0 };
     let mut track = Track::start(keys[0], start_heading);
-    let mut sharp = 0;
     let mut cur = keys[0];
     let m = keys.len();
     for i in 1..m.saturating_sub(1) {
@@ -126,7 +124,6 @@ pub(crate) fn smooth_g2(
             cur = samples[samples.len() - 1].p;
             track.push(&samples, reference);
         } else {
-            sharp += 1;
             push_line(view, &mut track, cur, w, spacing);
             cur = w;
         }
@@ -134,5 +131,5 @@ pub(crate) fn smooth_g2(
     if m > 1 {
         push_line(view, &mut track, cur, keys[m - 1], spacing);
     }
-    (track, sharp)
+    track
 }

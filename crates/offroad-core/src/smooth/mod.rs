@@ -182,9 +182,9 @@ pub struct SmoothResult {
     pub smooth_time_ms: f64,
 }
 
-/// Checks a grid path: non-empty, inside the map, no repeated cell, moves at
-/// most 2 cells along each axis (the long moves of D10).
-fn validate_cells(view: &TerrainView<'_>, cells: &[Cell]) -> Result<()> {
+/// Checks a path: non-empty, inside the map, no cell repeated consecutively,
+/// and with `grid_moves`, moves of at most 2 cells along each axis (D10).
+fn validate_cells(view: &TerrainView<'_>, cells: &[Cell], grid_moves: bool) -> Result<()> {
     if cells.is_empty() {
         return Err(invalid("the path is empty"));
     }
@@ -196,7 +196,7 @@ fn validate_cells(view: &TerrainView<'_>, cells: &[Cell]) -> Result<()> {
     }
     for (i, w) in cells.windows(2).enumerate() {
         let (dr, dc) = (w[0].0.abs_diff(w[1].0), w[0].1.abs_diff(w[1].1));
-        if dr.max(dc) > 2 || dr + dc == 0 {
+        if (grid_moves && dr.max(dc) > 2) || dr + dc == 0 {
             return Err(invalid(format!(
                 "path move {i} from {:?} to {:?} is not a grid move (at most 2 cells along each axis, D10)",
                 w[0], w[1]
@@ -222,21 +222,44 @@ pub fn smooth_path(
     filter: &FilterParams,
     params: &SmoothParams,
 ) -> Result<SmoothResult> {
-    validate_cells(view, cells)?;
+    validate_cells(view, cells, true)?;
     params.validate()?;
     let t0 = Instant::now();
     let key_idx = filter_nodes(view, cells, vehicle, filter)?;
     let filter_time_ms = t0.elapsed().as_secs_f64() * 1e3;
-
-    let t1 = Instant::now();
     let key_cells: Vec<Cell> = key_idx.iter().map(|&i| cells[i]).collect();
+    let mut out = smooth_keys(view, &key_cells, vehicle, smoother, params)?;
+    out.filter_time_ms = filter_time_ms;
+    Ok(out)
+}
+
+/// Smooths already-filtered key nodes (no filtering; consecutive keys may be
+/// any distance apart) and re-checks every sample: the composable part behind
+/// [`smooth_path`]. `filter_time_ms` of the result is 0.
+///
+/// # Errors
+/// [`OffroadError::InvalidInput`] for no key, a key outside the map or a key
+/// repeated consecutively; [`OffroadError::InvalidParameter`] for bad
+/// parameters or vehicle.
+pub fn smooth_keys(
+    view: &TerrainView<'_>,
+    key_cells: &[Cell],
+    vehicle: &Vehicle,
+    smoother: Smoother,
+    params: &SmoothParams,
+) -> Result<SmoothResult> {
+    validate_cells(view, key_cells, false)?;
+    params.validate()?;
+    vehicle.validate()?;
+    let t1 = Instant::now();
+    let key_cells = key_cells.to_vec();
     let keys: Vec<Point> = key_cells.iter().map(|&c| cell_center(c, view.cell)).collect();
     let lim = check::Limits {
         max_curvature: vehicle.max_curvature_per_m,
         clearance_m: params.clearance_cells * view.cell.dx.max(view.cell.dy),
         cost_ratio_max: params.cost_ratio_max,
     };
-    let (track, _left_unsmoothed) = match smoother {
+    let track = match smoother {
         Smoother::Bezier => bezier::smooth_bezier(view, &keys, params, &lim),
         Smoother::G2 => g2::smooth_g2(view, &keys, params, &lim),
     };
@@ -269,7 +292,7 @@ pub fn smooth_path(
         s,
         feasible: violations.is_empty(),
         violations,
-        filter_time_ms,
+        filter_time_ms: 0.0,
         smooth_time_ms,
     })
 }
