@@ -10,9 +10,10 @@
 //! collinear, so `κ = 0` where the blend meets the lines; the two cubics share
 //! tangent and curvature at `B3`, so κ is continuous along the whole path. With
 //! the constants below κ grows monotonically to its maximum
-//! `c4·sin ψ / (d·cos² ψ)` at `B3`. The blend starts as large as the legs allow
-//! and shrinks while a check fails (never below the size `κ_max` needs); when
-//! no size passes, the corner stays sharp and is reported.
+//! `c4·sin ψ / (d·cos² ψ)` at `B3`. The first blend is sized for a peak of
+//! `g2_start_kappa_fraction·κ_max` (or as large as the legs allow) and shrinks
+//! while a check fails, never below the size `κ_max` needs; when no size
+//! passes, the corner stays sharp and is reported.
 
 use super::check::{piece_ok, Limits};
 use super::cubic::{CubicBezier, Sample, Track};
@@ -104,7 +105,7 @@ pub(crate) fn smooth_g2(
         let d_max = dist(cur, w).min(share_out * dist(w, keys[i + 1]));
         let d_need = g2_c4() * psi.sin() / (lim.max_curvature * psi.cos().powi(2));
         let mut sizes = Vec::new();
-        let mut d = d_max;
+        let mut d = d_max.min(d_need / params.g2_start_kappa_fraction);
         while d > d_need && d > 1e-6 {
             sizes.push(d);
             d *= SHRINK;

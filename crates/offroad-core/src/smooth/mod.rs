@@ -107,6 +107,10 @@ pub struct SmoothParams {
     /// A piece's terrain cost per metre may be at most this many times that
     /// of the polyline it replaces.
     pub cost_ratio_max: f64,
+    /// G2: the first blend tried at a corner is sized for a peak curvature of
+    /// this fraction of `κ_max` (or as large as the legs allow); it then
+    /// shrinks while a check fails, down to the size `κ_max` itself needs.
+    pub g2_start_kappa_fraction: f64,
 }
 
 impl Default for SmoothParams {
@@ -118,6 +122,7 @@ impl Default for SmoothParams {
             alpha_min: 0.1,
             clearance_cells: 1.0,
             cost_ratio_max: 1.5,
+            g2_start_kappa_fraction: 0.5,
         }
     }
 }
@@ -150,6 +155,12 @@ impl SmoothParams {
         }
         if !(self.cost_ratio_max.is_finite() && self.cost_ratio_max >= 1.0) {
             return Err(bad_param(format!("cost_ratio_max must be >= 1, got {}", self.cost_ratio_max)));
+        }
+        if !(self.g2_start_kappa_fraction > 0.0 && self.g2_start_kappa_fraction <= 1.0) {
+            return Err(bad_param(format!(
+                "g2_start_kappa_fraction must lie in (0, 1], got {}",
+                self.g2_start_kappa_fraction
+            )));
         }
         Ok(())
     }
