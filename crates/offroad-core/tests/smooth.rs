@@ -1,5 +1,8 @@
 //! Node filtering (D11), the Bézier (D12) and G2 smoothers, and the re-check.
 
+// Pinning exact numbers (45°, 90°, start/goal coordinates) is the point here.
+#![allow(clippy::float_cmp)]
+
 use offroad_core::grid::{Cell, CellSize, GridShape};
 use offroad_core::params::Vehicle;
 use offroad_core::rng::SplitMix64;
