@@ -274,3 +274,71 @@ pub(crate) fn samples_cost_per_m(view: &TerrainView<'_>, pts: &[Point]) -> f64 {
         0.0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::GridShape;
+    use crate::rng::SplitMix64;
+
+    /// Brute force: does the segment touch the closed square of `(r, c)`?
+    /// Dense sampling plus an exact test of the square's corners and edges.
+    fn touches(a: Point, b: Point, r: usize, c: usize) -> bool {
+        let (x0, x1) = (c as f64, c as f64 + 1.0);
+        let (y0, y1) = (-(r as f64) - 1.0, -(r as f64));
+        let n = 20_000;
+        (0..=n).any(|j| {
+            let t = f64::from(j) / f64::from(n);
+            let (x, y) = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+            x >= x0 - 1e-9 && x <= x1 + 1e-9 && y >= y0 - 1e-9 && y <= y1 + 1e-9
+        }) || [(x0, y0), (x0, y1), (x1, y0), (x1, y1)].iter().any(|&q| point_segment_distance(q, a, b) < 1e-9)
+    }
+
+    #[test]
+    fn supercover_and_clearance_match_brute_force() {
+        let shape = GridShape::new(9, 9);
+        let cs = CellSize::square(1.0).unwrap();
+        let z = vec![0.0; 81];
+        let mut rng = SplitMix64::new(5);
+        for _ in 0..200 {
+            let blocked: Vec<bool> = (0..81).map(|_| rng.next_f64() < 0.1).collect();
+            let view = TerrainView::new(shape, cs, &z, &z, &blocked, &z, &z, &z).unwrap();
+            let pick =
+                |rng: &mut SplitMix64| ((rng.next_f64() * 9.0) as usize, (rng.next_f64() * 9.0) as usize);
+            let (a, b) = (cell_center(pick(&mut rng), cs), cell_center(pick(&mut rng), cs));
+            let hit = (0..81).any(|i| blocked[i] && touches(a, b, i / 9, i % 9));
+            assert_eq!(segment_passable(&view, a, b), !hit, "{a:?} -> {b:?}");
+            let clr = 0.5 + rng.next_f64();
+            let near = (0..81).any(|i| {
+                blocked[i] && point_segment_distance(cell_center((i / 9, i % 9), cs), a, b) < clr - 1e-9
+            });
+            assert_eq!(segment_clear(&view, a, b, clr), !near);
+        }
+    }
+
+    #[test]
+    fn a_diagonal_move_needs_both_orthogonal_cells() {
+        let shape = GridShape::new(2, 2);
+        let cs = CellSize::square(1.0).unwrap();
+        let z = vec![0.0; 4];
+        let blocked = vec![false, true, false, false];
+        let view = TerrainView::new(shape, cs, &z, &z, &blocked, &z, &z, &z).unwrap();
+        assert!(!segment_passable(&view, cell_center((1, 0), cs), cell_center((0, 1), cs)));
+        assert!(!segment_passable(&view, cell_center((0, 0), cs), cell_center((1, 1), cs)));
+        assert!(segment_passable(&view, cell_center((0, 0), cs), cell_center((1, 0), cs)));
+    }
+
+    #[test]
+    fn bilinear_elevation_is_exact_at_centres_and_between() {
+        let shape = GridShape::new(2, 2);
+        let cs = CellSize::new(2.0, 1.0).unwrap();
+        let z = vec![0.0, 2.0, 4.0, f64::NAN];
+        let f = vec![false; 4];
+        let view = TerrainView::new(shape, cs, &z, &z, &f, &z, &z, &z).unwrap();
+        assert_eq!(elevation_at(&view, cell_center((0, 1), cs)), 2.0);
+        assert_eq!(elevation_at(&view, (2.0, -0.5)), 1.0);
+        assert_eq!(elevation_at(&view, (1.0, -1.0)), 2.0);
+        // The NaN corner is skipped: the other three are averaged by weight.
+        assert_eq!(elevation_at(&view, (2.0, -1.0)), 2.0);
+    }
+}
