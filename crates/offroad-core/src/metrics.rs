@@ -61,6 +61,22 @@ fn dist_to_square(view: &TerrainView<'_>, p: (f64, f64), cell: Cell) -> f64 {
     ex.hypot(ey)
 }
 
+/// The `k`-th cell on the perimeter of the square ring of Chebyshev radius
+/// `ring` around `(r0, c0)`, walking the top, right, bottom and left sides.
+fn ring_cell(r0: isize, c0: isize, ring: isize, k: isize) -> (isize, isize) {
+    if ring == 0 {
+        return (r0, c0);
+    }
+    let s = 2 * ring; // cells per side, corners counted once
+    let (side, off) = (k / s, k % s);
+    match side {
+        0 => (r0 - ring, c0 - ring + off),
+        1 => (r0 - ring + off, c0 + ring),
+        2 => (r0 + ring, c0 + ring - off),
+        _ => (r0 + ring - off, c0 - ring),
+    }
+}
+
 /// Smallest distance from any vertex to an impassable cell's square: a ring
 /// search around each vertex, cut off at the best distance found so far.
 fn min_clearance(view: &TerrainView<'_>, pts: &[(f64, f64)], cells: &[Cell]) -> f64 {
@@ -70,24 +86,41 @@ fn min_clearance(view: &TerrainView<'_>, pts: &[(f64, f64)], cells: &[Cell]) -> 
     let (rows, cols) = (view.shape.rows as isize, view.shape.cols as isize);
     let min_side = view.cell.dx.min(view.cell.dy);
     let mut best = f64::INFINITY;
+    // A lower bound of the clearance at the previous vertex: the clearance is
+    // 1-Lipschitz, so a vertex whose bound stays above `best` is skipped.
+    let (mut lower, mut prev) = (0.0f64, None::<(f64, f64)>);
     for (&p, &(r0, c0)) in pts.iter().zip(cells) {
+        if let Some(q) = prev {
+            lower -= (p.0 - q.0).hypot(p.1 - q.1);
+        }
+        prev = Some(p);
+        if lower >= best {
+            continue;
+        }
         let (r0, c0) = (r0 as isize, c0 as isize);
+        let mut local = f64::INFINITY;
+        let mut bound = f64::INFINITY;
         for ring in 0..rows.max(cols) {
-            if (ring - 1).max(0) as f64 * min_side >= best {
+            let ring_bound = (ring - 1).max(0) as f64 * min_side;
+            if ring_bound >= best.min(local) {
+                bound = ring_bound;
                 break;
             }
-            for r in (r0 - ring)..=(r0 + ring) {
-                for c in (c0 - ring)..=(c0 + ring) {
-                    let on_ring = (r - r0).abs() == ring || (c - c0).abs() == ring;
-                    if on_ring && view.shape.contains(r, c) {
-                        let cell = (r as usize, c as usize);
-                        if view.impassable[view.shape.idx(cell)] {
-                            best = best.min(dist_to_square(view, p, cell));
-                        }
+            // Only the cells of the ring's perimeter (Chebyshev distance = ring).
+            let side = 2 * ring + 1;
+            let count = if ring == 0 { 1 } else { 4 * (side - 1) };
+            for k in 0..count {
+                let (r, c) = ring_cell(r0, c0, ring, k);
+                if view.shape.contains(r, c) {
+                    let cell = (r as usize, c as usize);
+                    if view.impassable[view.shape.idx(cell)] {
+                        local = local.min(dist_to_square(view, p, cell));
                     }
                 }
             }
         }
+        best = best.min(local);
+        lower = local.min(bound);
         if best == 0.0 {
             break;
         }

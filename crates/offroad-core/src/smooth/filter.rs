@@ -6,6 +6,12 @@
 //! filtering terminates. One such pass is repeated on its own output until
 //! nothing changes, which makes filtering idempotent (filtering the key nodes
 //! again returns them all).
+//!
+//! Note on test 4 (D11): it can only stop an extension, never remove a turn.
+//! At a corner sharper than `max_turn_deg` that obstacles or cost force, the
+//! node right after the corner is kept (always accepted), which leaves a key
+//! segment one move long that no cubic can bend within `κ_max`; the smoothers
+//! then report the corner. `max_turn_deg = Some(180.0)` turns the test off.
 
 use super::geom::{cell_center, polyline_cost, segment_clear, segment_passable, Point};
 use crate::error::{bad_param, Result};

@@ -276,6 +276,7 @@ pub(crate) fn samples_cost_per_m(view: &TerrainView<'_>, pts: &[Point]) -> f64 {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values at cell centres are the point
 mod tests {
     use super::*;
     use crate::grid::GridShape;
