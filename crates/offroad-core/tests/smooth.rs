@@ -460,3 +460,49 @@ fn bad_paths_are_rejected() {
         Err(OffroadError::InvalidParameter(_))
     ));
 }
+
+#[test]
+fn bezier_lowers_alpha_until_the_clearance_check_passes() {
+    // 90° right turn with L = 60 m: the cubic bulges east by 3·(4/27)·α0·L at
+    // t = 1/3 (row ≈ 16): 10.67 m at α0 = 0.4, 9.33 m at α0 = 0.35.
+    let keys = [(5, 5), (5, 60), (65, 60)];
+    let (v, sp) = (Vehicle::default(), SmoothParams::default());
+    let bulge = |r: &SmoothResult| r.x.iter().fold(f64::MIN, |m, &x| m.max(x)) - 60.5;
+    let open = Map::open(70, 85);
+    let r = smooth_keys(&open.view(), &keys, &v, Smoother::Bezier, &sp).unwrap();
+    assert!(r.feasible && (bulge(&r) - 4.0 / 9.0 * 0.4 * 60.0).abs() < 1e-3, "{}", bulge(&r));
+    // An obstacle 11 m east of the corner's column: α0 = 0.4 comes within
+    // 0.33 m of it, α0 = 0.35 keeps 1.67 m and is chosen.
+    let mut walled = Map::open(70, 85);
+    for row in 13..19 {
+        walled.block(row, 71);
+    }
+    let r = smooth_keys(&walled.view(), &keys, &v, Smoother::Bezier, &sp).unwrap();
+    assert!(r.feasible && (bulge(&r) - 4.0 / 9.0 * 0.35 * 60.0).abs() < 1e-3, "{}", bulge(&r));
+    // α0 = 0.3 would break κ_max (≈ 0.165 1/m): an obstacle 10 m east leaves
+    // no factor, so the segment stays straight and the corner is reported.
+    for row in 13..19 {
+        walled.block(row, 70);
+    }
+    let r = smooth_keys(&walled.view(), &keys, &v, Smoother::Bezier, &sp).unwrap();
+    assert!(!r.feasible && bulge(&r).abs() < 1e-12);
+    assert_eq!(r.violations.len(), 1);
+    assert_eq!(r.violations[0].kind, ViolationKind::Curvature);
+    assert_eq!((r.x[r.violations[0].sample], r.y[r.violations[0].sample]), (60.5, -5.5));
+}
+
+#[test]
+fn g2_shrinks_the_blend_when_it_cuts_too_close_to_an_obstacle() {
+    // The first blend is sized for κ_max/2; its apex lies e·sin ψ = 6.79 m
+    // inside the corner, 0.28 m from the obstacle centre (10, 55) at 7.07 m.
+    let keys = [(5, 5), (5, 60), (65, 60)];
+    let (v, sp) = (Vehicle::default(), SmoothParams::default());
+    let open = Map::open(70, 85);
+    let r = smooth_keys(&open.view(), &keys, &v, Smoother::G2, &sp).unwrap();
+    assert!(r.feasible && (max_abs_kappa(&r) - 0.075).abs() < 1e-9, "{}", max_abs_kappa(&r));
+    let mut map = Map::open(70, 85);
+    map.block(10, 55);
+    let r = smooth_keys(&map.view(), &keys, &v, Smoother::G2, &sp).unwrap();
+    // One shrink step (× 0.8) suffices: the peak curvature grows by 1/0.8.
+    assert!(r.feasible && (max_abs_kappa(&r) - 0.075 / 0.8).abs() < 1e-9, "{}", max_abs_kappa(&r));
+}
