@@ -10,9 +10,10 @@
 //! collinear, so `κ = 0` where the blend meets the lines; the two cubics share
 //! tangent and curvature at `B3`, so κ is continuous along the whole path. With
 //! the constants below κ grows monotonically to its maximum
-//! `c4·sin ψ / (d·cos² ψ)` at `B3`. The blend starts as large as the legs allow
-//! and shrinks while a check fails (never below the size `κ_max` needs); when
-//! no size passes, the corner stays sharp and is reported.
+//! `c4·sin ψ / (d·cos² ψ)` at `B3`. The first blend is sized for a peak of
+//! `g2_start_kappa_fraction·κ_max` (or as large as the legs allow) and shrinks
+//! while a check fails, never below the size `κ_max` needs; when no size
+//! passes, the corner stays sharp and is reported.
 
 use super::check::{piece_ok, Limits};
 use super::cubic::{CubicBezier, Sample, Track};
@@ -79,19 +80,17 @@ fn push_line(view: &TerrainView<'_>, track: &mut Track, a: Point, b: Point, spac
     }
 }
 
-/// Smooths the key points with G2 corner blends. Returns the track and the
-/// number of corners left sharp.
+/// Smooths the key points with G2 corner blends (sharp where none passes).
 pub(crate) fn smooth_g2(
     view: &TerrainView<'_>,
     keys: &[Point],
     params: &SmoothParams,
     lim: &Limits,
-) -> (Track, usize) {
+) -> Track {
     let spacing = params.sample_spacing_m;
     let start_heading =
         if keys.len() > 1 { (keys[1].1 - keys[0].1).atan2(keys[1].0 - keys[0].0) } else { 0.0 };
     let mut track = Track::start(keys[0], start_heading);
-    let mut sharp = 0;
     let mut cur = keys[0];
     let m = keys.len();
     for i in 1..m.saturating_sub(1) {
@@ -106,7 +105,7 @@ pub(crate) fn smooth_g2(
         let d_max = dist(cur, w).min(share_out * dist(w, keys[i + 1]));
         let d_need = g2_c4() * psi.sin() / (lim.max_curvature * psi.cos().powi(2));
         let mut sizes = Vec::new();
-        let mut d = d_max;
+        let mut d = d_max.min(d_need / params.g2_start_kappa_fraction);
         while d > d_need && d > 1e-6 {
             sizes.push(d);
             d *= SHRINK;
@@ -126,7 +125,6 @@ pub(crate) fn smooth_g2(
             cur = samples[samples.len() - 1].p;
             track.push(&samples, reference);
         } else {
-            sharp += 1;
             push_line(view, &mut track, cur, w, spacing);
             cur = w;
         }
@@ -134,5 +132,5 @@ pub(crate) fn smooth_g2(
     if m > 1 {
         push_line(view, &mut track, cur, keys[m - 1], spacing);
     }
-    (track, sharp)
+    track
 }

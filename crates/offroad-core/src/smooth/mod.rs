@@ -107,6 +107,10 @@ pub struct SmoothParams {
     /// A piece's terrain cost per metre may be at most this many times that
     /// of the polyline it replaces.
     pub cost_ratio_max: f64,
+    /// G2: the first blend tried at a corner is sized for a peak curvature of
+    /// this fraction of `κ_max` (or as large as the legs allow); it then
+    /// shrinks while a check fails, down to the size `κ_max` itself needs.
+    pub g2_start_kappa_fraction: f64,
 }
 
 impl Default for SmoothParams {
@@ -118,6 +122,7 @@ impl Default for SmoothParams {
             alpha_min: 0.1,
             clearance_cells: 1.0,
             cost_ratio_max: 1.5,
+            g2_start_kappa_fraction: 0.5,
         }
     }
 }
@@ -151,6 +156,12 @@ impl SmoothParams {
         if !(self.cost_ratio_max.is_finite() && self.cost_ratio_max >= 1.0) {
             return Err(bad_param(format!("cost_ratio_max must be >= 1, got {}", self.cost_ratio_max)));
         }
+        if !(self.g2_start_kappa_fraction > 0.0 && self.g2_start_kappa_fraction <= 1.0) {
+            return Err(bad_param(format!(
+                "g2_start_kappa_fraction must lie in (0, 1], got {}",
+                self.g2_start_kappa_fraction
+            )));
+        }
         Ok(())
     }
 }
@@ -182,9 +193,9 @@ pub struct SmoothResult {
     pub smooth_time_ms: f64,
 }
 
-/// Checks a grid path: non-empty, inside the map, no repeated cell, moves at
-/// most 2 cells along each axis (the long moves of D10).
-fn validate_cells(view: &TerrainView<'_>, cells: &[Cell]) -> Result<()> {
+/// Checks a path: non-empty, inside the map, no cell repeated consecutively,
+/// and with `grid_moves`, moves of at most 2 cells along each axis (D10).
+fn validate_cells(view: &TerrainView<'_>, cells: &[Cell], grid_moves: bool) -> Result<()> {
     if cells.is_empty() {
         return Err(invalid("the path is empty"));
     }
@@ -196,7 +207,7 @@ fn validate_cells(view: &TerrainView<'_>, cells: &[Cell]) -> Result<()> {
     }
     for (i, w) in cells.windows(2).enumerate() {
         let (dr, dc) = (w[0].0.abs_diff(w[1].0), w[0].1.abs_diff(w[1].1));
-        if dr.max(dc) > 2 || dr + dc == 0 {
+        if (grid_moves && dr.max(dc) > 2) || dr + dc == 0 {
             return Err(invalid(format!(
                 "path move {i} from {:?} to {:?} is not a grid move (at most 2 cells along each axis, D10)",
                 w[0], w[1]
@@ -222,21 +233,44 @@ pub fn smooth_path(
     filter: &FilterParams,
     params: &SmoothParams,
 ) -> Result<SmoothResult> {
-    validate_cells(view, cells)?;
+    validate_cells(view, cells, true)?;
     params.validate()?;
     let t0 = Instant::now();
     let key_idx = filter_nodes(view, cells, vehicle, filter)?;
     let filter_time_ms = t0.elapsed().as_secs_f64() * 1e3;
-
-    let t1 = Instant::now();
     let key_cells: Vec<Cell> = key_idx.iter().map(|&i| cells[i]).collect();
+    let mut out = smooth_keys(view, &key_cells, vehicle, smoother, params)?;
+    out.filter_time_ms = filter_time_ms;
+    Ok(out)
+}
+
+/// Smooths already-filtered key nodes (no filtering; consecutive keys may be
+/// any distance apart) and re-checks every sample: the composable part behind
+/// [`smooth_path`]. `filter_time_ms` of the result is 0.
+///
+/// # Errors
+/// [`OffroadError::InvalidInput`] for no key, a key outside the map or a key
+/// repeated consecutively; [`OffroadError::InvalidParameter`] for bad
+/// parameters or vehicle.
+pub fn smooth_keys(
+    view: &TerrainView<'_>,
+    key_cells: &[Cell],
+    vehicle: &Vehicle,
+    smoother: Smoother,
+    params: &SmoothParams,
+) -> Result<SmoothResult> {
+    validate_cells(view, key_cells, false)?;
+    params.validate()?;
+    vehicle.validate()?;
+    let t1 = Instant::now();
+    let key_cells = key_cells.to_vec();
     let keys: Vec<Point> = key_cells.iter().map(|&c| cell_center(c, view.cell)).collect();
     let lim = check::Limits {
         max_curvature: vehicle.max_curvature_per_m,
         clearance_m: params.clearance_cells * view.cell.dx.max(view.cell.dy),
         cost_ratio_max: params.cost_ratio_max,
     };
-    let (track, _left_unsmoothed) = match smoother {
+    let track = match smoother {
         Smoother::Bezier => bezier::smooth_bezier(view, &keys, params, &lim),
         Smoother::G2 => g2::smooth_g2(view, &keys, params, &lim),
     };
@@ -269,7 +303,7 @@ pub fn smooth_path(
         s,
         feasible: violations.is_empty(),
         violations,
-        filter_time_ms,
+        filter_time_ms: 0.0,
         smooth_time_ms,
     })
 }
