@@ -29,14 +29,14 @@ def jacksboro_tif(tmp_path_factory):
     written as a georeferenced GeoTIFF in geographic coordinates."""
     import rasterio
     from matplotlib import cbook
-    from rasterio.transform import from_origin
+    from affine import Affine
 
     f = cbook.get_sample_data("jacksboro_fault_dem.npz")
     z = np.asarray(f["elevation"])
     west, north = float(f["xmin"]), max(float(f["ymin"]), float(f["ymax"]))
     path = tmp_path_factory.mktemp("dem") / "jacksboro.tif"
     profile = {"driver": "GTiff", "height": z.shape[0], "width": z.shape[1], "count": 1, "dtype": z.dtype,
-               "crs": "EPSG:4326", "transform": from_origin(west, north, float(f["dx"]), float(f["dy"]))}
+               "crs": "EPSG:4326", "transform": Affine(float(f["dx"]), 0.0, west, 0.0, -float(f["dy"]), north)}
     with rasterio.open(path, "w", **profile) as dst:
         dst.write(z, 1)
     return path
@@ -114,7 +114,7 @@ def test_plan_writes_a_route_figure(tmp_path):
         (["plan", "missing.tif", "--start", "1,1", "--goal", "2,2"], 2, "missing.tif"),
         (["plan", "--scenario", "paper-50", "--planner", "dijkstra"], 2, "unknown planner"),
         (["plan", "--scenario", "paper-50", "--start", "1;1"], 2, "--start"),
-        (["plan", "--scenario", "paper-50", "--start", "-1,3"], 1, "start_outside"),
+        (["plan", "--scenario", "paper-50", "--start=-1,3"], 1, "start_outside"),
         (["plan", "--scenario", "paper-50", "--goal", "500,500"], 1, "goal_outside"),
         (["plan", "--scenario", "paper-50", "--max-expansions", "1"], 1, "timeout"),
         (["plan", "--scenario", "paper-50", "--vehicle-width-m", "-1"], 2, "width_m"),

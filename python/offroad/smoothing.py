@@ -49,6 +49,7 @@ class SmoothParams:
     alpha_min: float = 0.1
     clearance_cells: float = 1.0
     cost_ratio_max: float = 1.5
+    g2_start_kappa_fraction: float = 0.5
 
 
 @dataclass(frozen=True)

@@ -123,6 +123,7 @@ pub fn smooth_path<'py>(
         alpha_min: field(smooth_params, "alpha_min")?,
         clearance_cells: field(smooth_params, "clearance_cells")?,
         cost_ratio_max: field(smooth_params, "cost_ratio_max")?,
+        g2_start_kappa_fraction: field(smooth_params, "g2_start_kappa_fraction")?,
     };
     let r = py.detach(|| guard(|| smooth::smooth_path(&view, &path, &vehicle, smoother, &filter, &params)))?;
     let d = PyDict::new(py);
