@@ -18,9 +18,13 @@ def _sizes(text: str) -> tuple[int, ...]:
     try:
         sizes = tuple(int(s) for s in text.replace(" ", "").split(",") if s)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"--sizes must be integers separated by commas, got '{text}'") from None
+        raise argparse.ArgumentTypeError(
+            f"--sizes must be integers separated by commas, got '{text}'"
+        ) from None
     if not sizes or any(s < 20 for s in sizes):
-        raise argparse.ArgumentTypeError(f"--sizes must name map sizes of at least 20 m, got '{text}'")
+        raise argparse.ArgumentTypeError(
+            f"--sizes must name map sizes of at least 20 m, got '{text}'"
+        )
     return sizes
 
 
@@ -40,13 +44,33 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "paper",
         help="reproduce the paper's Tables 2-4 and Figures 5-12 on the built-in paper maps",
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog="examples:\n  offroad paper --out docs/paper\n  offroad paper --runs 5 --sizes 50,100 --json > paper.json",
+        epilog="examples:\n  offroad paper --out docs/paper\n"
+        "  offroad paper --runs 5 --sizes 50,100 --json > paper.json",
     )
-    p.add_argument("--runs", type=_runs, default=30, help="timed runs per planner and map (default 30, as the paper)")
-    p.add_argument("--sizes", type=_sizes, default=(50, 100, 200), help="map sizes in metres (default 50,100,200)")
+    p.add_argument(
+        "--runs",
+        type=_runs,
+        default=30,
+        help="timed runs per planner and map (default 30, as the paper)",
+    )
+    p.add_argument(
+        "--sizes",
+        type=_sizes,
+        default=(50, 100, 200),
+        help="map sizes in metres (default 50,100,200)",
+    )
     p.add_argument("--seed", type=int, default=0, help="scenario seed (default 0)")
-    p.add_argument("--out", type=Path, default=Path("offroad-paper"), help="output directory (default offroad-paper)")
-    p.add_argument("--json", action="store_true", help="print the results document on stdout (paper.schema.json)")
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path("offroad-paper"),
+        help="output directory (default offroad-paper)",
+    )
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="print the results document on stdout (paper.schema.json)",
+    )
     p.set_defaults(func=cmd_paper)
 
 
@@ -71,13 +95,17 @@ def cmd_paper(args: argparse.Namespace) -> int:
     """Runs `offroad paper`: measure, write the results and figures, report."""
     from offroad import _atomic, figures, paper
 
-    results = paper.measure_paper(runs=args.runs, sizes=args.sizes, seed=args.seed, progress=ProgressBar(sys.stderr))
+    results = paper.measure_paper(
+        runs=args.runs, sizes=args.sizes, seed=args.seed, progress=ProgressBar(sys.stderr)
+    )
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     doc = paper.paper_document(results.rows, results.meta)
     text = json.dumps(doc, indent=1, allow_nan=False)
     written = [_atomic.write_text(out / "paper-results.json", text + "\n")]
-    written.append(paper.write_results_markdown(results.rows, results.meta, out / "paper-results.md"))
+    written.append(
+        paper.write_results_markdown(results.rows, results.meta, out / "paper-results.md")
+    )
     print("writing figures ...", file=sys.stderr)
     written += figures.write_figures(results, out)
     if args.json:

@@ -13,6 +13,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+
 def _num(fmt: str) -> Callable[[Any], str]:
     def f(v: Any) -> str:
         if isinstance(v, bool):
@@ -44,14 +45,17 @@ def format_table(rows: Sequence[dict[str, Any]]) -> list[str]:
 
     def line(cells: Sequence[str]) -> str:
         return " ".join(
-            c.ljust(w) if i == 0 else c.rjust(w) for i, (c, (_, _, w, _)) in enumerate(zip(cells, COLUMNS, strict=True))
+            c.ljust(w) if i == 0 else c.rjust(w)
+            for i, (c, (_, _, w, _)) in enumerate(zip(cells, COLUMNS, strict=True))
         )
 
     head = line([h for h, _, _, _ in COLUMNS])
     return [head, "-" * len(head), *(line([f(r[k]) for _, k, _, f in COLUMNS]) for r in rows)]
 
 
-def run_demo(out_dir: Path, size_m: int = 200, seed: int = 0, out: Callable[[str], None] = print) -> int:
+def run_demo(
+    out_dir: Path, size_m: int = 200, seed: int = 0, out: Callable[[str], None] = print
+) -> int:
     """Plans the paper scenario of `size_m` with every planner, smooths TA-BVNS-A*
     with both smoothers, prints the table through `out` and writes the layer and
     route figures to `out_dir`. Returns the exit status (0)."""
@@ -81,15 +85,19 @@ def run_demo(out_dir: Path, size_m: int = 200, seed: int = 0, out: Callable[[str
     for s in SMOOTHERS:
         sp = smooth(terrain, plans["ta-bvns"], vehicle=vehicle, smoother=s)
         ms = plans["ta-bvns"].search_time_ms + sp.filter_time_ms + sp.smooth_time_ms
-        row = path_row(size_m, "ta-bvns", sc, plans["ta-bvns"], opt_j, vehicle, smoothed=sp, times_ms=[ms])
+        row = path_row(
+            size_m, "ta-bvns", sc, plans["ta-bvns"], opt_j, vehicle, smoothed=sp, times_ms=[ms]
+        )
         row["planner"] = f"ta-bvns + {s}"
         rows.append(row)
         routes.append((f"route_ta-bvns_{s}.png", plans["ta-bvns"], sp))
     out("")
     for line in format_table(rows):
         out(line)
-    out("time: one search (+ filter + smooth); gap: J / J_optimal - 1; steering: max grid turn "
-        "for raw paths, atan(L*kappa_max) for smoothed ones")
+    out(
+        "time: one search (+ filter + smooth); gap: J / J_optimal - 1; steering: max grid turn "
+        "for raw paths, atan(L*kappa_max) for smoothed ones"
+    )
     out("")
     written = plot.write_layer_figures(terrain, out_dir)
     for name, res, sp in routes:

@@ -41,17 +41,35 @@ FIGURES: tuple[tuple[str, str], ...] = (
     ("fig05_astar-2d.png", "Fig. 5 style: A* (2-D, obstacles only); searched cells in cyan"),
     ("fig06_astar-3d.png", "Fig. 6 style: 3D-A*"),
     ("fig07_ta-astar.png", "Fig. 7 style: TA-A*"),
-    ("fig08_ta-bvns.png", "Fig. 8 style: TA-BVNS-A* (forward search cyan, backward search light blue)"),
+    (
+        "fig08_ta-bvns.png",
+        "Fig. 8 style: TA-BVNS-A* (forward search cyan, backward search light blue)",
+    ),
     ("fig08b_optimal.png", "Beyond the paper: the exact optimal path on the same cost"),
-    ("fig10_smoothing.png", "Fig. 10 style: TA-BVNS-A* before (red) and after filtering + smoothing (blue)"),
-    ("fig11_efficiency.png", "Fig. 11 style: time (bars, ± std, log scale) and search nodes (log, right axis)"),
-    ("fig12_curvature.png", "Fig. 12 style: curvature |κ|(s) of the raw grid paths and the smoothed path"),
+    (
+        "fig10_smoothing.png",
+        "Fig. 10 style: TA-BVNS-A* before (red) and after filtering + smoothing (blue)",
+    ),
+    (
+        "fig11_efficiency.png",
+        "Fig. 11 style: time (bars, ± std, log scale) and search nodes (log, right axis)",
+    ),
+    (
+        "fig12_curvature.png",
+        "Fig. 12 style: curvature |κ|(s) of the raw grid paths and the smoothed path",
+    ),
 )
 _PLANNER_FIGURES = {"astar-2d": 0, "astar-3d": 1, "ta-astar": 2, "ta-bvns": 3, "optimal": 4}
 _FORWARD = (0.0, 0.9, 0.95, 0.5)  # cyan, as the paper's searched cells
 _BACKWARD = (0.45, 0.65, 1.0, 0.5)
-_COLOURS = {"astar-2d": "#7f7f7f", "astar-3d": "#d62728", "ta-astar": "#2ca02c", "ta-bvns": "#9467bd",
-            "optimal": "#ff7f0e", "ta-bvns (filtered)": "#1f77b4"}
+_COLOURS = {
+    "astar-2d": "#7f7f7f",
+    "astar-3d": "#d62728",
+    "ta-astar": "#2ca02c",
+    "ta-bvns": "#9467bd",
+    "optimal": "#ff7f0e",
+    "ta-bvns (filtered)": "#1f77b4",
+}
 
 
 def _new_axes(ax: Axes | None) -> Axes:
@@ -93,17 +111,32 @@ def plot_route(
         overlay = np.zeros((rows, cols, 4))
         overlay[(result.closed_by & 1) > 0] = _FORWARD
         overlay[result.closed_by == 2] = _BACKWARD
-        ax.imshow(overlay, extent=(0, cols * dx, 0, rows * dy), origin="upper", interpolation="nearest")
+        ax.imshow(
+            overlay, extent=(0, cols * dx, 0, rows * dy), origin="upper", interpolation="nearest"
+        )
         ax.plot([], [], "s", color=_FORWARD[:3], label="searched cells")
     path = cells_to_plot_xy(terrain, result.cells)
     ax.plot(path[:, 0], path[:, 1], "-", color="red", lw=1.6, label=f"{result.planner} grid path")
     if smoothed is not None:
         sxy = _plot_xy(terrain, smoothed.xy)
-        ax.plot(sxy[:, 0], sxy[:, 1], "-", color="#1f3cff", lw=2.0,
-                label=f"smoothed ({smoothed.smoother})")
+        ax.plot(
+            sxy[:, 0],
+            sxy[:, 1],
+            "-",
+            color="#1f3cff",
+            lw=2.0,
+            label=f"smoothed ({smoothed.smoother})",
+        )
         key = cells_to_plot_xy(terrain, smoothed.key_cells)
-        ax.plot(key[:, 0], key[:, 1], "o", color="white", markeredgecolor="#1f3cff", markersize=5,
-                label="key nodes")
+        ax.plot(
+            key[:, 0],
+            key[:, 1],
+            "o",
+            color="white",
+            markeredgecolor="#1f3cff",
+            markersize=5,
+            label="key nodes",
+        )
     for cell, marker, name in ((result.cells[0], "o", "start"), (result.cells[-1], "*", "goal")):
         ((x, y),) = cells_to_plot_xy(terrain, [cell])
         ax.plot(x, y, marker, color="yellow", markersize=12, markeredgecolor="k", label=name)
@@ -122,16 +155,28 @@ def _save(fig: Figure, path: str | os.PathLike[str]) -> Path:
 
 
 def write_route_figure(
-    path: str | os.PathLike[str], terrain: Terrain, result: PlanResult, smoothed: SmoothedPath | None = None
+    path: str | os.PathLike[str],
+    terrain: Terrain,
+    result: PlanResult,
+    smoothed: SmoothedPath | None = None,
 ) -> Path:
     """Writes the :func:`plot_route` figure of one route as a PNG (`offroad plan --plot`)."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(9, 7))
-    title = f"{result.planner}: {result.search_nodes:,} search nodes, grid path {result.length_m:.1f} m"
+    title = (
+        f"{result.planner}: {result.search_nodes:,} search nodes, grid path {result.length_m:.1f} m"
+    )
     if smoothed is not None:
-        title += (f"\nsmoothed ({smoothed.smoother}) {smoothed.length_m:.1f} m, {len(smoothed.key_cells)} key nodes, "
-                  f"{'feasible' if smoothed.feasible else f'NOT feasible ({len(smoothed.violations)} violations)'}")
+        title += (
+            f"\nsmoothed ({smoothed.smoother}) {smoothed.length_m:.1f} m, "
+            f"{len(smoothed.key_cells)} key nodes, "
+            + (
+                "feasible"
+                if smoothed.feasible
+                else f"NOT feasible ({len(smoothed.violations)} violations)"
+            )
+        )
     plot_route(terrain, result, smoothed, fig.add_subplot(), title=title)
     return _save(fig, path)
 
@@ -150,8 +195,16 @@ def plot_efficiency(rows: Sequence[dict[str, Any]], ax: Axes | None = None) -> A
         mean = np.array([by[s]["time_ms_mean"] if s in by else np.nan for s in sizes])
         std = np.array([by[s]["time_ms_std"] if s in by else np.nan for s in sizes])
         label = by[sizes[0]]["label"] if sizes[0] in by else p
-        ax.bar(x + (i - (len(planners) - 1) / 2) * width, mean, width, yerr=std, capsize=3,
-               color=_COLOURS.get(p, None), label=label, alpha=0.85)
+        ax.bar(
+            x + (i - (len(planners) - 1) / 2) * width,
+            mean,
+            width,
+            yerr=std,
+            capsize=3,
+            color=_COLOURS.get(p, None),
+            label=label,
+            alpha=0.85,
+        )
         if p != "ta-bvns (filtered)":  # the same search as ta-bvns
             nodes = [by[s]["search_nodes"] if s in by else np.nan for s in sizes]
             right.plot(x, nodes, "o--", color=_COLOURS.get(p, "k"), lw=1.2, markeredgecolor="k")
@@ -163,13 +216,17 @@ def plot_efficiency(rows: Sequence[dict[str, Any]], ax: Axes | None = None) -> A
     right.set_ylabel("search nodes (dashed, log)")
     handles, labels = ax.get_legend_handles_labels()
     (nodes_line,) = right.plot([], [], "o--", color="k", lw=1.2, label="search nodes (right axis)")
-    ax.legend([*handles, nodes_line], [*labels, "search nodes (right axis)"], loc="upper left", fontsize=8)
+    ax.legend(
+        [*handles, nodes_line], [*labels, "search nodes (right axis)"], loc="upper left", fontsize=8
+    )
     ax.set_title("Computational efficiency across map scales")
     return ax
 
 
 def plot_curvature(
-    series: Sequence[tuple[str, np.ndarray, np.ndarray, bool]], ax: Axes | None = None, limit: float = 0.15
+    series: Sequence[tuple[str, np.ndarray, np.ndarray, bool]],
+    ax: Axes | None = None,
+    limit: float = 0.15,
 ) -> Axes:
     """Fig. 12 panel: |κ|(s) of each `(label, s, kappa, smoothed)` series, raw paths dashed,
     smoothed solid, and the curvature limit as a horizontal dashed line. Unbounded
@@ -183,9 +240,23 @@ def plot_curvature(
         kinks = ~np.isfinite(k)
         k = np.where(kinks, top, k)
         colour = "#1f3cff" if is_smooth else next(raw_colours)
-        ax.plot(s, k, "-" if is_smooth else "--", color=colour, lw=1.8 if is_smooth else 1.0, label=label)
+        ax.plot(
+            s,
+            k,
+            "-" if is_smooth else "--",
+            color=colour,
+            lw=1.8 if is_smooth else 1.0,
+            label=label,
+        )
         if kinks.any():
-            ax.plot(np.asarray(s)[kinks], k[kinks], "x", color=colour, markersize=8, label=f"{label}: κ = ∞")
+            ax.plot(
+                np.asarray(s)[kinks],
+                k[kinks],
+                "x",
+                color=colour,
+                markersize=8,
+                label=f"{label}: κ = ∞",
+            )
     ax.axhline(limit, color="k", ls="--", lw=1.2, label=f"limit {limit:g} 1/m")
     ax.set_ylim(0, top * 1.02)
     ax.set_xlabel("arc length s (m)")
@@ -219,16 +290,31 @@ def write_figures(results: PaperResults, out_dir: str | os.PathLike[str]) -> lis
         for i, (ax, size) in enumerate(zip(axes, sizes, strict=True)):
             m = results.maps[size]
             r = m.plans[planner]
-            plot_route(m.scenario.terrain, r, ax=ax, legend=i == len(sizes) - 1,
-                       title=_panel_title(i, size, f"{r.search_nodes:,} nodes, {r.length_m:.1f} m"))
+            plot_route(
+                m.scenario.terrain,
+                r,
+                ax=ax,
+                legend=i == len(sizes) - 1,
+                title=_panel_title(i, size, f"{r.search_nodes:,} nodes, {r.length_m:.1f} m"),
+            )
         written.append(_save(fig, out / FIGURES[idx][0]))
     fig, axes = _panels(len(sizes))
     for i, (ax, size) in enumerate(zip(axes, sizes, strict=True)):
         m = results.maps[size]
         sp = m.smoothed
-        plot_route(m.scenario.terrain, m.plans["ta-bvns"], sp, ax=ax, legend=i == len(sizes) - 1,
-                   title=_panel_title(i, size, f"{len(sp.key_cells)} key nodes, {sp.length_m:.1f} m, "
-                                      f"{'feasible' if sp.feasible else 'NOT feasible'}"))
+        plot_route(
+            m.scenario.terrain,
+            m.plans["ta-bvns"],
+            sp,
+            ax=ax,
+            legend=i == len(sizes) - 1,
+            title=_panel_title(
+                i,
+                size,
+                f"{len(sp.key_cells)} key nodes, {sp.length_m:.1f} m, "
+                f"{'feasible' if sp.feasible else 'NOT feasible'}",
+            ),
+        )
     written.append(_save(fig, out / FIGURES[5][0]))
     from matplotlib.figure import Figure
 
@@ -249,4 +335,3 @@ def write_figures(results: PaperResults, out_dir: str | os.PathLike[str]) -> lis
         ax.set_title(_panel_title(i, size, "curvature"))
     written.append(_save(fig, out / FIGURES[7][0]))
     return written
-

@@ -94,11 +94,20 @@ def _git_commit() -> str | None:
     try:
         here = Path(__file__).resolve().parent
         out = subprocess.run(
-            ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=5, check=True
+            ["git", "rev-parse", "HEAD"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
         )
         dirty = subprocess.run(
             ["git", "status", "--porcelain", "--untracked-files=no"],
-            cwd=here, capture_output=True, text=True, timeout=5, check=True,
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
         )
     except (OSError, subprocess.SubprocessError):
         return None
@@ -116,7 +125,9 @@ def _cpu_name() -> str:
     return platform.processor() or platform.machine()
 
 
-def run_metadata(seed: int, runs: int, sizes: Sequence[int], vehicle: Vehicle | None = None) -> dict[str, Any]:
+def run_metadata(
+    seed: int, runs: int, sizes: Sequence[int], vehicle: Vehicle | None = None
+) -> dict[str, Any]:
     """Seed, runs, sizes, git commit, host, CPU, versions and the UTC date of a run (habit 10)."""
     from offroad import __version__
     from offroad.config import Vehicle as _Vehicle
@@ -141,7 +152,7 @@ def run_metadata(seed: int, runs: int, sizes: Sequence[int], vehicle: Vehicle | 
             "max_steering_deg": v.max_steering_deg,
             "max_curvature_per_m": v.max_curvature_per_m,
         },
-        "timing": "time_ms: the core's own search timer (plus filter + smooth for the filtered row); "
+        "timing": "time_ms: the core's own search timer (+ filter + smooth for the filtered row); "
         "wall_ms: the Python call; layers are built once per map and timed separately",
     }
 
@@ -156,7 +167,7 @@ def path_row(
     planner: str,
     scenario: Scenario,
     result: PlanResult,
-    optimal_J: float,  # noqa: N803 - the paper's J
+    optimal_J: float,
     vehicle: Vehicle,
     smoothed: SmoothedPath | None = None,
     times_ms: Sequence[float] = (),
@@ -212,9 +223,13 @@ def path_row(
 
 
 def _same_plan(ref: PlanResult, r: PlanResult) -> None:
-    if r.search_nodes != ref.search_nodes or not np.array_equal(r.cells, ref.cells) or r.cost_J != ref.cost_J:
+    if (
+        r.search_nodes != ref.search_nodes
+        or not np.array_equal(r.cells, ref.cells)
+        or r.cost_J != ref.cost_J
+    ):
         raise InternalError(
-            f"{ref.planner} is not deterministic: {ref.search_nodes} vs {r.search_nodes} search nodes"
+            f"{ref.planner} is not deterministic: {ref.search_nodes} vs {r.search_nodes} nodes"
         )
 
 
@@ -255,8 +270,17 @@ def _measure_map(
 
     opt_j = evaluate(t, plans["optimal"], vehicle=vehicle).cost_J
     rows = [
-        path_row(size_m, p, sc, plans["ta-bvns" if p == FILTERED else p], opt_j, vehicle,
-                 smoothed=ref_sp if p == FILTERED else None, times_ms=times[p], wall_ms=wall[p])
+        path_row(
+            size_m,
+            p,
+            sc,
+            plans["ta-bvns" if p == FILTERED else p],
+            opt_j,
+            vehicle,
+            smoothed=ref_sp if p == FILTERED else None,
+            times_ms=times[p],
+            wall_ms=wall[p],
+        )
         for p in (*PLANNERS, FILTERED)
     ]
     return MapRun(sc, plans, times, wall, ref_sp), rows
@@ -297,7 +321,10 @@ def measure_paper(
 
 
 def run_paper(
-    runs: int = 30, sizes: Sequence[int] = (50, 100, 200), seed: int = 0, progress: ProgressFn | None = None
+    runs: int = 30,
+    sizes: Sequence[int] = (50, 100, 200),
+    seed: int = 0,
+    progress: ProgressFn | None = None,
 ) -> list[dict[str, Any]]:
     """The table rows of :func:`measure_paper`: one per map and planner, plus the
     filtered TA-BVNS-A* row (search + filter + smooth, as Table 4)."""
@@ -360,6 +387,7 @@ PUBLISHED: dict[tuple[int, str], tuple[float, float, float | None, float, int, f
     (200, FILTERED): (73.46, 3.88, None, 32.60, 1709, 269.33),
 }
 
+
 def _f(v: Any, digits: int = 2) -> str:
     if v is None:
         return "–"
@@ -376,12 +404,21 @@ def _pm(mean: float, std: float) -> str:
     return f"{_f(mean, 3)} ± {_f(std, 3)}"
 
 
-def _table(rows: Sequence[dict[str, Any]], planners: Sequence[str], cols: Sequence[str]) -> list[str]:
+def _table(
+    rows: Sequence[dict[str, Any]], planners: Sequence[str], cols: Sequence[str]
+) -> list[str]:
     """A paper-vs-ours table; `cols` among time, slope, steering, nodes, length."""
-    head = {"time": "time (ms)", "slope": "max slope (%)", "steering": "max steering (°)",
-            "nodes": "search nodes", "length": "length (m)"}
-    out = ["| map (m) | algorithm | " + " | ".join(f"{head[c]} paper | ours" for c in cols) + " |",
-           "|---|---|" + "---:|---:|" * len(cols)]
+    head = {
+        "time": "time (ms)",
+        "slope": "max slope (%)",
+        "steering": "max steering (°)",
+        "nodes": "search nodes",
+        "length": "length (m)",
+    }
+    out = [
+        "| map (m) | algorithm | " + " | ".join(f"{head[c]} paper | ours" for c in cols) + " |",
+        "|---|---|" + "---:|---:|" * len(cols),
+    ]
     for r in rows:
         if r["planner"] not in planners:
             continue
@@ -389,7 +426,10 @@ def _table(rows: Sequence[dict[str, Any]], planners: Sequence[str], cols: Sequen
         cells = []
         for c in cols:
             if c == "time":
-                cells += [_pm(pub[0], pub[1]) if pub else "–", _pm(r["time_ms_mean"], r["time_ms_std"])]
+                cells += [
+                    _pm(pub[0], pub[1]) if pub else "–",
+                    _pm(r["time_ms_mean"], r["time_ms_std"]),
+                ]
             elif c == "slope":
                 cells += [_f(pub[2] if pub else None), _f(r["max_slope_percent"])]
             elif c == "steering":
@@ -398,19 +438,25 @@ def _table(rows: Sequence[dict[str, Any]], planners: Sequence[str], cols: Sequen
                 cells += [_f(pub[4] if pub else None), _f(r["search_nodes"])]
             else:
                 cells += [_f(pub[5] if pub else None), _f(r["path_length_m"])]
-        out.append(f"| {r['map_size_m']} × {r['map_size_m']} | {r['label']} | " + " | ".join(cells) + " |")
+        out.append(
+            f"| {r['map_size_m']} × {r['map_size_m']} | {r['label']} | " + " | ".join(cells) + " |"
+        )
     return out
 
 
 def _full_table(rows: Sequence[dict[str, Any]]) -> list[str]:
-    out = ["| map (m) | planner | time (ms) | nodes | length 2D / 3D (m) | max slope (%) | max turn (°) "
-           "| wheel steering (°) | κ max (1/m) | J | gap to optimal | min clearance (m) | feasible |",
-           "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|"]
+    out = [
+        "| map (m) | planner | time (ms) | nodes | length 2D / 3D (m) | max slope (%) "
+        "| max turn (°) "
+        "| wheel steering (°) | κ max (1/m) | J | gap to optimal | min clearance (m) | feasible |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|",
+    ]
     for r in rows:
         out.append(
             f"| {r['map_size_m']} | {r['planner']} | {_pm(r['time_ms_mean'], r['time_ms_std'])} "
             f"| {_f(r['search_nodes'])} | {_f(r['path_length_m'])} / {_f(r['path_length_3d_m'])} "
-            f"| {_f(r['max_slope_percent'])} | {_f(r['max_turn_deg'], 1)} | {_f(r['front_wheel_steering_deg'], 1)} "
+            f"| {_f(r['max_slope_percent'])} | {_f(r['max_turn_deg'], 1)} "
+            f"| {_f(r['front_wheel_steering_deg'], 1)} "
             f"| {_f(r['max_curvature'], 3)} | {_f(r['cost_J'], 1)} | {r['optimality_gap']:+.1%} "
             f"| {_f(r['min_clearance_m'])} | {_f(r['feasible'])} |"
         )
@@ -436,31 +482,93 @@ def _fewer(rows: Sequence[dict[str, Any]], a: str, b: str, key: str) -> str:
     """'k/n': on how many maps planner b has a lower `key` than planner a."""
     pairs = [
         (ra[key], rb[key])
-        for ra in rows if ra["planner"] == a
-        for rb in rows if rb["planner"] == b and rb["map_size_m"] == ra["map_size_m"]
+        for ra in rows
+        if ra["planner"] == a
+        for rb in rows
+        if rb["planner"] == b and rb["map_size_m"] == ra["map_size_m"]
     ]
     return f"{sum(vb < va for va, vb in pairs)}/{len(pairs)}"
 
 
 def _published_ratio(a: str, b: str, idx: int) -> str:
     return ", ".join(
-        f"{size} m: {_change(PUBLISHED[(size, a)][idx], PUBLISHED[(size, b)][idx])}" for size in (50, 100, 200)
+        f"{size} m: {_change(PUBLISHED[(size, a)][idx], PUBLISHED[(size, b)][idx])}"
+        for size in (50, 100, 200)
     )
 
 
-def results_markdown(rows: Sequence[dict[str, Any]], meta: dict[str, Any], figure_prefix: str = "") -> str:
+def _per_map(
+    rows: Sequence[dict[str, Any]], planner: str, fmt: Callable[[dict[str, Any]], str]
+) -> str:
+    return ", ".join(f"{r['map_size_m']} m: {fmt(r)}" for r in rows if r["planner"] == planner)
+
+
+def _discussion(rows: Sequence[dict[str, Any]], wheelbase: float, kmax: float) -> list[str]:
+    """The bullets of 'where we agree and where we differ', every number from `rows`."""
+    filtered = [r for r in rows if r["planner"] == FILTERED]
+    bad = [
+        f"{r['map_size_m']} m ({r['violations']} failing samples)"
+        for r in filtered
+        if not r["feasible"]
+    ]
+    ratios = [
+        PUBLISHED[(r["map_size_m"], r["planner"])][0] / r["time_ms_mean"]
+        for r in rows
+        if (r["map_size_m"], r["planner"]) in PUBLISHED and r["time_ms_mean"] > 0
+    ]
+    speed = f"{min(ratios):,.0f}× to {max(ratios):,.0f}×" if ratios else "not comparable to"
+    limit_deg = math.degrees(math.atan(wheelbase * kmax))
+    turns = _per_map(rows, "ta-bvns", lambda r: f"{r['max_turn_deg']:.1f}°")
+    steer = _per_map(rows, FILTERED, lambda r: f"{r['max_steering_deg']:.1f}°")
+    gaps = _per_map(rows, "ta-bvns", lambda r: f"{r['optimality_gap']:+.1%}")
+    feasible = (
+        f"Our smoothed path is *not* feasible on {', '.join(bad)}: where no Bézier factor "
+        "passes every check the segment is kept and the result says so (D12); the paper "
+        "reports no such case."
+        if bad
+        else "Every smoothed path passes every check (D12)."
+    )
+    return [
+        "- **Search nodes.** TA-BVNS-A* against TA-A*: ours "
+        f"{_ratio_text(rows, 'ta-astar', 'ta-bvns', 'search_nodes')}; the paper "
+        f"{_published_ratio('ta-astar', 'ta-bvns', 4)}. TA-A* against 3D-A*: ours "
+        f"{_ratio_text(rows, 'astar-3d', 'ta-astar', 'search_nodes')}; the paper "
+        f"{_published_ratio('astar-3d', 'ta-astar', 4)}. The paper's direction (fewer nodes "
+        f"each step) holds on {_fewer(rows, 'ta-astar', 'ta-bvns', 'search_nodes')} of our "
+        f"maps for TA-BVNS-A* and on {_fewer(rows, 'astar-3d', 'ta-astar', 'search_nodes')} "
+        "for TA-A*; the sizes of the reductions depend on the map and are not expected to match.",
+        "- **Max slope.** TA-A* against 3D-A*: ours "
+        f"{_ratio_text(rows, 'astar-3d', 'ta-astar', 'max_slope_percent')}; the paper "
+        f"{_published_ratio('astar-3d', 'ta-astar', 2)}: lower on all three of the paper's "
+        f"maps, on {_fewer(rows, 'astar-3d', 'ta-astar', 'max_slope_percent')} of ours. TA-A* "
+        "does not minimise the max slope; it pays slope through the D4 cost and the potential "
+        "field, so it may cross a steeper cell to avoid a costlier surface or a hazard.",
+        "- **Path cost.** The paper reports lengths only. On the cost it optimises, TA-BVNS-A* "
+        f"is above the exact optimum by {gaps}: fewer nodes are bought with a costlier path, "
+        "the trade-off the paper names in Sec. 4.2, here measured rather than stated.",
+        "- **Steering.** Raw grid paths turn sharply at corners, as in the paper (45° or 90° "
+        f"there; our TA-BVNS-A* max turn {turns}, its 11/13-neighbourhood moves (D10) allow "
+        f"other angles). After filtering and smoothing our front-wheel angle is {steer} "
+        f"(paper: 33.68°, 31.36°, 32.60°). With L = {wheelbase:g} m a path within "
+        f"κ_max = {kmax:g} 1/m needs at most atan(L·κ_max) = {limit_deg:.1f}°, so the paper's "
+        "31–34° imply a longer wheelbase (the paper does not state it) or a smoothed "
+        "curvature above its own 0.15 limit.",
+        f"- **Feasibility.** {feasible}",
+        "- **Time.** Absolute times are not comparable: our planners are Rust on the CPU above; "
+        "the paper's implementation and machine are not stated. The paper's times are "
+        f"{speed} ours on the rows both report. What can be compared is the ordering of the "
+        "planners on each map (the 2-core machine was shared with other work while measuring, "
+        "which inflates the std of the slower searches).",
+    ]
+
+
+def results_markdown(
+    rows: Sequence[dict[str, Any]], meta: dict[str, Any], figure_prefix: str = ""
+) -> str:
     """The text of `paper-results.md` (see :func:`write_results_markdown`)."""
     v = meta.get("vehicle", {})
     wheelbase = float(v.get("wheelbase_m", 2.8))
     kmax = float(v.get("max_curvature_per_m", 0.15))
-    limit_deg = math.degrees(math.atan(wheelbase * kmax))
-    filtered = [r for r in rows if r["planner"] == FILTERED]
-    infeasible = [f"{r['map_size_m']} m ({r['violations']} violating samples)" for r in filtered if not r["feasible"]]
-    steer = ", ".join(f"{r['map_size_m']} m: {_f(r['max_steering_deg'], 1)}°" for r in filtered)
-    gaps = ", ".join(f"{r['map_size_m']} m: {r['optimality_gap']:+.1%}" for r in rows if r["planner"] == "ta-bvns")
-    ratios = [PUBLISHED[(r["map_size_m"], r["planner"])][0] / r["time_ms_mean"]
-              for r in rows if (r["map_size_m"], r["planner"]) in PUBLISHED and r["time_ms_mean"] > 0]
-    speed = f"{min(ratios):,.0f}× to {max(ratios):,.0f}×" if ratios else "not comparable to"
     from offroad.figures import FIGURES
 
     lines = [
@@ -471,8 +579,9 @@ def results_markdown(rows: Sequence[dict[str, Any]], meta: dict[str, Any], figur
         f"{meta.get('cpu_count')} cores; seed {meta['seed']}). Raw rows: `paper-results.json` "
         "(schema `offroad.paper`).",
         "",
-        "The **paper** columns are the published values copied from Tables 2, 3 and 4 of Zhang et al., "
-        "*Terrain-Adaptive Global Path Planning Method Based on Bidirectional Variable Neighborhood "
+        "The **paper** columns are the published values copied from Tables 2, 3 and 4 of "
+        "Zhang et al., *Terrain-Adaptive Global Path Planning Method Based on Bidirectional "
+        "Variable Neighborhood "
         "Search A\\**, Sec. 7. The **ours** columns are measured here on the maps of "
         "`offroad.scenarios.paper` (DESIGN D14): the paper does not publish its maps, so ours are "
         "built to its description (1 m cells, start (5, 5), goal (N−5, N−5), hills, a lake, tree "
@@ -480,9 +589,10 @@ def results_markdown(rows: Sequence[dict[str, Any]], meta: dict[str, Any], figur
         "expected; the comparison is of trends.",
         "",
         f"Time is the mean ± sample std over {meta['runs']} runs (D15) of the core's search timer "
-        "(the filtered row adds node filtering and smoothing); terrain layers are built once per map "
-        "and not included. Nodes, lengths and costs are exact and were checked identical in every run. "
-        "For raw grid paths *max steering* is the paper's reading, the largest turn angle at a grid "
+        "(the filtered row adds node filtering and smoothing); terrain layers are built once "
+        "per map and not included. Nodes, lengths and costs are exact and were checked identical "
+        "in every run. For raw grid paths *max steering* is the paper's reading, the largest "
+        "turn angle at a grid "
         "corner (45° or 90°); for the filtered row it is the front-wheel angle atan(L·κ_max) with "
         f"L = {wheelbase:g} m (D13).",
         "",
@@ -496,47 +606,26 @@ def results_markdown(rows: Sequence[dict[str, Any]], meta: dict[str, Any], figur
         "",
         "## Table 4: with TA-BVNS-A* (Filtered)",
         "",
-        *_table(rows, ("astar-3d", "ta-astar", "ta-bvns", FILTERED), ("time", "steering", "nodes", "length")),
+        *_table(
+            rows,
+            ("astar-3d", "ta-astar", "ta-bvns", FILTERED),
+            ("time", "steering", "nodes", "length"),
+        ),
         "",
         "## Every planner, every metric (ours)",
         "",
-        "J is the D4 terrain cost Σ Eq. (10) of the path; *gap* is J / J_optimal − 1 against the exact "
+        "J is the D4 terrain cost Σ Eq. (10) of the path; *gap* is J / J_optimal − 1 against "
+        "the exact "
         "optimal planner on the same cost (the yardstick the paper lacks). A raw row is *feasible* "
-        f"when its discrete curvature stays within κ_max = {kmax:g} 1/m; the filtered row when every "
+        f"when its discrete curvature stays within κ_max = {kmax:g} 1/m; the filtered row "
+        "when every "
         "smoothed sample passes the curvature, clearance, cost and collision checks (D12).",
         "",
         *_full_table(rows),
         "",
         "## Where we agree and where we differ",
         "",
-        f"- **Search nodes.** TA-BVNS-A* against TA-A*: ours {_ratio_text(rows, 'ta-astar', 'ta-bvns', 'search_nodes')}; "
-        f"the paper {_published_ratio('ta-astar', 'ta-bvns', 4)}. TA-A* against 3D-A*: ours "
-        f"{_ratio_text(rows, 'astar-3d', 'ta-astar', 'search_nodes')}; the paper "
-        f"{_published_ratio('astar-3d', 'ta-astar', 4)}. The paper's direction (fewer nodes each step) "
-        f"holds on {_fewer(rows, 'ta-astar', 'ta-bvns', 'search_nodes')} of our maps for TA-BVNS-A* and on "
-        f"{_fewer(rows, 'astar-3d', 'ta-astar', 'search_nodes')} for TA-A*; the sizes of the reductions depend on "
-        "the map and are not expected to match.",
-        f"- **Max slope.** TA-A* against 3D-A*: ours {_ratio_text(rows, 'astar-3d', 'ta-astar', 'max_slope_percent')}; "
-        f"the paper {_published_ratio('astar-3d', 'ta-astar', 2)}: lower on all three of the paper's maps, on "
-        f"{_fewer(rows, 'astar-3d', 'ta-astar', 'max_slope_percent')} of ours. TA-A* does not minimise the max "
-        "slope; it pays the slope through the D4 cost and the potential field, so on our maps it may cross a "
-        "steeper cell to avoid a costlier surface.",
-        f"- **Path cost.** The paper reports lengths only. On the cost it optimises, TA-BVNS-A* is above the "
-        f"exact optimum by {gaps}: fewer nodes are bought with a costlier path, the trade-off the paper "
-        "names in Sec. 4.2 — here it is measured, not only stated.",
-        f"- **Steering.** Raw grid paths turn by 45° or 90° at corners, as in the paper. After filtering and "
-        f"smoothing our front-wheel angle is {steer} "
-        f"(paper: 33.68°, 31.36°, 32.60°). With L = {wheelbase:g} m a path within κ_max = {kmax:g} 1/m "
-        f"cannot need more than atan(L·κ_max) = {limit_deg:.1f}°, so the paper's 31–34° imply either a "
-        "longer wheelbase (not stated in the paper) or a smoothed curvature above its own 0.15 limit.",
-        "- **Feasibility.** "
-        + (f"Our smoothed path is *not* feasible on {', '.join(infeasible)}: where no Bézier factor passes "
-           "every check the segment is kept and the result says so (D12); the paper reports no such case."
-           if infeasible else "Every smoothed path passes every check (D12)."),
-        "- **Time.** Absolute times are not comparable: our planners are Rust on the CPU above, the paper's "
-        f"implementation and machine are not stated. The paper's times are {speed} ours on the rows both "
-        "report; the comparable part is the ordering between planners, which follows the node counts "
-        "(on a 2-core machine shared with other work, the std of the slower searches is inflated).",
+        *_discussion(rows, wheelbase, kmax),
         "",
         "## Figures",
         "",
