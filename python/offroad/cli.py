@@ -152,9 +152,10 @@ def build_parser() -> argparse.ArgumentParser:
     _add_terrain_options(p)
     p.set_defaults(func=cmd_layers)
 
-    from offroad import cli_plan
+    from offroad import cli_paper, cli_plan
 
     cli_plan.add_parser(sub, _add_terrain_options)
+    cli_paper.add_parser(sub)
 
     p = sub.add_parser(
         "demo",
@@ -169,11 +170,35 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: Options whose value may start with a minus sign (negative coordinates).
+_POINT_OPTIONS = frozenset(
+    f"--{w}{k}" for w in ("start", "goal", "start-xy", "goal-xy", "start-lonlat", "goal-lonlat") for k in ("",)
+)
+
+
+def _join_negative_values(argv: Sequence[str]) -> list[str]:
+    """`--start-xy -84.4,36.7` → `--start-xy=-84.4,36.7`: argparse would take the value for an option."""
+    out: list[str] = []
+    it = iter(argv)
+    for a in it:
+        if a in _POINT_OPTIONS:
+            nxt = next(it, None)
+            if nxt is None:
+                out.append(a)
+            elif nxt.startswith("-") and len(nxt) > 1 and (nxt[1].isdigit() or nxt[1] == "."):
+                out.append(f"{a}={nxt}")
+            else:
+                out.extend([a, nxt])
+        else:
+            out.append(a)
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `offroad` console script."""
     try:
         parser = build_parser()
-        args = parser.parse_args(argv)
+        args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else argv))
         func: Callable[[argparse.Namespace], int] | None = getattr(args, "func", None)
         if func is None:
             parser.print_help()

@@ -153,9 +153,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
         text = routes.route_csv(smoothed) if smoothed is not None else routes.grid_csv(terrain, result)
         _atomic.write_text(args.csv, text)
     if args.plot:
-        from offroad import plot
+        from offroad import figures
 
-        plot.write_route_figure(args.plot, terrain, result, smoothed)
+        figures.write_route_figure(args.plot, terrain, result, smoothed)
     if args.json:
         print(json.dumps(routes.plan_document(terrain, result, metrics, smoothed)))
     else:
