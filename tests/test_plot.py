@@ -129,22 +129,3 @@ def test_world_to_plot_xy_inverts_the_dem_georeferencing() -> None:
     )
     with pytest.raises(InvalidInputError):
         P.world_to_plot_xy(t, [1.0, 2.0])
-
-
-def test_plot_route_draws_grid_and_smoothed_paths(terrain: Terrain, tmp_path: Path) -> None:
-    from types import SimpleNamespace
-
-    cells = np.array([[5, 5], [6, 6], [7, 7]])
-    smooth = SimpleNamespace(xy=terrain.dem.cell_to_xy(cells), smoother="bezier")
-    result = SimpleNamespace(cells=cells, planner="ta-bvns")
-    ax = _axes()
-    assert P.plot_route(terrain, result, smooth, ax) is ax
-    labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert "ta-bvns" in labels and "smoothed (bezier)" in labels
-    grid_line = next(line for line in ax.get_lines() if line.get_label() == "ta-bvns")
-    np.testing.assert_allclose(
-        np.asarray(grid_line.get_xydata()), P.cells_to_plot_xy(terrain, cells)
-    )
-    out = P.write_route_figure(tmp_path / "route.png", terrain, result, smooth)
-    assert out.read_bytes()[:8] == PNG_MAGIC
-    assert [p.name for p in tmp_path.iterdir()] == ["route.png"]

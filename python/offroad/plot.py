@@ -35,11 +35,9 @@ __all__ = [
     "cells_to_plot_xy",
     "plot_layer",
     "plot_map",
-    "plot_route",
     "plot_surface_3d",
     "world_to_plot_xy",
     "write_layer_figures",
-    "write_route_figure",
 ]
 
 #: Map colour of each surface code: dirt green, gravel grey, sand yellow (Sec. 7.1),
@@ -222,51 +220,6 @@ def _map_legend(terrain: Terrain, ax: Axes) -> None:
     ]
     handles += ax.get_legend_handles_labels()[0]
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
-
-
-def plot_route(
-    terrain: Terrain,
-    result: Any,
-    smoothed: Any = None,
-    ax: Axes | None = None,
-    *,
-    legend: bool = True,
-) -> Axes:
-    """:func:`plot_map` with a planned route on top: the grid path of ``result``
-    (anything with ``cells``, n×2 ``(row, col)``, e.g. a ``PlanResult``) and,
-    if given, the smoothed path (anything with ``xy`` in world coordinates)."""
-    cells = np.asarray(getattr(result, "cells", result))
-    ax = _new_axes(ax)
-    if len(cells):
-        plot_map(terrain, ax, start=tuple(cells[0]), goal=tuple(cells[-1]), legend=False)
-        grid = cells_to_plot_xy(terrain, cells)
-        name = getattr(result, "planner", "grid path")
-        from matplotlib import patheffects
-
-        outline = [patheffects.Stroke(linewidth=3.8, foreground="k"), patheffects.Normal()]
-        ax.plot(
-            grid[:, 0], grid[:, 1], "-", color="white", lw=2.2, label=name, path_effects=outline
-        )
-    else:
-        plot_map(terrain, ax, legend=False)
-    if smoothed is not None and len(smoothed.xy):
-        sm = world_to_plot_xy(terrain, smoothed.xy)
-        label = f"smoothed ({getattr(smoothed, 'smoother', 'smoothed')})"
-        ax.plot(sm[:, 0], sm[:, 1], "-", color="#d7191c", lw=1.8, label=label)
-    if legend:
-        _map_legend(terrain, ax)
-    return ax
-
-
-def write_route_figure(
-    path: str | os.PathLike[str], terrain: Terrain, result: Any, smoothed: Any = None
-) -> Path:
-    """Writes :func:`plot_route` as a PNG at ``path`` (atomically); returns the path."""
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(8, 6.5))
-    plot_route(terrain, result, smoothed, fig.add_subplot())
-    return _save(fig, Path(path))
 
 
 def plot_layer(terrain: Terrain, name: str, ax: Axes | None = None) -> Axes:
