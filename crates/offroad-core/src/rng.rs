@@ -20,6 +20,11 @@ impl SplitMix64 {
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^ (z >> 31)
     }
+    /// Skips the next `n` outputs in O(1): the state advances by a fixed
+    /// increment per output, so a stream can be split across threads.
+    pub fn skip(&mut self, n: u64) {
+        self.state = self.state.wrapping_add(n.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    }
     /// A uniform float in `[0, 1)` with 53 random bits.
     pub fn next_f64(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
@@ -39,6 +44,9 @@ mod tests {
             assert_eq!(x.to_bits(), b.next_f64().to_bits());
             assert!((0.0..1.0).contains(&x));
         }
+        let mut c = SplitMix64::new(7);
+        c.skip(1000);
+        assert_eq!(c.next_u64(), a.next_u64());
         // First output of SplitMix64 seeded with 0 (reference value).
         assert_eq!(SplitMix64::new(0).next_u64(), 0xE220_A839_7B1D_CDAF);
     }

@@ -224,22 +224,33 @@ pub fn build_terrain(input: &TerrainInput<'_>, params: &CostParams, seed: u64) -
         },
     );
 
-    let impassable: Vec<bool> = (0..n)
-        .map(|i| {
+    // Impassable (D2, D3): NaN ∪ obstacle ∪ codes 6/7 ∪ water ∪ too steep.
+    let mut impassable = vec![false; n];
+    par::for_row_bands(shape.cols, &mut impassable, |r0, band| {
+        let first = r0 * shape.cols;
+        for (k, b) in band.iter_mut().enumerate() {
+            let i = first + k;
             let z = elevation[i];
-            z.is_nan()
+            *b = z.is_nan()
                 || input.obstacles.is_some_and(|o| o[i])
                 || is_blocking_code(surface[i])
                 || params.water_level_m.is_some_and(|w| z < w)
-                || slope_percent[i] > params.max_gradeability_percent
-        })
-        .collect();
+                || slope_percent[i] > params.max_gradeability_percent;
+        }
+    });
+    // Undulating (D5): passable and above the threshold.
     let measure = match params.undulation_method {
         UndulationMethod::Sigma => &sigma,
         UndulationMethod::Roughness => &roughness,
     };
-    let undulating: Vec<bool> =
-        (0..n).map(|i| !impassable[i] && measure[i] > params.undulation_threshold_m).collect();
+    let mut undulating = vec![false; n];
+    par::for_row_bands(shape.cols, &mut undulating, |r0, band| {
+        let first = r0 * shape.cols;
+        for (k, u) in band.iter_mut().enumerate() {
+            let i = first + k;
+            *u = !impassable[i] && measure[i] > params.undulation_threshold_m;
+        }
+    });
 
     let mut potential = vec![0.0; n];
     compute_potential(shape, cell, &impassable, &undulating, params, PotentialMethod::Auto, &mut potential);

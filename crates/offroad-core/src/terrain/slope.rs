@@ -65,16 +65,38 @@ pub fn compute_slope(
     assert_eq!(theta.len(), shape.len());
     let cols = shape.cols;
     for_row_bands2(cols, slope_percent, theta, |r0, s_band, t_band| {
-        for (k, (s, t)) in s_band.iter_mut().zip(t_band.iter_mut()).enumerate() {
-            let (r, c) = (r0 + k / cols, k % cols);
-            if let Some(z) = slope_window(shape, elevation, r, c) {
+        let band_rows = s_band.len() / cols;
+        for i in 0..band_rows {
+            let r = r0 + i;
+            // Rows r−1, r, r+1, clamped: the border row is replicated (D2).
+            let row = |rr: usize| &elevation[rr * cols..(rr + 1) * cols];
+            let (north, mid, south) = (row(r.saturating_sub(1)), row(r), row((r + 1).min(shape.rows - 1)));
+            let s_row = &mut s_band[i * cols..(i + 1) * cols];
+            let t_row = &mut t_band[i * cols..(i + 1) * cols];
+            for c in 0..cols {
+                let z5 = mid[c];
+                if z5.is_nan() {
+                    s_row[c] = f64::NAN;
+                    t_row[c] = f64::NAN;
+                    continue;
+                }
+                let (w, e) = (c.saturating_sub(1), (c + 1).min(cols - 1));
+                let pick = |v: f64| if v.is_nan() { z5 } else { v };
+                let z = [
+                    pick(north[w]),
+                    pick(north[c]),
+                    pick(north[e]),
+                    pick(mid[w]),
+                    z5,
+                    pick(mid[e]),
+                    pick(south[w]),
+                    pick(south[c]),
+                    pick(south[e]),
+                ];
                 let (fx, fy) = gradient(&z, cell, method);
                 let g = (fx * fx + fy * fy).sqrt();
-                *s = 100.0 * g;
-                *t = g.atan();
-            } else {
-                *s = f64::NAN;
-                *t = f64::NAN;
+                s_row[c] = 100.0 * g;
+                t_row[c] = g.atan();
             }
         }
     });
@@ -84,6 +106,26 @@ pub fn compute_slope(
 #[allow(clippy::float_cmp)] // exact values are the point of these tests
 mod tests {
     use super::*;
+
+    #[test]
+    fn row_pass_matches_window() {
+        let shape = GridShape::new(5, 4);
+        let mut e: Vec<f64> = (0..20).map(|i| f64::from((i * 37 % 11) as u8)).collect();
+        e[6] = f64::NAN;
+        let cell = CellSize::new(1.5, 0.5).unwrap();
+        let (mut s, mut t) = (vec![0.0; 20], vec![0.0; 20]);
+        compute_slope(shape, cell, &e, SlopeMethod::Horn, &mut s, &mut t);
+        for i in 0..20 {
+            let (r, c) = shape.cell(i);
+            match slope_window(shape, &e, r, c) {
+                None => assert!(s[i].is_nan() && t[i].is_nan()),
+                Some(z) => {
+                    let (fx, fy) = gradient(&z, cell, SlopeMethod::Horn);
+                    assert_eq!(s[i], 100.0 * (fx * fx + fy * fy).sqrt());
+                }
+            }
+        }
+    }
 
     #[test]
     fn edges_replicate_and_nan_takes_centre() {

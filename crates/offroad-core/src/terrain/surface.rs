@@ -2,6 +2,7 @@
 //! `f_r` (given or sampled from a seed), `P_surface = C·f_r` and the uphill
 //! penalty `k0`.
 
+use super::par::for_row_bands;
 use crate::params::{CostParams, OBSTACLE_CODE, WATER_CODE};
 use crate::rng::SplitMix64;
 
@@ -62,17 +63,54 @@ pub(crate) fn fill_surface(
             out.rolling_resistance.push(if is_blocking_code(code) { f64::NAN } else { f });
         }
     } else {
-        let mut rng = SplitMix64::new(seed);
-        for &code in out.surface.iter() {
-            let u = rng.next_f64();
-            let fr = match table[usize::from(code)] {
-                Some((lo, hi, _)) => lo + u * (hi - lo),
-                None => f64::NAN,
-            };
-            out.rolling_resistance.push(fr);
-        }
+        out.rolling_resistance.resize(n, 0.0);
+        let surface = &out.surface[..];
+        // One stream in row-major order, cut into bands of cells (a "row" of
+        // one cell); each band skips the stream to its first cell.
+        for_row_bands(1, &mut out.rolling_resistance[..], |first, band| {
+            let mut rng = SplitMix64::new(seed);
+            rng.skip(first as u64);
+            let codes = &surface[first..first + band.len()];
+            for (fr, &code) in band.iter_mut().zip(codes) {
+                let u = rng.next_f64();
+                *fr = match table[usize::from(code)] {
+                    Some((lo, hi, _)) => lo + u * (hi - lo),
+                    None => f64::NAN,
+                };
+            }
+        });
     }
     out.surface_cost.extend(out.rolling_resistance.iter().map(|&f| params.c * f));
     out.slope_penalty
         .extend(out.surface.iter().map(|&code| table[usize::from(code)].map_or(0.0, |(_, _, k0)| k0)));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn banded_sampling_equals_one_sequential_stream() {
+        // Large enough to be cut into bands across threads.
+        let n = 100_003;
+        let params = CostParams::default();
+        let table = class_table(&params);
+        let codes: Vec<u8> = (0..n).map(|i| (i % 8) as u8).collect();
+        let (mut s, mut fr, mut cost, mut k0) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut out = SurfaceLayers {
+            surface: &mut s,
+            rolling_resistance: &mut fr,
+            surface_cost: &mut cost,
+            slope_penalty: &mut k0,
+        };
+        fill_surface(n, Some(&codes), None, &params, &table, 99, &mut out);
+        let mut rng = SplitMix64::new(99);
+        for (i, &code) in codes.iter().enumerate() {
+            let u = rng.next_f64();
+            match table[usize::from(code)] {
+                Some((lo, hi, _)) => assert_eq!(fr[i].to_bits(), (lo + u * (hi - lo)).to_bits()),
+                None => assert!(fr[i].is_nan()),
+            }
+        }
+    }
 }

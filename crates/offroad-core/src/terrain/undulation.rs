@@ -80,13 +80,40 @@ pub fn compute_undulation(
     let cols = shape.cols;
     for_row_bands2(cols, sigma, roughness, |r0, s_band, q_band| {
         let mut pts = Vec::with_capacity(9);
-        for (k, (s, q)) in s_band.iter_mut().zip(q_band.iter_mut()).enumerate() {
-            let (r, c) = (r0 + k / cols, k % cols);
+        let cells = s_band.iter_mut().zip(q_band.iter_mut());
+        // (r, c) advance with the cells: no division per cell.
+        let (mut r, mut c) = (r0, 0);
+        for (s, q) in cells {
+            let (rc, cc) = (r, c);
+            c += 1;
+            if c == cols {
+                c = 0;
+                r += 1;
+            }
+            let (r, c) = (rc, cc);
             let z5 = elevation[r * cols + c];
             if z5.is_nan() {
                 *s = f64::NAN;
                 *q = f64::NAN;
                 continue;
+            }
+            if r > 0 && c > 0 && r + 1 < shape.rows && c + 1 < cols {
+                let at = |rr: usize, cc: usize| elevation[rr * cols + cc] - z5;
+                let d = [
+                    at(r - 1, c - 1),
+                    at(r - 1, c),
+                    at(r - 1, c + 1),
+                    at(r, c - 1),
+                    0.0,
+                    at(r, c + 1),
+                    at(r + 1, c - 1),
+                    at(r + 1, c),
+                    at(r + 1, c + 1),
+                ];
+                if d.iter().all(|v| !v.is_nan()) {
+                    (*s, *q) = full_window_stats(&d);
+                    continue;
+                }
             }
             pts.clear();
             for dr in -1isize..=1 {
@@ -106,10 +133,45 @@ pub fn compute_undulation(
     });
 }
 
+/// [`window_stats`] of a complete 3×3 window `d` (row-major, `Z1..Z9`) in
+/// closed form. On the full grid of offsets `Σx = Σy = Σxy = 0`,
+/// `Σx² = 6dx²`, `Σy² = 6dy²`, so the plane's slopes are
+/// `b·dx = (east − west)/6` and `c·dy = (south − north)/6` (column and row
+/// sums of `d`) and the cell size drops out of the residuals.
+#[inline]
+pub fn full_window_stats(d: &[f64; 9]) -> (f64, f64) {
+    let mz = d.iter().sum::<f64>() / 9.0;
+    let ew = ((d[2] + d[5] + d[8]) - (d[0] + d[3] + d[6])) / 6.0;
+    let sn = ((d[6] + d[7] + d[8]) - (d[0] + d[1] + d[2])) / 6.0;
+    let (mut szz, mut ss) = (0.0, 0.0);
+    for (k, &v) in d.iter().enumerate() {
+        let w = v - mz;
+        let (dr, dc) = ((k / 3) as f64 - 1.0, (k % 3) as f64 - 1.0);
+        let res = w - dc * ew - dr * sn;
+        szz += w * w;
+        ss += res * res;
+    }
+    ((szz / 9.0).sqrt(), (ss / 9.0).sqrt())
+}
+
 #[cfg(test)]
 #[allow(clippy::float_cmp)] // exact values are the point of these tests
 mod tests {
     use super::*;
+
+    #[test]
+    fn closed_form_matches_general_fit() {
+        let mut rng = crate::rng::SplitMix64::new(3);
+        for _ in 0..200 {
+            let (dx, dy) = (0.2 + 3.0 * rng.next_f64(), 0.2 + 3.0 * rng.next_f64());
+            let d: [f64; 9] = std::array::from_fn(|_| 5.0 * rng.next_f64() - 2.5);
+            let pts: Vec<_> =
+                (0..9).map(|k| (((k % 3) as f64 - 1.0) * dx, ((k / 3) as f64 - 1.0) * dy, d[k])).collect();
+            let (s1, q1) = full_window_stats(&d);
+            let (s2, q2) = window_stats(&pts);
+            assert!((s1 - s2).abs() < 1e-12 && (q1 - q2).abs() < 1e-12);
+        }
+    }
 
     #[test]
     fn hand_checked_stats() {
