@@ -406,3 +406,31 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    /// The FFT path agrees with the direct sum on random maps, cell sizes,
+    /// radii and tile sizes (one tile, many tiles, kernel wider than a tile).
+    #[test]
+    fn fft_potential_matches_direct(
+        rows in 2usize..45, cols in 2usize..45, seed in any::<u64>(),
+        dx in 0.5f64..2.0, dy in 0.5f64..2.0, rho_obs_m in 0.5f64..12.0, rho_und_m in 0.5f64..6.0,
+        tile_pow in 3u32..6, density in 0.0f64..0.2,
+    ) {
+        let shape = GridShape::new(rows, cols);
+        let cell = CellSize::new(dx, dy).unwrap();
+        let p = CostParams { rho_obs_m, rho_und_m, ..CostParams::default() };
+        let mut rng = SplitMix64::new(seed);
+        let imp: Vec<bool> = (0..shape.len()).map(|_| rng.next_f64() < density).collect();
+        let und: Vec<bool> = imp.iter().map(|&b| !b && rng.next_f64() < density).collect();
+        let (mut fast, mut slow) = (vec![f64::NAN; shape.len()], vec![f64::NAN; shape.len()]);
+        compute_potential(shape, cell, &imp, &und, &p, PotentialMethod::Fft { tile: 1 << tile_pow }, &mut fast);
+        compute_potential(shape, cell, &imp, &und, &p, PotentialMethod::Direct, &mut slow);
+        for (f, s) in fast.iter().zip(&slow) {
+            prop_assert!((f - s).abs() <= 1e-6 && *f >= 0.0, "{} vs {}", f, s);
+        }
+        if imp.iter().chain(&und).all(|&b| !b) {
+            prop_assert!(fast.iter().all(|&v| v == 0.0));
+        }
+    }
+}
