@@ -1,7 +1,7 @@
 //! Times `build_terrain` on a synthetic DEM and reports peak memory.
 //!
 //! `cargo run --release --example terrain_bench -- 4096 [runs]`
-//! prints one line per run: side, seconds, peak RSS bytes per cell (Linux
+//! prints one line per run: side, wall and CPU seconds, peak RSS bytes per cell (Linux
 //! `VmHWM`, which includes the DEM itself and the process baseline).
 
 use offroad_core::rng::SplitMix64;
@@ -13,6 +13,17 @@ fn peak_rss_bytes() -> Option<u64> {
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb * 1024)
+}
+
+/// User + system CPU seconds of this process so far (Linux `/proc/self/stat`,
+/// 100 ticks per second).
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let after_name = stat.rsplit(')').next().unwrap_or("");
+    let fields: Vec<&str> = after_name.split_whitespace().collect();
+    let tick = |i: usize| fields.get(i).and_then(|f| f.parse::<f64>().ok()).unwrap_or(f64::NAN);
+    // Fields 14 (utime) and 15 (stime) of stat(5); `after_name` starts at field 3.
+    (tick(11) + tick(12)) / 100.0
 }
 
 fn main() {
@@ -44,14 +55,15 @@ fn main() {
         stages(shape, input.cell, &elevation, &obstacles);
     }
     for _ in 0..runs {
-        let t0 = Instant::now();
+        let (t0, c0) = (Instant::now(), cpu_seconds());
         let t = build_terrain(&input, &params, 7).expect("valid input");
         let secs = t0.elapsed().as_secs_f64();
+        let cpu = cpu_seconds() - c0;
         let imp = t.impassable.iter().filter(|&&b| b).count();
         let und = t.undulating.iter().filter(|&&b| b).count();
         let rss = peak_rss_bytes().map_or(f64::NAN, |b| b as f64 / shape.len() as f64);
         println!(
-            "side {side}: {secs:.3} s, peak RSS {rss:.1} B/cell, impassable {imp}, undulating {und}, estimate {} B",
+            "side {side}: {secs:.3} s wall, {cpu:.2} s cpu, peak RSS {rss:.1} B/cell, impassable {imp}, undulating {und}, estimate {} B",
             offroad_core::terrain::estimate_bytes(shape)
         );
     }

@@ -197,7 +197,12 @@ pub fn build_terrain(input: &TerrainInput<'_>, params: &CostParams, seed: u64) -
     validate::validate_input(input, &table)?;
     let (shape, cell) = (input.shape, input.cell);
     let n = shape.len();
-    let elevation = input.elevation.to_vec();
+    // The copy is made in parallel bands: first touch of fresh pages is
+    // costly, so no full layer is written by one thread alone.
+    let mut elevation = vec![0.0; n];
+    par::for_row_bands(shape.cols, &mut elevation, |r0, band| {
+        band.copy_from_slice(&input.elevation[r0 * shape.cols..r0 * shape.cols + band.len()]);
+    });
 
     let mut slope_percent = vec![0.0; n];
     let mut theta = vec![0.0; n];

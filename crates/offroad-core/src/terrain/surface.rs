@@ -2,7 +2,7 @@
 //! `f_r` (given or sampled from a seed), `P_surface = C·f_r` and the uphill
 //! penalty `k0`.
 
-use super::par::for_row_bands;
+use super::par::{for_row_bands, for_row_bands2};
 use crate::params::{CostParams, OBSTACLE_CODE, WATER_CODE};
 use crate::rng::SplitMix64;
 
@@ -80,9 +80,16 @@ pub(crate) fn fill_surface(
             }
         });
     }
-    out.surface_cost.extend(out.rolling_resistance.iter().map(|&f| params.c * f));
-    out.slope_penalty
-        .extend(out.surface.iter().map(|&code| table[usize::from(code)].map_or(0.0, |(_, _, k0)| k0)));
+    // C·f_r and k0, in parallel bands (first touch of two full layers).
+    let (fr, codes) = (&out.rolling_resistance[..], &out.surface[..]);
+    out.surface_cost.resize(n, 0.0);
+    out.slope_penalty.resize(n, 0.0);
+    for_row_bands2(1, &mut out.surface_cost[..], &mut out.slope_penalty[..], |first, cost, k0| {
+        for (k, (pc, pk)) in cost.iter_mut().zip(k0.iter_mut()).enumerate() {
+            *pc = params.c * fr[first + k];
+            *pk = table[usize::from(codes[first + k])].map_or(0.0, |(_, _, k0)| k0);
+        }
+    });
 }
 
 #[cfg(test)]
