@@ -10,6 +10,7 @@ pub mod slope;
 pub mod undulation;
 
 mod fft;
+mod kernel;
 mod par;
 mod surface;
 mod validate;
