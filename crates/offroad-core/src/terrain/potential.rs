@@ -219,11 +219,13 @@ impl FftJob<'_> {
         let half = Complex64::new(0.5, 0.0);
         let minus_half_i = Complex64::new(0.0, -0.5);
         for kc in 0..nc {
-            let nkc = (nc - kc) % nc;
+            // −k modulo the tile, without a division per element.
+            let nkc = if kc == 0 { 0 } else { nc - kc };
             for kr in 0..nr {
                 let idx = kc * nr + kr;
                 let x = ws.spec[idx];
-                let xn = ws.spec[nkc * nr + (nr - kr) % nr].conj();
+                let nkr = if kr == 0 { 0 } else { nr - kr };
+                let xn = ws.spec[nkc * nr + nkr].conj();
                 let a = (x + xn) * half;
                 let b = (x - xn) * minus_half_i;
                 ws.tile[idx] = a * self.spec_o[idx] + b * self.spec_u[idx];
