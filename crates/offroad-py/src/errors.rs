@@ -22,6 +22,7 @@ create_exception!(offroad, TooLargeError, OffroadError, "The input is too large 
 create_exception!(offroad, InternalError, OffroadError, "A bug in offroad: please report it.");
 
 /// Converts a core error into the Python exception of its variant.
+#[allow(clippy::needless_pass_by_value)] // consumed by `guard`'s `map_err`
 pub fn to_py(err: CoreError) -> PyErr {
     let msg = err.to_string();
     match err {

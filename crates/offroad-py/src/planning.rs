@@ -39,21 +39,19 @@ pub fn plan_options(obj: &Bound<'_, PyAny>) -> PyResult<PlanOptions> {
 
 fn cell_arg(what: &str, c: (i64, i64), shape: GridShape) -> PyResult<Cell> {
     let inside = |v: i64, n: usize| usize::try_from(v).ok().filter(|&u| u < n);
-    match (inside(c.0, shape.rows), inside(c.1, shape.cols)) {
-        (Some(r), Some(col)) => Ok((r, col)),
-        _ => {
-            let msg =
-                format!("{what} {c:?} is outside the map of {} rows x {} columns", shape.rows, shape.cols);
-            Err(if what == "start" {
-                crate::errors::StartOutsideMapError::new_err(msg)
-            } else {
-                crate::errors::GoalOutsideMapError::new_err(msg)
-            })
-        }
+    if let (Some(r), Some(col)) = (inside(c.0, shape.rows), inside(c.1, shape.cols)) {
+        Ok((r, col))
+    } else {
+        let msg = format!("{what} {c:?} is outside the map of {} rows x {} columns", shape.rows, shape.cols);
+        Err(if what == "start" {
+            crate::errors::StartOutsideMapError::new_err(msg)
+        } else {
+            crate::errors::GoalOutsideMapError::new_err(msg)
+        })
     }
 }
 
-fn result_dict<'py>(py: Python<'py>, r: PlanResult, shape: GridShape) -> PyResult<Bound<'py, PyDict>> {
+fn result_dict(py: Python<'_>, r: PlanResult, shape: GridShape) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     let n = r.cells.len();
     let mut flat = Vec::with_capacity(2 * n);
@@ -61,7 +59,8 @@ fn result_dict<'py>(py: Python<'py>, r: PlanResult, shape: GridShape) -> PyResul
         flat.push(a as i64);
         flat.push(b as i64);
     }
-    let cells = Array2::from_shape_vec((n, 2), flat).map_err(|e| InvalidInputError::new_err(e.to_string()))?;
+    let cells =
+        Array2::from_shape_vec((n, 2), flat).map_err(|e| InvalidInputError::new_err(e.to_string()))?;
     d.set_item("cells", cells.into_pyarray(py))?;
     d.set_item("search_nodes", r.search_nodes)?;
     d.set_item("forward_nodes", r.forward_nodes)?;
@@ -138,6 +137,7 @@ pub fn plan_on_costmap<'py>(
     let shape = GridShape::new(s[0], s[1]);
     let data = slice2(&cost, "cost")?;
     let (start, goal) = (cell_arg("start", start, shape)?, cell_arg("goal", goal, shape)?);
-    let r = py.detach(|| guard(|| planners::plan_on_costmap(data, shape, start, goal, corner_cutting, &opts)))?;
+    let r =
+        py.detach(|| guard(|| planners::plan_on_costmap(data, shape, start, goal, corner_cutting, &opts)))?;
     result_dict(py, r, shape)
 }

@@ -24,7 +24,7 @@ pub struct Layers<'py> {
     cell: CellSize,
 }
 
-impl<'py> Layers<'py> {
+impl Layers<'_> {
     fn view(&self) -> PyResult<TerrainView<'_>> {
         let s = self.elevation.shape();
         TerrainView::new(
@@ -41,7 +41,10 @@ impl<'py> Layers<'py> {
     }
 }
 
-fn field<'py, T: pyo3::conversion::FromPyObjectOwned<'py>>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<T> {
+fn field<'py, T: pyo3::conversion::FromPyObjectOwned<'py>>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<T> {
     obj.getattr(name)?.extract::<T>().map_err(Into::into)
 }
 
@@ -74,13 +77,14 @@ fn kind_name(k: ViolationKind) -> &'static str {
     }
 }
 
-fn array1<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyAny> {
+fn array1(py: Python<'_>, v: Vec<f64>) -> Bound<'_, PyAny> {
     v.into_pyarray(py).into_any()
 }
 
 fn cells_array<'py>(py: Python<'py>, cells: &[Cell]) -> PyResult<Bound<'py, PyAny>> {
     let flat: Vec<i64> = cells.iter().flat_map(|&(r, c)| [r as i64, c as i64]).collect();
-    let a = Array2::from_shape_vec((cells.len(), 2), flat).map_err(|e| InvalidInputError::new_err(e.to_string()))?;
+    let a = Array2::from_shape_vec((cells.len(), 2), flat)
+        .map_err(|e| InvalidInputError::new_err(e.to_string()))?;
     Ok(a.into_pyarray(py).into_any())
 }
 
@@ -125,7 +129,8 @@ pub fn smooth_path<'py>(
         cost_ratio_max: field(smooth_params, "cost_ratio_max")?,
         g2_start_kappa_fraction: field(smooth_params, "g2_start_kappa_fraction")?,
     };
-    let r = py.detach(|| guard(|| smooth::smooth_path(&view, &path, &vehicle, smoother, &filter, &params)))?;
+    let r =
+        py.detach(|| guard(|| smooth::smooth_path(&view, &path, &vehicle, smoother, &filter, &params)))?;
     let d = PyDict::new(py);
     d.set_item("key_cells", cells_array(py, &r.key_cells)?)?;
     d.set_item("x", array1(py, r.x))?;
@@ -143,7 +148,7 @@ pub fn smooth_path<'py>(
     Ok(d)
 }
 
-fn metrics_dict<'py>(py: Python<'py>, m: PathMetrics) -> PyResult<Bound<'py, PyDict>> {
+fn metrics_dict(py: Python<'_>, m: PathMetrics) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("length_2d_m", m.length_2d_m)?;
     d.set_item("length_3d_m", m.length_3d_m)?;
