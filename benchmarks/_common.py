@@ -89,6 +89,7 @@ def metadata(seed: int, quick: bool) -> dict[str, Any]:
         "scipy": scipy.__version__,
         "offroad": offroad.__version__,
         "platform": platform.platform(),
+        "load_average_1_5_15": list(os.getloadavg()),
     }
 
 

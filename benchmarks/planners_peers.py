@@ -24,12 +24,23 @@ MOVES = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 
 
 def make_raster(n: int, seed: int, blocked_fraction: float = 0.1) -> np.ndarray:
-    """An n×n cost raster: float32-exact costs in [1, 10], ~10 % inf, corners open."""
-    rng = np.random.default_rng(seed)
-    cost = rng.uniform(1.0, 10.0, (n, n)).astype(np.float32).astype(np.float64)
-    cost[rng.random((n, n)) < blocked_fraction] = np.inf
-    cost[0, 0] = cost[-1, -1] = 1.0
-    return cost
+    """An n×n cost raster: float32-exact costs in [1, 10], ~10 % inf, corners open.
+
+    The 2×2 corner blocks are opened, and the raster is redrawn (seed + 1, …)
+    until start and goal share a 4-connected open component, so that every
+    model (with or without corner cutting) has a path.
+    """
+    from scipy import ndimage
+
+    for attempt in range(100):
+        rng = np.random.default_rng(seed + 7919 * attempt)
+        cost = rng.uniform(1.0, 10.0, (n, n)).astype(np.float32).astype(np.float64)
+        cost[rng.random((n, n)) < blocked_fraction] = np.inf
+        cost[:2, :2] = cost[-2:, -2:] = 1.0
+        labels, _ = ndimage.label(np.isfinite(cost))
+        if labels[0, 0] == labels[-1, -1]:
+            return cost
+    raise RuntimeError("no connected raster in 100 draws")
 
 
 def build_csr(cost: np.ndarray, model: str, corner_cutting: bool):
