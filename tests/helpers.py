@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -12,8 +13,15 @@ SHARED = REPO.parent / "shared"
 MOVINGAI = SHARED / "benchmarks" / "movingai"
 
 
-def random_terrain(rng: np.random.Generator, rows: int, cols: int, dx: float = 1.0, dy: float = 1.0,
-                   obstacle_fraction: float = 0.2, relief_m: float = 2.0):
+def random_terrain(
+    rng: np.random.Generator,
+    rows: int,
+    cols: int,
+    dx: float = 1.0,
+    dy: float = 1.0,
+    obstacle_fraction: float = 0.2,
+    relief_m: float = 2.0,
+):
     """A small random Terrain: smooth-ish relief, random obstacles, random surfaces."""
     import offroad
 
@@ -22,9 +30,9 @@ def random_terrain(rng: np.random.Generator, rows: int, cols: int, dx: float = 1
     obstacles = rng.random((rows, cols)) < obstacle_fraction
     surface = rng.integers(0, 6, size=(rows, cols))
     dem = offroad.Dem(z, cell_size_m=(dx, dy))
-    return offroad.Terrain(dem, surface=surface, obstacles=obstacles, seed=int(rng.integers(1 << 30)))
-
-
+    return offroad.Terrain(
+        dem, surface=surface, obstacles=obstacles, seed=int(rng.integers(1 << 30))
+    )
 
 
 # --- An independent reference for the grid search (DESIGN D4, D10) -------------------------
@@ -44,7 +52,12 @@ def crossed_cells(dr: int, dc: int) -> list[tuple[int, int]]:
             # Liang-Barsky clip of p(t) = t·(dr, dc), t in [0, 1], to the closed square.
             t0, t1 = 0.0, 1.0
             ok = True
-            for p, q in ((-dr, 0 - (r - 0.5)), (dr, (r + 0.5) - 0), (-dc, 0 - (c - 0.5)), (dc, (c + 0.5) - 0)):
+            for p, q in (
+                (-dr, 0 - (r - 0.5)),
+                (dr, (r + 0.5) - 0),
+                (-dc, 0 - (c - 0.5)),
+                (dc, (c + 0.5) - 0),
+            ):
                 if p == 0:
                     if q < 0:
                         ok = False
@@ -77,7 +90,9 @@ def d4_cost(terrain, a, b, risk_weight: float = 0.0) -> float:
     return float(cost + risk_weight * terrain.potential[b] * d)
 
 
-def dijkstra_reference(terrain, start, goal, neighbourhood: int = 24, risk_weight: float = 0.0) -> float:
+def dijkstra_reference(
+    terrain, start, goal, neighbourhood: int = 24, risk_weight: float = 0.0
+) -> float:
     """Plain Dijkstra (scipy.sparse.csgraph) on the directed D4 edge costs."""
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import dijkstra
@@ -105,11 +120,11 @@ def check_path(terrain, result, long_moves: bool) -> None:
     """Invariants of every found path (issue 3, item 7)."""
     cells = [tuple(map(int, c)) for c in result.cells]
     imp = terrain.impassable
-    for a, b in zip(cells, cells[1:], strict=False):
+    for a, b in itertools.pairwise(cells):
         dr, dc = b[0] - a[0], b[1] - a[1]
         step = max(abs(dr), abs(dc))
         assert step >= 1, f"repeated cell {a}"
         assert step <= (2 if long_moves else 1), f"move {a}->{b} not allowed for {result.planner}"
         assert move_allowed(imp, a, b), f"move {a}->{b} crosses an impassable cell or cuts a corner"
-    total = sum(d4_cost(terrain, a, b) for a, b in zip(cells, cells[1:], strict=False))
+    total = sum(d4_cost(terrain, a, b) for a, b in itertools.pairwise(cells))
     assert np.isclose(result.terrain_cost, total, rtol=1e-9, atol=1e-9)

@@ -7,17 +7,21 @@ import subprocess
 import sys
 
 import numpy as np
-import pytest
-
 import offroad
+import pytest
 from offroad import routes
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
 def run(*args, cwd=None, check_rc=None):
-    p = subprocess.run([sys.executable, "-m", "offroad", *map(str, args)], capture_output=True, text=True,
-                       cwd=cwd, timeout=600)
+    p = subprocess.run(
+        [sys.executable, "-m", "offroad", *map(str, args)],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=600,
+    )
     if check_rc is not None:
         assert p.returncode == check_rc, (p.returncode, p.stdout, p.stderr)
     return p
@@ -28,15 +32,22 @@ def jacksboro_tif(tmp_path_factory):
     """The Jacksboro fault DEM shipped with matplotlib (3 arc-second cells, row 0 north),
     written as a georeferenced GeoTIFF in geographic coordinates."""
     import rasterio
-    from matplotlib import cbook
     from affine import Affine
+    from matplotlib import cbook
 
     f = cbook.get_sample_data("jacksboro_fault_dem.npz")
     z = np.asarray(f["elevation"])
     west, north = float(f["xmin"]), max(float(f["ymin"]), float(f["ymax"]))
     path = tmp_path_factory.mktemp("dem") / "jacksboro.tif"
-    profile = {"driver": "GTiff", "height": z.shape[0], "width": z.shape[1], "count": 1, "dtype": z.dtype,
-               "crs": "EPSG:4326", "transform": Affine(float(f["dx"]), 0.0, west, 0.0, -float(f["dy"]), north)}
+    profile = {
+        "driver": "GTiff",
+        "height": z.shape[0],
+        "width": z.shape[1],
+        "count": 1,
+        "dtype": z.dtype,
+        "crs": "EPSG:4326",
+        "transform": Affine(float(f["dx"]), 0.0, west, 0.0, -float(f["dy"]), north),
+    }
     with rasterio.open(path, "w", **profile) as dst:
         dst.write(z, 1)
     return path
@@ -76,8 +87,22 @@ def test_plan_on_a_geotiff(tmp_path, jacksboro_tif):
     rows, cols = dem.shape
     start, goal = (5, 5), (rows - 6, cols - 6)
     out, csv = tmp_path / "route.geojson", tmp_path / "route.csv"
-    p = run("plan", jacksboro_tif, "--start", f"{start[0]},{start[1]}", "--goal", f"{goal[0]},{goal[1]}",
-            "--undulation-method", "roughness", "--out", out, "--csv", csv, "--json", check_rc=0)
+    p = run(
+        "plan",
+        jacksboro_tif,
+        "--start",
+        f"{start[0]},{start[1]}",
+        "--goal",
+        f"{goal[0]},{goal[1]}",
+        "--undulation-method",
+        "roughness",
+        "--out",
+        out,
+        "--csv",
+        csv,
+        "--json",
+        check_rc=0,
+    )
     jsonschema.validate(json.loads(p.stdout), routes.schema("plan"))
     gj = json.loads(out.read_text())
     assert gj["type"] == "FeatureCollection" and "4326" in gj["crs"]["properties"]["name"]
@@ -97,8 +122,18 @@ def test_plan_on_a_geotiff(tmp_path, jacksboro_tif):
     assert lines[0] == "s_m,x,y,z_m,heading_rad,curvature_per_m" and len(lines) > 10
     # The same start and goal given as world coordinates and as lon/lat.
     (sx, sy), (gx, gy) = ends
-    q = run("plan", jacksboro_tif, "--start-xy", f"{sx},{sy}", "--goal-lonlat", f"{gx},{gy}", "--json",
-            "--undulation-method", "roughness", check_rc=0)
+    q = run(
+        "plan",
+        jacksboro_tif,
+        "--start-xy",
+        f"{sx},{sy}",
+        "--goal-lonlat",
+        f"{gx},{gy}",
+        "--json",
+        "--undulation-method",
+        "roughness",
+        check_rc=0,
+    )
     assert json.loads(q.stdout)["path"]["cells"][0] == list(start)
 
 
@@ -138,8 +173,17 @@ def test_blocked_start_exits_1(tmp_path):
     np.save(tmp_path / "flat.npy", z)
     dem = offroad.load_dem(tmp_path / "flat.npy")
     offroad.io.write_geotiff(tmp_path / "obst.tif", obstacles, dem)
-    p = run("plan", tmp_path / "flat.npy", "--obstacles", tmp_path / "obst.tif", "--start", "2,2", "--goal", "8,8",
-            "--json")
+    p = run(
+        "plan",
+        tmp_path / "flat.npy",
+        "--obstacles",
+        tmp_path / "obst.tif",
+        "--start",
+        "2,2",
+        "--goal",
+        "8,8",
+        "--json",
+    )
     assert p.returncode == 1
     doc = json.loads(p.stdout)
     assert doc["found"] is False and doc["reason"] == "start_blocked"

@@ -3,9 +3,8 @@
 import dataclasses
 import re
 
-import pytest
-
 import offroad
+import pytest
 from offroad import _core
 from offroad.config import PAPER_SURFACES, CostParams, SurfaceClass, Vehicle
 
@@ -32,7 +31,9 @@ def _rust_fields(struct: str) -> dict[str, str]:
     return fields
 
 
-@pytest.mark.parametrize(("py_cls", "rust_name"), [(CostParams, "CostParams"), (Vehicle, "Vehicle")])
+@pytest.mark.parametrize(
+    ("py_cls", "rust_name"), [(CostParams, "CostParams"), (Vehicle, "Vehicle")]
+)
 def test_field_names_match_rust(py_cls, rust_name):
     py_names = [f.name for f in dataclasses.fields(py_cls)]
     assert py_names == list(_rust_fields(rust_name))
@@ -41,14 +42,25 @@ def test_field_names_match_rust(py_cls, rust_name):
 def test_defaults_match_rust():
     rust = _rust_fields("CostParams")
     py = CostParams()
-    for name in ("c", "k", "epsilon", "rho_obs_m", "rho_und_m", "undulation_threshold_m", "max_gradeability_percent"):
+    for name in (
+        "c",
+        "k",
+        "epsilon",
+        "rho_obs_m",
+        "rho_und_m",
+        "undulation_threshold_m",
+        "max_gradeability_percent",
+    ):
         assert float(rust[name]) == getattr(py, name), name
     assert rust["water_level_m"] == "None" and py.water_level_m is None
     assert int(rust["default_surface"]) == py.default_surface
     assert rust["slope_method"].lower() == py.slope_method
     assert rust["undulation_method"].lower() == py.undulation_method
     # Table 1 as the Rust default holds it.
-    rows = re.findall(r'SurfaceClass \{ name: "(\w+)", code: (\d+), fr_min: ([\d.e-]+), fr_max: ([\d.e-]+), k0: ([\d.]+) \}', rust["surfaces"])
+    rows = re.findall(
+        r'SurfaceClass \{ name: "(\w+)", code: (\d+), fr_min: ([\d.e-]+), fr_max: ([\d.e-]+), k0: ([\d.]+) \}',
+        rust["surfaces"],
+    )
     assert [(n, int(c), float(a), float(b), float(k)) for n, c, a, b, k in rows] == [
         (s.name, s.code, s.fr_min, s.fr_max, s.k0) for s in PAPER_SURFACES
     ]
@@ -59,7 +71,14 @@ def test_defaults_match_rust():
 
 def test_paper_values():
     p = CostParams()
-    assert (p.c, p.k, p.epsilon, p.rho_obs_m, p.rho_und_m, p.undulation_threshold_m) == (100, 1, 0.001, 20, 8, 0.5)
+    assert (p.c, p.k, p.epsilon, p.rho_obs_m, p.rho_und_m, p.undulation_threshold_m) == (
+        100,
+        1,
+        0.001,
+        20,
+        8,
+        0.5,
+    )
     assert p.max_gradeability_percent == 40
     assert [s.k0 for s in p.surfaces] == [5, 12, 23, 29, 40, 110]
     assert Vehicle().max_curvature_per_m == 0.15

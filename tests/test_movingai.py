@@ -6,15 +6,17 @@ no corner cutting) are reproduced by `astar-2d` on a flat unit-cost terrain and 
 from __future__ import annotations
 
 import numpy as np
+import offroad
 import pytest
 
-import offroad
 from tests.helpers import MOVINGAI
 
 MAPS = ["dao/arena2", "maze/maze512-1-0", "random/random512-10-0", "room/8room_000"]
 PER_MAP = 75  # 300 scenarios in all, spread over the buckets
 
-pytestmark = pytest.mark.skipif(not MOVINGAI.is_dir(), reason="shared MovingAI benchmarks not present")
+pytestmark = pytest.mark.skipif(
+    not MOVINGAI.is_dir(), reason="shared MovingAI benchmarks not present"
+)
 
 
 def read_map(path):

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import itertools
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
+import offroad
 import pytest
 
-import offroad
 from tests.helpers import check_path, d4_cost, dijkstra_reference, random_terrain
 
 LONG_MOVES = {"ta-bvns": True, "optimal": True}
@@ -58,7 +59,10 @@ def test_optimal_8_connected_and_with_risk(seed):
 def test_every_planner_on_the_paper_maps(paper_scenarios, capsys):
     rows = []
     for size, sc in paper_scenarios.items():
-        results = {name: offroad.plan(sc.terrain, sc.start, sc.goal, planner=name) for name in offroad.PLANNERS}
+        results = {
+            name: offroad.plan(sc.terrain, sc.start, sc.goal, planner=name)
+            for name in offroad.PLANNERS
+        }
         for name, r in results.items():
             check_path(sc.terrain, r, long_moves=LONG_MOVES.get(name, False))
             assert tuple(r.cells[0]) == sc.start and tuple(r.cells[-1]) == sc.goal
@@ -79,8 +83,13 @@ def test_mechanisms_can_be_switched_off(paper_scenarios):
     sc = paper_scenarios[100]
     base = offroad.plan(sc.terrain, sc.start, sc.goal, planner="ta-bvns")
     plain = offroad.plan(
-        sc.terrain, sc.start, sc.goal, planner="ta-bvns",
-        bidirectional=False, variable_neighbourhood=False, exponential_weighting=False,
+        sc.terrain,
+        sc.start,
+        sc.goal,
+        planner="ta-bvns",
+        bidirectional=False,
+        variable_neighbourhood=False,
+        exponential_weighting=False,
     )
     ta = offroad.plan(sc.terrain, sc.start, sc.goal, planner="ta-astar")
     # All three mechanisms off is exactly TA-A*.
@@ -88,7 +97,9 @@ def test_mechanisms_can_be_switched_off(paper_scenarios):
     np.testing.assert_array_equal(plain.cells, ta.cells)
     assert plain.backward_nodes == 0 and plain.meeting_cell is None
     assert base.backward_nodes > 0
-    no_vn = offroad.plan(sc.terrain, sc.start, sc.goal, planner="ta-bvns", variable_neighbourhood=False)
+    no_vn = offroad.plan(
+        sc.terrain, sc.start, sc.goal, planner="ta-bvns", variable_neighbourhood=False
+    )
     steps = np.abs(np.diff(no_vn.cells, axis=0)).max()
     assert steps == 1
 
@@ -97,7 +108,7 @@ def test_terrain_cost_is_the_sum_of_d4(paper_scenarios):
     sc = paper_scenarios[50]
     r = offroad.plan(sc.terrain, sc.start, sc.goal, planner="ta-bvns")
     cells = [tuple(map(int, c)) for c in r.cells]
-    total = sum(d4_cost(sc.terrain, a, b) for a, b in zip(cells, cells[1:], strict=False))
+    total = sum(d4_cost(sc.terrain, a, b) for a, b in itertools.pairwise(cells))
     assert r.terrain_cost == pytest.approx(total, rel=1e-12)
     assert r.cost_J == pytest.approx(total, rel=1e-12)  # risk_weight = 0
 
@@ -156,7 +167,9 @@ def test_plan_on_costmap_model_and_errors():
     assert r2.cost_J == pytest.approx(2 * np.sqrt(2))
     cut = np.ones((2, 2))
     cut[0, 1] = np.nan
-    assert offroad.plan_on_costmap(cut, (0, 0), (1, 1), corner_cutting=True).cost_J == pytest.approx(np.sqrt(2))
+    assert offroad.plan_on_costmap(
+        cut, (0, 0), (1, 1), corner_cutting=True
+    ).cost_J == pytest.approx(np.sqrt(2))
     assert offroad.plan_on_costmap(cut, (0, 0), (1, 1)).cost_J == pytest.approx(2.0)
     with pytest.raises(offroad.InvalidInputError, match="negative"):
         offroad.plan_on_costmap(-np.ones((3, 3)), (0, 0), (2, 2))

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
+import offroad
 import pytest
 
-import offroad
 from tests.helpers import random_terrain
 
 
@@ -14,7 +14,9 @@ def recheck(terrain, sp, vehicle, clearance_cells=1.0):
     dx, dy = terrain.cell_size_m
     x0, y0 = terrain.dem.origin
     cells = terrain.dem.xy_to_cell(sp.xy)
-    assert not terrain.impassable[cells[:, 0], cells[:, 1]].any(), "a sample lies on an impassable cell"
+    assert not terrain.impassable[cells[:, 0], cells[:, 1]].any(), (
+        "a sample lies on an impassable cell"
+    )
     assert np.abs(sp.curvature).max() <= vehicle.max_curvature_per_m * (1 + 1e-9)
     blocked = np.argwhere(terrain.impassable)
     if len(blocked):
@@ -22,7 +24,9 @@ def recheck(terrain, sp, vehicle, clearance_cells=1.0):
         cy = y0 - (blocked[:, 0] + 0.5) * dy
         for x, y in sp.xy[:: max(1, len(sp.xy) // 400)]:
             d = np.hypot(cx - x, cy - y).min()
-            assert d >= clearance_cells * max(dx, dy) - 1e-9, "a sample is closer than the clearance"
+            assert d >= clearance_cells * max(dx, dy) - 1e-9, (
+                "a sample is closer than the clearance"
+            )
     steps = np.hypot(*np.diff(sp.xy, axis=0).T)
     assert steps.max() <= 0.1 + 1e-9
     np.testing.assert_allclose(np.diff(sp.s), steps, rtol=1e-6, atol=1e-9)
@@ -76,7 +80,9 @@ def test_corner_in_a_one_cell_corridor_reports_a_violation():
     assert not sp.feasible
     assert sp.violations
     cells = t.dem.xy_to_cell(sp.xy)
-    assert not t.impassable[cells[:, 0], cells[:, 1]].any(), "the smoothed path must not pass through a wall"
+    assert not t.impassable[cells[:, 0], cells[:, 1]].any(), (
+        "the smoothed path must not pass through a wall"
+    )
 
 
 def test_staircase_turn_angles():

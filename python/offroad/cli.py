@@ -31,25 +31,42 @@ class _Parser(argparse.ArgumentParser):
 
 def _add_terrain_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("terrain model")
-    g.add_argument("--seed", type=int, default=0, help="seed of the sampled rolling resistance (default 0)")
     g.add_argument(
-        "--water-level-m", type=float, default=None, help="cells below this elevation are water (default: off)"
+        "--seed", type=int, default=0, help="seed of the sampled rolling resistance (default 0)"
     )
     g.add_argument(
-        "--max-slope-percent", type=float, default=None, help="max gradeability, percent (default 40)"
+        "--water-level-m",
+        type=float,
+        default=None,
+        help="cells below this elevation are water (default: off)",
     )
-    g.add_argument("--slope-method", choices=("paper", "horn"), default=None, help="slope method (default paper)")
+    g.add_argument(
+        "--max-slope-percent",
+        type=float,
+        default=None,
+        help="max gradeability, percent (default 40)",
+    )
+    g.add_argument(
+        "--slope-method",
+        choices=("paper", "horn"),
+        default=None,
+        help="slope method (default paper)",
+    )
     g.add_argument(
         "--undulation-method",
         choices=("sigma", "roughness"),
         default=None,
         help="undulation measure behind 'undulating' (default sigma; roughness for coarse DEMs)",
     )
-    g.add_argument("--surface", type=Path, default=None, help="raster of surface class codes (same grid)")
-    g.add_argument("--obstacles", type=Path, default=None, help="raster of obstacles (non-zero = blocked)")
+    g.add_argument(
+        "--surface", type=Path, default=None, help="raster of surface class codes (same grid)"
+    )
+    g.add_argument(
+        "--obstacles", type=Path, default=None, help="raster of obstacles (non-zero = blocked)"
+    )
 
 
-def cost_params_from_args(args: argparse.Namespace, base=None):  # noqa: ANN001, ANN201
+def cost_params_from_args(args: argparse.Namespace, base=None):
     """The CostParams the terrain options ask for, on top of `base`."""
     from dataclasses import replace
 
@@ -68,7 +85,7 @@ def cost_params_from_args(args: argparse.Namespace, base=None):  # noqa: ANN001,
     return replace(params, **changes) if changes else params
 
 
-def terrain_from_args(args: argparse.Namespace):  # noqa: ANN201
+def terrain_from_args(args: argparse.Namespace):
     """Builds the Terrain of a DEM file or of `--scenario paper-N`."""
     from offroad import io, scenarios
     from offroad.terrain import Terrain
@@ -76,7 +93,9 @@ def terrain_from_args(args: argparse.Namespace):  # noqa: ANN201
     if getattr(args, "scenario", None):
         name = args.scenario
         if not name.startswith("paper-") or not name[6:].isdigit():
-            raise UsageError(f"unknown scenario '{name}'; use paper-50, paper-100, paper-200 or paper-N")
+            raise UsageError(
+                f"unknown scenario '{name}'; use paper-50, paper-100, paper-200 or paper-N"
+            )
         sc = scenarios.paper(int(name[6:]), seed=args.seed)
         params = cost_params_from_args(args, sc.terrain.params)
         if params == sc.terrain.params:
@@ -98,7 +117,13 @@ def terrain_from_args(args: argparse.Namespace):  # noqa: ANN201
     obstacles = io.load_raster_like(args.obstacles, dem, "obstacles") if args.obstacles else None
     if obstacles is not None:
         obstacles = obstacles != 0
-    return Terrain(dem, surface=surface, obstacles=obstacles, params=cost_params_from_args(args), seed=args.seed), None
+    return Terrain(
+        dem,
+        surface=surface,
+        obstacles=obstacles,
+        params=cost_params_from_args(args),
+        seed=args.seed,
+    ), None
 
 
 def cmd_layers(args: argparse.Namespace) -> int:
@@ -113,7 +138,9 @@ def cmd_layers(args: argparse.Namespace) -> int:
     fractions = scenarios.layer_fractions(terrain)
     r, c = terrain.shape
     dx, dy = terrain.cell_size_m
-    print(f"terrain: {r} x {c} cells of {dx:g} x {dy:g} m, layers built in {terrain.build_time_ms:.1f} ms")
+    print(
+        f"terrain: {r} x {c} cells of {dx:g} x {dy:g} m, layers built in {terrain.build_time_ms:.1f} ms"
+    )
     print("  " + ", ".join(f"{k} {v:.1%}" for k, v in fractions.items() if v > 0))
     for p in [*pngs, *tifs]:
         print(f"wrote {p}")
@@ -146,7 +173,9 @@ def build_parser() -> argparse.ArgumentParser:
         "  offroad layers dem.tif --undulation-method roughness --out layers/",
     )
     p.add_argument("dem", nargs="?", type=Path, help="DEM file (.tif, .asc, .npy, .npz)")
-    p.add_argument("--scenario", help="a built-in scenario instead of a DEM: paper-50, paper-100, paper-200")
+    p.add_argument(
+        "--scenario", help="a built-in scenario instead of a DEM: paper-50, paper-100, paper-200"
+    )
     p.add_argument("--out", type=Path, default=Path("offroad-layers"), help="output directory")
     p.add_argument("--no-geotiff", action="store_true", help="write only the PNG figures")
     _add_terrain_options(p)
@@ -172,7 +201,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 #: Options whose value may start with a minus sign (negative coordinates).
 _POINT_OPTIONS = frozenset(
-    f"--{w}{k}" for w in ("start", "goal", "start-xy", "goal-xy", "start-lonlat", "goal-lonlat") for k in ("",)
+    f"--{w}{k}"
+    for w in ("start", "goal", "start-xy", "goal-xy", "start-lonlat", "goal-lonlat")
+    for k in ("",)
 )
 
 

@@ -421,8 +421,15 @@ def lonlat_to_xy(dem: Dem, lon: float, lat: float) -> tuple[float, float]:
         InvalidInputError: the DEM has no CRS, or the point cannot be transformed.
     """
     if dem.crs is None:
-        raise InvalidInputError("--start-lonlat / --goal-lonlat need a georeferenced DEM (this one has no CRS)")
-    if not (math.isfinite(lon) and math.isfinite(lat) and -180.0 <= lon <= 360.0 and -90.0 <= lat <= 90.0):
+        raise InvalidInputError(
+            "--start-lonlat / --goal-lonlat need a georeferenced DEM (this one has no CRS)"
+        )
+    if not (
+        math.isfinite(lon)
+        and math.isfinite(lat)
+        and -180.0 <= lon <= 360.0
+        and -90.0 <= lat <= 90.0
+    ):
         raise InvalidInputError(f"({lon}, {lat}) is not a longitude/latitude pair in degrees")
     from rasterio.crs import CRS
     from rasterio.errors import CRSError
@@ -431,7 +438,9 @@ def lonlat_to_xy(dem: Dem, lon: float, lat: float) -> tuple[float, float]:
     try:
         xs, ys = transform(CRS.from_epsg(4326), CRS.from_user_input(dem.crs), [lon], [lat])
     except (CRSError, ValueError) as exc:
-        raise InvalidInputError(f"cannot transform ({lon}, {lat}) to the DEM's CRS: {exc}") from None
+        raise InvalidInputError(
+            f"cannot transform ({lon}, {lat}) to the DEM's CRS: {exc}"
+        ) from None
     x, y = float(xs[0]), float(ys[0])
     if not (math.isfinite(x) and math.isfinite(y)):
         raise InvalidInputError(f"({lon}, {lat}) has no position in the DEM's CRS")

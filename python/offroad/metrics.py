@@ -35,7 +35,7 @@ class PathMetrics:
     max_curvature: float
     max_steering_deg: float
     terrain_cost: float
-    cost_J: float  # noqa: N815 - the paper's J
+    cost_J: float
     risk: float
     min_clearance_m: float
     profile_s: np.ndarray
@@ -54,7 +54,9 @@ class PathMetrics:
         return d
 
 
-def evaluate(terrain: Terrain, path: Any, vehicle: Vehicle | None = None, risk_weight: float = 0.0) -> PathMetrics:
+def evaluate(
+    terrain: Terrain, path: Any, vehicle: Vehicle | None = None, risk_weight: float = 0.0
+) -> PathMetrics:
     """Metrics of `path`: a PlanResult, a SmoothedPath, an n×2 integer array of
     (row, col) cells, or an n×2 float array of world (x, y) points."""
     from offroad.config import Vehicle as _Vehicle
@@ -63,7 +65,16 @@ def evaluate(terrain: Terrain, path: Any, vehicle: Vehicle | None = None, risk_w
     vehicle = _Vehicle() if vehicle is None else vehicle
     t = terrain
     dx, dy = t.cell_size_m
-    layers = (t.elevation, t.theta, t.impassable, t.surface_cost, t.slope_penalty, t.potential, float(dx), float(dy))
+    layers = (
+        t.elevation,
+        t.theta,
+        t.impassable,
+        t.surface_cost,
+        t.slope_penalty,
+        t.potential,
+        float(dx),
+        float(dy),
+    )
     if isinstance(path, SmoothedPath):
         points = path.xy
     elif hasattr(path, "cells"):

@@ -64,7 +64,9 @@ class PlanOptions:
             # The core raises the same error; checking here names it before any work.
             from offroad.errors import UnknownNameError
 
-            raise UnknownNameError(f"unknown planner '{self.planner}'; choose one of: {', '.join(PLANNERS)}")
+            raise UnknownNameError(
+                f"unknown planner '{self.planner}'; choose one of: {', '.join(PLANNERS)}"
+            )
         if self.max_expansions is not None and self.max_expansions < 0:
             raise InvalidParameterError(f"max_expansions must be >= 0, got {self.max_expansions}")
 
@@ -89,7 +91,7 @@ class PlanResult:
     pushes: int
     reopenings: int
     search_time_ms: float
-    cost_J: float  # noqa: N815 - the paper's J
+    cost_J: float
     terrain_cost: float
     risk: float
     meeting_cell: tuple[int, int] | None
@@ -126,7 +128,9 @@ def _cell(name: str, value: Any) -> tuple[int, int]:
                 raise ValueError
         return int(r), int(c)
     except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a (row, col) pair of integers, got {value!r}") from None
+        raise InvalidInputError(
+            f"{name} must be a (row, col) pair of integers, got {value!r}"
+        ) from None
 
 
 def options_from(planner: str, vehicle: Vehicle | None, options: dict[str, Any]) -> PlanOptions:
@@ -238,9 +242,14 @@ def plan_on_costmap(
         raise InvalidInputError(f"cost must be a real numeric array, got dtype {a.dtype}")
     a = np.ascontiguousarray(a, dtype=np.float64)
     opts = PlanOptions(
-        planner="optimal", max_expansions=max_expansions, max_time_ms=max_time_ms, record_closed=record_closed
+        planner="optimal",
+        max_expansions=max_expansions,
+        max_time_ms=max_time_ms,
+        record_closed=record_closed,
     )
-    raw = _core.plan_on_costmap(a, _cell("start", start), _cell("goal", goal), bool(corner_cutting), opts)
+    raw = _core.plan_on_costmap(
+        a, _cell("start", start), _cell("goal", goal), bool(corner_cutting), opts
+    )
     cells = raw["cells"]
     xy = np.column_stack([cells[:, 1] + 0.5, -(cells[:, 0] + 0.5)]).astype(np.float64)
     result = _result(raw, opts, xy)

@@ -25,7 +25,11 @@ SCHEMA_VERSION = "1.0"
 
 def schema(name: str) -> dict[str, Any]:
     """The JSON Schema `name` ("plan" or "paper") shipped in the package."""
-    text = resources.files("offroad").joinpath("schemas", f"{name}.schema.json").read_text(encoding="utf-8")
+    text = (
+        resources.files("offroad")
+        .joinpath("schemas", f"{name}.schema.json")
+        .read_text(encoding="utf-8")
+    )
     return json.loads(text)
 
 
@@ -67,9 +71,13 @@ def route_geojson(
     else:
         coords = _grid_xyz(terrain, result)
     features.append(
-        {"type": "Feature", "properties": props, "geometry": {"type": "LineString", "coordinates": coords.tolist()}}
+        {
+            "type": "Feature",
+            "properties": props,
+            "geometry": {"type": "LineString", "coordinates": coords.tolist()},
+        }
     )
-    raw_props = {"role": "grid_path", "planner": result.planner, "cells": int(len(result.cells))}
+    raw_props = {"role": "grid_path", "planner": result.planner, "cells": len(result.cells)}
     if raw_metrics is not None:
         raw_props.update({k: _finite(v) for k, v in raw_metrics.as_dict().items()})
     features.append(
@@ -127,7 +135,12 @@ def plan_document(
         "metrics": {k: _finite(v) for k, v in metrics.as_dict().items()},
         "feasible": bool(smoothed.feasible) if smoothed is not None else None,
         "violations": [
-            {"sample": v.sample, "kind": v.kind, "value": _finite(v.value), "limit": _finite(v.limit)}
+            {
+                "sample": v.sample,
+                "kind": v.kind,
+                "value": _finite(v.value),
+                "limit": _finite(v.limit),
+            }
             for v in (smoothed.violations if smoothed is not None else [])
         ],
         "crs": terrain.dem.crs,

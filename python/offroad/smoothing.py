@@ -110,7 +110,9 @@ def world_to_local(dem: Any, xy: np.ndarray) -> np.ndarray:
     """The inverse of `local_to_world`."""
     (dx, dy), (cx, cy) = dem.cell_size_m, dem.crs_cell_size
     x0, y0 = dem.origin
-    return np.ascontiguousarray(np.column_stack([(xy[:, 0] - x0) * (dx / cx), (xy[:, 1] - y0) * (dy / cy)]))
+    return np.ascontiguousarray(
+        np.column_stack([(xy[:, 0] - x0) * (dx / cx), (xy[:, 1] - y0) * (dy / cy)])
+    )
 
 
 def path_cells(path: Any) -> np.ndarray:
@@ -118,7 +120,9 @@ def path_cells(path: Any) -> np.ndarray:
     cells = getattr(path, "cells", path)
     a = np.asarray(cells)
     if a.ndim != 2 or a.shape[1] != 2 or len(a) == 0:
-        raise InvalidInputError(f"a path must be a non-empty n x 2 array of (row, col) cells, got shape {a.shape}")
+        raise InvalidInputError(
+            f"a path must be a non-empty n x 2 array of (row, col) cells, got shape {a.shape}"
+        )
     if not np.issubdtype(a.dtype, np.integer):
         if not np.all(np.isfinite(a)) or np.any(a != np.round(a)):
             raise InvalidInputError("path cells must be integers (row, col)")
@@ -143,8 +147,19 @@ def smooth(
     t = terrain
     dx, dy = t.cell_size_m
     raw = _core.smooth_path(
-        t.elevation, t.theta, t.impassable, t.surface_cost, t.slope_penalty, t.potential,
-        float(dx), float(dy), cells, vehicle, smoother, filter_params, smooth_params,
+        t.elevation,
+        t.theta,
+        t.impassable,
+        t.surface_cost,
+        t.slope_penalty,
+        t.potential,
+        float(dx),
+        float(dy),
+        cells,
+        vehicle,
+        smoother,
+        filter_params,
+        smooth_params,
     )
     xy = local_to_world(t.dem, np.column_stack([raw["x"], raw["y"]]))
     return SmoothedPath(
@@ -156,7 +171,9 @@ def smooth(
         s=raw["s"],
         key_cells=raw["key_cells"],
         feasible=bool(raw["feasible"]),
-        violations=[Violation(int(i), str(k), float(v), float(lim)) for i, k, v, lim in raw["violations"]],
+        violations=[
+            Violation(int(i), str(k), float(v), float(lim)) for i, k, v, lim in raw["violations"]
+        ],
         filter_time_ms=float(raw["filter_time_ms"]),
         smooth_time_ms=float(raw["smooth_time_ms"]),
     )

@@ -54,7 +54,9 @@ def _available_memory_bytes() -> int | None:
     return None
 
 
-def _as_grid(name: str, array: ArrayLike | None, shape: tuple[int, int], dtype: type) -> np.ndarray | None:
+def _as_grid(
+    name: str, array: ArrayLike | None, shape: tuple[int, int], dtype: type
+) -> np.ndarray | None:
     if array is None:
         return None
     a = np.asarray(array)
@@ -109,7 +111,9 @@ class Terrain:
             dem = Dem(np.asarray(dem, dtype=np.float64))
         params = CostParams() if params is None else params
         if not isinstance(params, CostParams):
-            raise InvalidInputError(f"params must be an offroad.CostParams, got {type(params).__name__}")
+            raise InvalidInputError(
+                f"params must be an offroad.CostParams, got {type(params).__name__}"
+            )
         if not isinstance(seed, int | np.integer) or not 0 <= int(seed) < 2**64:
             raise InvalidInputError(f"seed must be an integer in [0, 2**64), got {seed!r}")
         rows, cols = dem.shape
@@ -129,7 +133,9 @@ class Terrain:
             params,
             int(seed),
             surface=_as_grid("surface", surface, shape, np.uint8),
-            rolling_resistance=_as_grid("rolling_resistance", rolling_resistance, shape, np.float64),
+            rolling_resistance=_as_grid(
+                "rolling_resistance", rolling_resistance, shape, np.float64
+            ),
             obstacles=_as_grid("obstacles", obstacles, shape, np.bool_),
         )
         #: Wall time of the layer construction in the core, milliseconds.
@@ -215,7 +221,9 @@ class Terrain:
     def layer(self, name: str) -> np.ndarray:
         """A layer by name (one of `LAYER_NAMES`)."""
         if name not in self._layers:
-            raise InvalidInputError(f"unknown layer '{name}'; choose one of: {', '.join(LAYER_NAMES)}")
+            raise InvalidInputError(
+                f"unknown layer '{name}'; choose one of: {', '.join(LAYER_NAMES)}"
+            )
         return self._layers[name]
 
     def __repr__(self) -> str:
