@@ -29,8 +29,9 @@ SMOOTHERS: tuple[str, ...] = ("bezier", "g2")
 
 @dataclass(frozen=True)
 class FilterParams:
-    """Node filtering (D11): clearance in cells, cost ratio, turn limit (None = the
-    vehicle's max steering angle) and the sampling step of the cost integral."""
+    """Node filtering (D11): clearance in cells, cost ratio, an optional extra hard
+    turn limit in degrees (None = off; the turn test itself is kinematic, see
+    docs/smoothing.md) and the sampling step of the cost integral."""
 
     clearance_cells: float = 1.0
     cost_ratio_max: float = 1.5
@@ -41,7 +42,8 @@ class FilterParams:
 @dataclass(frozen=True)
 class SmoothParams:
     """Smoothing (D12): sample spacing, the schedule of α0 = β0 (start, step, minimum),
-    clearance in cells and the allowed cost ratio against the polyline."""
+    clearance in cells, the allowed cost ratio against the polyline, the first G2 blend's
+    curvature fraction, and whether to repair corners no smoother could blend."""
 
     sample_spacing_m: float = 0.1
     alpha_start: float = 0.4
@@ -50,6 +52,7 @@ class SmoothParams:
     clearance_cells: float = 1.0
     cost_ratio_max: float = 1.5
     g2_start_kappa_fraction: float = 0.5
+    repair_corners: bool = True
 
 
 @dataclass(frozen=True)

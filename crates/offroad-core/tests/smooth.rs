@@ -200,11 +200,16 @@ fn filtering_straightens_open_paths_and_keeps_forced_corners() {
     let keys = filter_nodes(&walled.view(), &corner, &v, &no_turn_limit()).unwrap();
     let kc: Vec<Cell> = keys.iter().map(|&i| corner[i]).collect();
     assert_eq!(kc, vec![(3, 2), (3, 13), (12, 13)]);
-    // With the vehicle's 35° turn limit (D11 test 4) the 90° corner cannot be
-    // cut, so the node after it is kept as well (always accepted).
-    let keys = filter_nodes(&walled.view(), &corner, &v, &FilterParams::default()).unwrap();
-    let kc: Vec<Cell> = keys.iter().map(|&i| corner[i]).collect();
-    assert_eq!(kc, vec![(3, 2), (3, 13), (4, 13), (12, 13)]);
+    // Test 4 only selects among the nodes tests 1-3 reach: neither the
+    // kinematic test (the 90° blend needs 10.6 m of each 11 m / 9 m leg's
+    // half) nor a hard 35° limit can remove a forced corner, and the node
+    // after it is no longer kept (it left a 1 m leg no curve can bend).
+    for fp in [FilterParams::default(), FilterParams { max_turn_deg: Some(35.0), ..FilterParams::default() }]
+    {
+        let keys = filter_nodes(&walled.view(), &corner, &v, &fp).unwrap();
+        let kc: Vec<Cell> = keys.iter().map(|&i| corner[i]).collect();
+        assert_eq!(kc, vec![(3, 2), (3, 13), (12, 13)]);
+    }
 }
 
 #[test]
@@ -392,11 +397,11 @@ fn a_wall_forced_corner_through_the_whole_pipeline() {
     let r = smooth_path(&map.view(), &path, &v, Smoother::G2, &no_turn_limit(), &sp).unwrap();
     assert!(!r.feasible);
     assert!(r.violations.iter().all(|x| x.kind == ViolationKind::Curvature));
-    // The vehicle's turn limit keeps the node after the corner: a 1 m segment
-    // no cubic can bend within κ_max, reported honestly.
+    // The kinematic turn test (default) gives the same keys: the legs of
+    // 55 m and 60 m hold the 10.6 m a 90° blend needs.
     let r = smooth_path(&map.view(), &path, &v, Smoother::Bezier, &FilterParams::default(), &sp).unwrap();
-    assert_eq!(r.key_cells, vec![(5, 5), (5, 60), (6, 60), (65, 60)]);
-    assert!(!r.feasible);
+    assert_eq!(r.key_cells, vec![(5, 5), (5, 60), (65, 60)]);
+    assert!(r.feasible);
 }
 
 /// Brute force: distance from `p` to every impassable cell centre.

@@ -61,7 +61,8 @@ fn result_dict<'py>(py: Python<'py>, r: PlanResult, shape: GridShape) -> PyResul
         flat.push(a as i64);
         flat.push(b as i64);
     }
-    let cells = Array2::from_shape_vec((n, 2), flat).map_err(|e| InvalidInputError::new_err(e.to_string()))?;
+    let cells =
+        Array2::from_shape_vec((n, 2), flat).map_err(|e| InvalidInputError::new_err(e.to_string()))?;
     d.set_item("cells", cells.into_pyarray(py))?;
     d.set_item("search_nodes", r.search_nodes)?;
     d.set_item("forward_nodes", r.forward_nodes)?;
@@ -138,6 +139,7 @@ pub fn plan_on_costmap<'py>(
     let shape = GridShape::new(s[0], s[1]);
     let data = slice2(&cost, "cost")?;
     let (start, goal) = (cell_arg("start", start, shape)?, cell_arg("goal", goal, shape)?);
-    let r = py.detach(|| guard(|| planners::plan_on_costmap(data, shape, start, goal, corner_cutting, &opts)))?;
+    let r =
+        py.detach(|| guard(|| planners::plan_on_costmap(data, shape, start, goal, corner_cutting, &opts)))?;
     result_dict(py, r, shape)
 }

@@ -41,7 +41,10 @@ impl<'py> Layers<'py> {
     }
 }
 
-fn field<'py, T: pyo3::conversion::FromPyObjectOwned<'py>>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<T> {
+fn field<'py, T: pyo3::conversion::FromPyObjectOwned<'py>>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<T> {
     obj.getattr(name)?.extract::<T>().map_err(Into::into)
 }
 
@@ -80,7 +83,8 @@ fn array1<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyAny> {
 
 fn cells_array<'py>(py: Python<'py>, cells: &[Cell]) -> PyResult<Bound<'py, PyAny>> {
     let flat: Vec<i64> = cells.iter().flat_map(|&(r, c)| [r as i64, c as i64]).collect();
-    let a = Array2::from_shape_vec((cells.len(), 2), flat).map_err(|e| InvalidInputError::new_err(e.to_string()))?;
+    let a = Array2::from_shape_vec((cells.len(), 2), flat)
+        .map_err(|e| InvalidInputError::new_err(e.to_string()))?;
     Ok(a.into_pyarray(py).into_any())
 }
 
@@ -124,8 +128,10 @@ pub fn smooth_path<'py>(
         clearance_cells: field(smooth_params, "clearance_cells")?,
         cost_ratio_max: field(smooth_params, "cost_ratio_max")?,
         g2_start_kappa_fraction: field(smooth_params, "g2_start_kappa_fraction")?,
+        repair_corners: field(smooth_params, "repair_corners")?,
     };
-    let r = py.detach(|| guard(|| smooth::smooth_path(&view, &path, &vehicle, smoother, &filter, &params)))?;
+    let r =
+        py.detach(|| guard(|| smooth::smooth_path(&view, &path, &vehicle, smoother, &filter, &params)))?;
     let d = PyDict::new(py);
     d.set_item("key_cells", cells_array(py, &r.key_cells)?)?;
     d.set_item("x", array1(py, r.x))?;

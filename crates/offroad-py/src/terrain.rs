@@ -31,7 +31,11 @@ fn check_shape<T: numpy::Element>(what: &str, a: &PyReadonlyArray2<'_, T>, shape
     }
 }
 
-fn to_2d<'py, T: numpy::Element>(py: Python<'py>, v: Vec<T>, shape: GridShape) -> PyResult<Bound<'py, PyAny>> {
+fn to_2d<'py, T: numpy::Element>(
+    py: Python<'py>,
+    v: Vec<T>,
+    shape: GridShape,
+) -> PyResult<Bound<'py, PyAny>> {
     let a = Array2::from_shape_vec((shape.rows, shape.cols), v)
         .map_err(|e| InvalidInputError::new_err(e.to_string()))?;
     Ok(a.into_pyarray(py).into_any())
@@ -69,7 +73,10 @@ pub fn build_terrain<'py>(
         cell,
         elevation: slice2(&elevation, "elevation")?,
         surface: surface.as_ref().map(|a| slice2(a, "surface")).transpose()?,
-        rolling_resistance: rolling_resistance.as_ref().map(|a| slice2(a, "rolling_resistance")).transpose()?,
+        rolling_resistance: rolling_resistance
+            .as_ref()
+            .map(|a| slice2(a, "rolling_resistance"))
+            .transpose()?,
         obstacles: obstacles.as_ref().map(|a| slice2(a, "obstacles")).transpose()?,
     };
     let t = py.detach(|| guard(|| terrain::build_terrain(&input, &params, seed)))?;

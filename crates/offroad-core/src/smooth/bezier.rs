@@ -12,7 +12,7 @@
 //! sharp corner at its start that the re-check reports.
 
 use super::check::{piece_ok, Limits};
-use super::cubic::{CubicBezier, Track};
+use super::cubic::{CubicBezier, Sample, Track};
 use super::geom::{cost_per_m, samples_cost_per_m, Point};
 use super::SmoothParams;
 use crate::terrain::TerrainView;
@@ -48,6 +48,28 @@ pub(crate) fn factors(params: &SmoothParams) -> Vec<f64> {
     out
 }
 
+/// The piece of segment `p0 → p3` entered along the direction from `prev`
+/// (`None` on the first segment, which is straight): the samples of the first
+/// factor of the schedule whose cubic passes every check, with the reference
+/// cost per metre, or `None` when no factor passes. Used by the smoother and,
+/// as its verdict on a corner, by the corner repair.
+pub(crate) fn fit_piece(
+    view: &TerrainView<'_>,
+    prev: Option<Point>,
+    p0: Point,
+    p3: Point,
+    params: &SmoothParams,
+    lim: &Limits,
+) -> Option<(Vec<Sample>, f64)> {
+    let t3 = unit(p0, p3);
+    let t0 = prev.map_or(t3, |q| unit(q, p0));
+    let reference = cost_per_m(view, &[p0, p3], params.sample_spacing_m);
+    factors(params).into_iter().find_map(|f| {
+        let samples = paper_cubic(p0, p3, t0, t3, f, f).sample(params.sample_spacing_m);
+        piece_ok(view, &samples, reference, lim).then_some((samples, reference))
+    })
+}
+
 /// Smooths the key points with one cubic per segment (D12).
 pub(crate) fn smooth_bezier(
     view: &TerrainView<'_>,
@@ -58,20 +80,12 @@ pub(crate) fn smooth_bezier(
     let start_heading =
         if keys.len() > 1 { (keys[1].1 - keys[0].1).atan2(keys[1].0 - keys[0].0) } else { 0.0 };
     let mut track = Track::start(keys[0], start_heading);
-    let facs = factors(params);
     for i in 0..keys.len().saturating_sub(1) {
-        let (p0, p3) = (keys[i], keys[i + 1]);
-        let t3 = unit(p0, p3);
-        let t0 = if i == 0 { t3 } else { unit(keys[i - 1], p0) };
-        let reference = cost_per_m(view, &[p0, p3], params.sample_spacing_m);
-        let chosen = facs.iter().find_map(|&f| {
-            let samples = paper_cubic(p0, p3, t0, t3, f, f).sample(params.sample_spacing_m);
-            piece_ok(view, &samples, reference, lim).then_some(samples)
-        });
-        if let Some(samples) = chosen {
+        let prev = i.checked_sub(1).map(|j| keys[j]);
+        if let Some((samples, reference)) = fit_piece(view, prev, keys[i], keys[i + 1], params, lim) {
             track.push(&samples, reference);
         } else {
-            let samples = CubicBezier::line(p0, p3).sample(params.sample_spacing_m);
+            let samples = CubicBezier::line(keys[i], keys[i + 1]).sample(params.sample_spacing_m);
             let own: Vec<Point> = samples.iter().map(|s| s.p).collect();
             track.push(&samples, samples_cost_per_m(view, &own));
         }

@@ -7,11 +7,23 @@
 //! nothing changes, which makes filtering idempotent (filtering the key nodes
 //! again returns them all).
 //!
-//! Note on test 4 (D11): it can only stop an extension, never remove a turn.
-//! At a corner sharper than `max_turn_deg` that obstacles or cost force, the
-//! node right after the corner is kept (always accepted), which leaves a key
-//! segment one move long that no cubic can bend within `κ_max`; the smoothers
-//! then report the corner. `max_turn_deg = Some(180.0)` turns the test off.
+//! Test 4 (D11, "turning capability") is read kinematically, not as a bound on
+//! the polyline's turn angle: the paper's bound is the front-wheel steering
+//! angle (35°), a different quantity, and enforcing it left key segments one
+//! move long after every forced corner, which no curve can bend within `κ_max`
+//! (docs/smoothing.md). The turn `θ` at the anchor between the previous key
+//! segment (length `L1`) and the candidate (`L2`) passes when the G2 corner
+//! blend of [`super::g2_blend`] that reaches exactly `κ_max` fits in half of
+//! each leg: `c4·sin(θ/2) / (κ_max·cos²(θ/2)) ≤ min(L1, L2)/2`
+//! ([`turn_fits`]; `c4 ≈ 1.12`, about 12 % above the circular-arc bound
+//! `R_min·tan(θ/2)`). `max_turn_deg` is an optional extra hard limit.
+//!
+//! Tests 1–3 stop the extension (the paper's rule); test 4 only selects: the
+//! scan continues while tests 1–3 pass, and the next key node is the farthest
+//! node that passes all four tests, or, when none does, the farthest that
+//! passes tests 1–3. A forced corner cannot be removed by refusing to extend
+//! (that only shortens the legs); it is left to the corner repair
+//! ([`super::repair_keys`]).
 
 use super::geom::{cell_center, polyline_cost, segment_clear, segment_passable, Point};
 use crate::error::{bad_param, Result};
@@ -28,8 +40,8 @@ pub struct FilterParams {
     /// Test 3: the segment's mean D4 cost per metre may be at most this many
     /// times that of the path it replaces.
     pub cost_ratio_max: f64,
-    /// Test 4: largest turn (degrees) from the previous key segment;
-    /// `None` = the vehicle's `max_steering_deg`.
+    /// Test 4, optional extra hard limit: largest turn (degrees) of the
+    /// polyline at a key node; `None` (default) = only the kinematic test.
     pub max_turn_deg: Option<f64>,
     /// Sampling step of the cost integral, in cells (of `min(dx, dy)`).
     pub cost_step_cells: f64,
@@ -72,37 +84,99 @@ pub(crate) fn turn_deg(a: Point, b: Point) -> f64 {
     cross.atan2(dot).abs().to_degrees()
 }
 
-struct Pass<'v, 'a> {
+/// The kinematic turn test (D11 test 4, our reading): true when a turn of
+/// `theta_rad` between legs of `l1` and `l2` metres can be blended by the G2
+/// corner blend peaking at exactly `max_curvature` within half of each leg,
+/// `c4·sin(θ/2) / (κ_max·cos²(θ/2)) ≤ min(l1, l2)/2`. A turn of π never fits.
+///
+/// ```
+/// use offroad_core::smooth::turn_fits;
+/// // 90° needs 1.1228·sin45°/(0.15·cos²45°) = 10.59 m on each half-leg.
+/// assert!(turn_fits(std::f64::consts::FRAC_PI_2, 21.2, 30.0, 0.15));
+/// assert!(!turn_fits(std::f64::consts::FRAC_PI_2, 21.1, 30.0, 0.15));
+/// ```
+pub fn turn_fits(theta_rad: f64, l1: f64, l2: f64, max_curvature: f64) -> bool {
+    let psi = theta_rad.abs() / 2.0;
+    if psi >= std::f64::consts::FRAC_PI_2 - 1e-12 {
+        return false;
+    }
+    blend_need(psi, max_curvature) <= 0.5 * l1.min(l2) + 1e-9
+}
+
+/// Size `d` of the G2 blend of half turn `psi` whose peak curvature is
+/// `max_curvature` (g2.rs): `c4·sin ψ / (κ_max·cos² ψ)`.
+pub(crate) fn blend_need(psi: f64, max_curvature: f64) -> f64 {
+    super::g2::g2_c4() * psi.sin() / (max_curvature * psi.cos().powi(2))
+}
+
+/// Tests 1–3 of D11 against a reference polyline, and test 4 (kinematic turn
+/// plus the optional hard limit): shared by filtering and the corner repair.
+pub(crate) struct Pass<'v, 'a> {
     view: &'a TerrainView<'v>,
     clearance_m: f64,
     ratio: f64,
-    max_turn_deg: f64,
+    max_turn_deg: Option<f64>,
+    max_curvature: f64,
     step_m: f64,
 }
 
-impl Pass<'_, '_> {
-    /// One filtering pass over `pts`; returns the kept indices.
-    fn run(&self, pts: &[Point]) -> Vec<usize> {
-        // Prefix sums of the reference path's sampled cost and length (test 3).
+impl<'v, 'a> Pass<'v, 'a> {
+    /// The tests with `params` and the vehicle's `κ_max`.
+    pub(crate) fn new(view: &'a TerrainView<'v>, params: &FilterParams, vehicle: &Vehicle) -> Self {
+        Pass {
+            view,
+            clearance_m: params.clearance_cells * view.cell.dx.max(view.cell.dy),
+            ratio: params.cost_ratio_max,
+            max_turn_deg: params.max_turn_deg,
+            max_curvature: vehicle.max_curvature_per_m,
+            step_m: params.cost_step_cells * view.cell.dx.min(view.cell.dy),
+        }
+    }
+
+    /// Prefix sums of the sampled cost and length of the polyline `pts`
+    /// (the reference of test 3).
+    pub(crate) fn prefix(&self, pts: &[Point]) -> (Vec<f64>, Vec<f64>) {
         let (mut pc, mut pl) = (vec![0.0], vec![0.0]);
         for w in pts.windows(2) {
             let (c, l) = polyline_cost(self.view, w, self.step_m);
             pc.push(pc.last().unwrap_or(&0.0) + c);
             pl.push(pl.last().unwrap_or(&0.0) + l);
         }
+        (pc, pl)
+    }
+
+    /// Test 4 for the turn from `prev` (a key segment vector) to `next`.
+    fn turn_ok(&self, prev: Point, next: Point) -> bool {
+        let deg = turn_deg(prev, next);
+        if self.max_turn_deg.is_some_and(|t| deg > t + 1e-9) {
+            return false;
+        }
+        turn_fits(deg.to_radians(), prev.0.hypot(prev.1), next.0.hypot(next.1), self.max_curvature)
+    }
+
+    /// One filtering pass over `pts`; returns the kept indices.
+    fn run(&self, pts: &[Point]) -> Vec<usize> {
+        let (pc, pl) = self.prefix(pts);
         let last = pts.len() - 1;
         let mut keys = vec![0];
         let mut prev_dir: Option<Point> = None;
         let mut a = 0;
         while a < last {
-            let mut best = a + 1; // always accepted: termination
+            let vec_to = |k: usize| (pts[k].0 - pts[a].0, pts[k].1 - pts[a].1);
+            let turn_ok = |k: usize| prev_dir.is_none_or(|d| self.turn_ok(d, vec_to(k)));
+            // The next node is always accepted (termination); among the nodes
+            // passing tests 1-3, the farthest passing test 4 too wins.
+            let (mut reach, mut best_turn) = (a + 1, turn_ok(a + 1).then_some(a + 1));
             for k in a + 2..=last {
-                if self.segment_ok(pts, a, k, prev_dir, &pc, &pl) {
-                    best = k;
-                } else {
+                if !self.segment_ok(pts, a, k, &pc, &pl) {
                     break; // the paper stops at the first failing node
                 }
+                reach = k;
+                if turn_ok(k) {
+                    best_turn = Some(k);
+                }
             }
+            let best = best_turn.unwrap_or(reach);
             prev_dir = Some((pts[best].0 - pts[a].0, pts[best].1 - pts[a].1));
             keys.push(best);
             a = best;
@@ -110,22 +184,10 @@ impl Pass<'_, '_> {
         keys
     }
 
-    /// The four tests of D11 for the segment `pts[a] → pts[k]`.
-    fn segment_ok(
-        &self,
-        pts: &[Point],
-        a: usize,
-        k: usize,
-        prev: Option<Point>,
-        pc: &[f64],
-        pl: &[f64],
-    ) -> bool {
+    /// Tests 1–3 of D11 for the segment `pts[a] → pts[k]`, with `pc`, `pl`
+    /// from [`Pass::prefix`] of `pts`.
+    pub(crate) fn segment_ok(&self, pts: &[Point], a: usize, k: usize, pc: &[f64], pl: &[f64]) -> bool {
         let (p, q) = (pts[a], pts[k]);
-        if let Some(d) = prev {
-            if turn_deg(d, (q.0 - p.0, q.1 - p.1)) > self.max_turn_deg + 1e-9 {
-                return false;
-            }
-        }
         if !segment_passable(self.view, p, q) || !segment_clear(self.view, p, q, self.clearance_m) {
             return false;
         }
@@ -156,13 +218,7 @@ pub fn filter_nodes(
     if cells.len() <= 2 {
         return Ok((0..cells.len()).collect());
     }
-    let pass = Pass {
-        view,
-        clearance_m: params.clearance_cells * view.cell.dx.max(view.cell.dy),
-        ratio: params.cost_ratio_max,
-        max_turn_deg: params.max_turn_deg.unwrap_or(vehicle.max_steering_deg),
-        step_m: params.cost_step_cells * view.cell.dx.min(view.cell.dy),
-    };
+    let pass = Pass::new(view, params, vehicle);
     let mut idx: Vec<usize> = (0..cells.len()).collect();
     loop {
         let pts: Vec<Point> = idx.iter().map(|&i| cell_center(cells[i], view.cell)).collect();

@@ -13,10 +13,12 @@
 //! `c4·sin ψ / (d·cos² ψ)` at `B3`. The first blend is sized for a peak of
 //! `g2_start_kappa_fraction·κ_max` (or as large as the legs allow) and shrinks
 //! while a check fails, never below the size `κ_max` needs; when no size
-//! passes, the corner stays sharp and is reported.
+//! passes, the corner stays sharp and is reported. An inner leg is shared by
+//! its two corners in proportion to the sizes they need at `κ_max`.
 
 use super::check::{piece_ok, Limits};
 use super::cubic::{CubicBezier, Sample, Track};
+use super::filter::blend_need;
 use super::geom::{cost_per_m, samples_cost_per_m, Point};
 use super::SmoothParams;
 use crate::terrain::TerrainView;
@@ -80,6 +82,96 @@ fn push_line(view: &TerrainView<'_>, track: &mut Track, a: Point, b: Point, spac
     }
 }
 
+/// Signed turn (radians) at key `i` of `keys`, 0 at either end.
+fn turn_at(keys: &[Point], i: usize) -> f64 {
+    if i == 0 || i + 1 >= keys.len() {
+        return 0.0;
+    }
+    let (u1, u2) = (unit(keys[i - 1], keys[i]), unit(keys[i], keys[i + 1]));
+    (u1.0 * u2.1 - u1.1 * u2.0).atan2(u1.0 * u2.0 + u1.1 * u2.1)
+}
+
+/// Blend size that reaches exactly `κ_max` at key `i` (0 where straight).
+fn need_at(keys: &[Point], i: usize, max_curvature: f64) -> f64 {
+    let phi = turn_at(keys, i);
+    if phi.abs() < STRAIGHT_RAD {
+        0.0
+    } else {
+        blend_need(phi.abs() / 2.0, max_curvature)
+    }
+}
+
+/// The largest blend size at key `i`: each inner leg is shared between its
+/// two corners in proportion to what they need (so when both fit, both get
+/// their share, and a corner is never starved by a greedy neighbour); the
+/// first and last legs belong to their only corner.
+fn cap_at(keys: &[Point], i: usize, max_curvature: f64) -> f64 {
+    let m = keys.len();
+    let own = need_at(keys, i, max_curvature);
+    let share = |other: usize, len: f64, end_leg: bool| {
+        if end_leg {
+            return len;
+        }
+        let sum = own + need_at(keys, other, max_curvature);
+        if sum > 0.0 {
+            len * own / sum
+        } else {
+            len / 2.0
+        }
+    };
+    let cap_in = share(i - 1, dist(keys[i - 1], keys[i]), i == 1);
+    let cap_out = share(i + 1, dist(keys[i], keys[i + 1]), i + 2 == m);
+    cap_in.min(cap_out)
+}
+
+/// The kinematic part of [`fit_corner`]: does the blend reaching `κ_max`
+/// fit within the corner's share of its legs?
+pub(crate) fn kinematic_corner_ok(keys: &[Point], i: usize, max_curvature: f64) -> bool {
+    turn_at(keys, i).abs() < STRAIGHT_RAD || need_at(keys, i, max_curvature) <= cap_at(keys, i, max_curvature)
+}
+
+/// A corner's blend: `Ok(None)` where the keys are collinear (no blend
+/// needed), `Ok(Some((samples, reference)))` for the first passing size, and
+/// `Err(())` when no size passes every check (the corner stays sharp). Used by
+/// the smoother and, as its verdict on a corner, by the corner repair.
+#[allow(clippy::type_complexity)] // a local verdict, not worth a named type
+pub(crate) fn fit_corner(
+    view: &TerrainView<'_>,
+    keys: &[Point],
+    i: usize,
+    params: &SmoothParams,
+    lim: &Limits,
+) -> Result<Option<(Vec<Sample>, f64)>, ()> {
+    let phi = turn_at(keys, i);
+    if phi.abs() < STRAIGHT_RAD {
+        return Ok(None);
+    }
+    let spacing = params.sample_spacing_m;
+    let w = keys[i];
+    let (u1, u2) = (unit(keys[i - 1], w), unit(w, keys[i + 1]));
+    let d_need = need_at(keys, i, lim.max_curvature);
+    let d_max = cap_at(keys, i, lim.max_curvature);
+    let mut sizes = Vec::new();
+    let mut d = d_max.min(d_need / params.g2_start_kappa_fraction);
+    while d > d_need && d > 1e-6 {
+        sizes.push(d);
+        d *= SHRINK;
+    }
+    if d_need <= d_max {
+        sizes.push(d_need);
+    }
+    sizes
+        .iter()
+        .find_map(|&d| {
+            let [a, b] = g2_blend(w, u1, u2, d);
+            let mut samples = a.sample(spacing);
+            samples.extend_from_slice(&b.sample(spacing)[1..]);
+            let reference = cost_per_m(view, &[a.p[0], w, b.p[3]], spacing);
+            piece_ok(view, &samples, reference, lim).then_some(Some((samples, reference)))
+        })
+        .ok_or(())
+}
+
 /// Smooths the key points with G2 corner blends (sharp where none passes).
 pub(crate) fn smooth_g2(
     view: &TerrainView<'_>,
@@ -94,39 +186,17 @@ pub(crate) fn smooth_g2(
     let mut cur = keys[0];
     let m = keys.len();
     for i in 1..m.saturating_sub(1) {
-        let w = keys[i];
-        let (u1, u2) = (unit(keys[i - 1], w), unit(w, keys[i + 1]));
-        let phi = (u1.0 * u2.1 - u1.1 * u2.0).atan2(u1.0 * u2.0 + u1.1 * u2.1);
-        if phi.abs() < STRAIGHT_RAD {
-            continue;
-        }
-        let psi = phi.abs() / 2.0;
-        let share_out = if i + 2 == m { 1.0 } else { 0.5 };
-        let d_max = dist(cur, w).min(share_out * dist(w, keys[i + 1]));
-        let d_need = g2_c4() * psi.sin() / (lim.max_curvature * psi.cos().powi(2));
-        let mut sizes = Vec::new();
-        let mut d = d_max.min(d_need / params.g2_start_kappa_fraction);
-        while d > d_need && d > 1e-6 {
-            sizes.push(d);
-            d *= SHRINK;
-        }
-        if d_need <= d_max {
-            sizes.push(d_need);
-        }
-        let chosen = sizes.iter().find_map(|&d| {
-            let [a, b] = g2_blend(w, u1, u2, d);
-            let mut samples = a.sample(spacing);
-            samples.extend_from_slice(&b.sample(spacing)[1..]);
-            let reference = cost_per_m(view, &[a.p[0], w, b.p[3]], spacing);
-            piece_ok(view, &samples, reference, lim).then_some((samples, reference))
-        });
-        if let Some((samples, reference)) = chosen {
-            push_line(view, &mut track, cur, samples[0].p, spacing);
-            cur = samples[samples.len() - 1].p;
-            track.push(&samples, reference);
-        } else {
-            push_line(view, &mut track, cur, w, spacing);
-            cur = w;
+        match fit_corner(view, keys, i, params, lim) {
+            Ok(None) => {}
+            Ok(Some((samples, reference))) => {
+                push_line(view, &mut track, cur, samples[0].p, spacing);
+                cur = samples[samples.len() - 1].p;
+                track.push(&samples, reference);
+            }
+            Err(()) => {
+                push_line(view, &mut track, cur, keys[i], spacing);
+                cur = keys[i];
+            }
         }
     }
     if m > 1 {

@@ -28,13 +28,15 @@ mod cubic;
 mod filter;
 mod g2;
 mod geom;
+mod repair;
 
 pub use bezier::paper_cubic;
 pub use check::{Violation, ViolationKind};
 pub use cubic::CubicBezier;
-pub use filter::{filter_nodes, FilterParams};
+pub use filter::{filter_nodes, turn_fits, FilterParams};
 pub use g2::{g2_blend, g2_c4};
 pub use geom::{cell_center, point_to_cell};
+pub use repair::repair_keys;
 
 pub(crate) use geom::{elevation_at, Point};
 
@@ -111,6 +113,9 @@ pub struct SmoothParams {
     /// this fraction of `κ_max` (or as large as the legs allow); it then
     /// shrinks while a check fails, down to the size `κ_max` itself needs.
     pub g2_start_kappa_fraction: f64,
+    /// Run the corner repair between filtering and smoothing
+    /// ([`repair_keys`]) in [`smooth_path`].
+    pub repair_corners: bool,
 }
 
 impl Default for SmoothParams {
@@ -123,6 +128,7 @@ impl Default for SmoothParams {
             clearance_cells: 1.0,
             cost_ratio_max: 1.5,
             g2_start_kappa_fraction: 0.5,
+            repair_corners: true,
         }
     }
 }
@@ -187,7 +193,7 @@ pub struct SmoothResult {
     pub feasible: bool,
     /// Every failed check of the independent re-check, in sample order.
     pub violations: Vec<Violation>,
-    /// Wall time of node filtering, milliseconds.
+    /// Wall time of node filtering and the corner repair, milliseconds.
     pub filter_time_ms: f64,
     /// Wall time of smoothing and re-checking, milliseconds.
     pub smooth_time_ms: f64,
@@ -217,8 +223,9 @@ fn validate_cells(view: &TerrainView<'_>, cells: &[Cell], grid_moves: bool) -> R
     Ok(())
 }
 
-/// Filters a grid path (D11), smooths it with `smoother` and re-checks every
-/// sample (D12). The samples start exactly at the start cell's centre and end
+/// Filters a grid path (D11), repairs corners no smoother could blend (with
+/// `params.repair_corners`, [`repair_keys`]), smooths it with `smoother` and
+/// re-checks every sample (D12). The samples start exactly at the start cell's centre and end
 /// exactly at the goal cell's centre, at most `sample_spacing_m` apart.
 ///
 /// # Errors
@@ -236,7 +243,10 @@ pub fn smooth_path(
     validate_cells(view, cells, true)?;
     params.validate()?;
     let t0 = Instant::now();
-    let key_idx = filter_nodes(view, cells, vehicle, filter)?;
+    let mut key_idx = filter_nodes(view, cells, vehicle, filter)?;
+    if params.repair_corners {
+        key_idx = repair_keys(view, cells, &key_idx, vehicle, smoother, filter, params)?;
+    }
     let filter_time_ms = t0.elapsed().as_secs_f64() * 1e3;
     let key_cells: Vec<Cell> = key_idx.iter().map(|&i| cells[i]).collect();
     let mut out = smooth_keys(view, &key_cells, vehicle, smoother, params)?;
