@@ -91,7 +91,7 @@ pub(crate) fn turn_deg(a: Point, b: Point) -> f64 {
 ///
 /// ```
 /// use offroad_core::smooth::turn_fits;
-/// // 90° needs 1.1228·sin45°/(0.15·cos²45°) = 10.59 m on each half-leg.
+/// // 90° needs c4·sin45°/(0.15·cos²45°) = 10.58 m on each half-leg.
 /// assert!(turn_fits(std::f64::consts::FRAC_PI_2, 21.2, 30.0, 0.15));
 /// assert!(!turn_fits(std::f64::consts::FRAC_PI_2, 21.1, 30.0, 0.15));
 /// ```
