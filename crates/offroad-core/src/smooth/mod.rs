@@ -1,5 +1,6 @@
-//! Post-processing of a grid path (Sec. 5): node filtering (D11), then a
-//! curvature-bounded smoother — the paper's Bézier curves (D12) or a
+//! Post-processing of a grid path (Sec. 5): node filtering (D11), a corner
+//! repair where no curve could bend the key polyline ([`repair_keys`],
+//! docs/smoothing.md), then a curvature-bounded smoother — the paper's Bézier curves (D12) or a
 //! curvature-continuous G2 alternative — and an independent re-check of every
 //! output sample, so that a path is never reported feasible when it is not.
 //!
