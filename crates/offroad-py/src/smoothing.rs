@@ -128,6 +128,7 @@ pub fn smooth_path<'py>(
         clearance_cells: field(smooth_params, "clearance_cells")?,
         cost_ratio_max: field(smooth_params, "cost_ratio_max")?,
         g2_start_kappa_fraction: field(smooth_params, "g2_start_kappa_fraction")?,
+        repair_corners: field(smooth_params, "repair_corners")?,
     };
     let r =
         py.detach(|| guard(|| smooth::smooth_path(&view, &path, &vehicle, smoother, &filter, &params)))?;
