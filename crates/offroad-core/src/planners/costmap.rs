@@ -78,8 +78,8 @@ pub(super) fn run(
         &opts.limits(),
     )?;
     let searched = Searched::from_unidirectional(&out, shape, opts.record_closed);
-    let total = out.found.map_or(0.0, |gi| out.frontier.g(gi));
     let mut res = searched.into_result(shape, start, goal, clock)?;
+    let total = res.search_cost;
     res.terrain_cost = total;
     res.cost_j = total;
     res.risk = 0.0;

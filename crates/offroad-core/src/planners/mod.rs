@@ -180,6 +180,7 @@ pub(crate) struct Searched {
     backward: Counters,
     meeting: Option<usize>,
     closed: Vec<u8>,
+    cost: f64,
 }
 
 impl Searched {
@@ -198,6 +199,7 @@ impl Searched {
             backward: Counters::default(),
             meeting: None,
             closed: Self::mask(shape, record, |i| u8::from(out.frontier.is_closed(i))),
+            cost: out.found.map_or(f64::INFINITY, |g| out.frontier.g(g)),
         }
     }
 
@@ -210,6 +212,7 @@ impl Searched {
             closed: Self::mask(shape, record, |i| {
                 u8::from(out.forward.is_closed(i)) | (u8::from(out.backward.is_closed(i)) << 1)
             }),
+            cost: out.meeting.map_or(f64::INFINITY, |m| out.forward.g(m) + out.backward.g(m)),
         }
     }
 
@@ -235,6 +238,7 @@ impl Searched {
             cost_j: 0.0,
             terrain_cost: 0.0,
             risk: 0.0,
+            search_cost: self.cost,
             meeting_cell: self.meeting.map(|m| shape.cell(m)),
             closed: self.closed,
             search_time_ms: clock.elapsed().as_secs_f64() * 1e3,
@@ -263,6 +267,10 @@ pub struct PlanResult {
     pub terrain_cost: f64,
     /// `Σ P(b)·d` of the path.
     pub risk: f64,
+    /// The planner's own cost of the path as its search accumulated it
+    /// (`g` at the goal; forward `g` + backward `g` at the meeting cell for
+    /// D9): metres for `astar-2d`, D4 for `ta-*`, `J` for `optimal`.
+    pub search_cost: f64,
     /// Where the two searches of `ta-bvns` met.
     pub meeting_cell: Option<Cell>,
     /// Per cell: 0 not closed, 1 closed forward, 2 closed backward, 3 both.
@@ -342,6 +350,7 @@ fn trivial(shape: GridShape, start: Cell, record: bool) -> Searched {
         backward: Counters::default(),
         meeting: None,
         closed: Searched::mask(shape, record, |i| u8::from(i == s)),
+        cost: 0.0,
     }
 }
 

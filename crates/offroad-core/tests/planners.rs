@@ -1,0 +1,485 @@
+//! Planners (DESIGN D4, D7–D10): exactness of `optimal` against a plain
+//! Dijkstra, path validity of every planner, the D9/D10 mechanisms, golden
+//! numbers on a hand-made map, errors and limits.
+
+use offroad_core::planners::moves::{crossed_cells, move_allowed, EIGHT};
+use offroad_core::planners::{optimal_moves, plan, plan_on_costmap, PlanOptions, PlanResult, PlannerKind};
+use offroad_core::{Cell, CellSize, GridShape, OffroadError, TerrainView};
+use proptest::prelude::*;
+
+/// Owned layers of a hand-made or random test map.
+#[derive(Debug, Clone)]
+struct Map {
+    shape: GridShape,
+    cell: CellSize,
+    elev: Vec<f64>,
+    theta: Vec<f64>,
+    imp: Vec<bool>,
+    surf: Vec<f64>,
+    k0: Vec<f64>,
+    pot: Vec<f64>,
+}
+
+impl Map {
+    fn flat(rows: usize, cols: usize) -> Self {
+        let n = rows * cols;
+        Self {
+            shape: GridShape::new(rows, cols),
+            cell: CellSize::square(1.0).unwrap(),
+            elev: vec![0.0; n],
+            theta: vec![0.0; n],
+            imp: vec![false; n],
+            surf: vec![1.0; n],
+            k0: vec![0.0; n],
+            pot: vec![0.0; n],
+        }
+    }
+
+    /// A random map from a seed (xorshift), with about `blocked` impassable.
+    fn random(rows: usize, cols: usize, seed: u64, blocked: f64, dx: f64, dy: f64) -> Self {
+        let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut m = Self::flat(rows, cols);
+        m.cell = CellSize::new(dx, dy).unwrap();
+        for i in 0..rows * cols {
+            m.elev[i] = 3.0 * next();
+            m.theta[i] = 0.5 * next();
+            m.imp[i] = next() < blocked;
+            m.surf[i] = 0.5 + 4.0 * next();
+            m.k0[i] = 20.0 * next();
+            m.pot[i] = 2.0 * next();
+        }
+        m
+    }
+
+    fn view(&self) -> TerrainView<'_> {
+        TerrainView::new(
+            self.shape,
+            self.cell,
+            &self.elev,
+            &self.theta,
+            &self.imp,
+            &self.surf,
+            &self.k0,
+            &self.pot,
+        )
+        .unwrap()
+    }
+
+    fn i(&self, c: Cell) -> usize {
+        self.shape.idx(c)
+    }
+
+    /// D4 of `a → b`, written out independently of the crate.
+    fn d4(&self, a: Cell, b: Cell) -> f64 {
+        let (ia, ib) = (self.i(a), self.i(b));
+        let d = self.cell.dist_m(a, b);
+        self.surf[ib] * d / self.theta[ib].cos() + self.k0[ib] * (self.elev[ib] - self.elev[ia]).max(0.0)
+    }
+}
+
+fn opts(planner: PlannerKind) -> PlanOptions {
+    PlanOptions { planner, ..PlanOptions::default() }
+}
+
+const ALL: [PlannerKind; 5] = [
+    PlannerKind::Astar2d,
+    PlannerKind::Astar3d,
+    PlannerKind::TaAstar,
+    PlannerKind::TaBvns,
+    PlannerKind::Optimal,
+];
+
+/// Plain Dijkstra (O(n²) selection) over `moves` with the directed cost
+/// `D4 + risk_weight·P(b)·d`: the reference `optimal` must match.
+fn dijkstra_j(m: &Map, start: Cell, goal: Cell, moves: &[(isize, isize)], rw: f64) -> Option<f64> {
+    let n = m.shape.len();
+    let mut dist = vec![f64::INFINITY; n];
+    let mut done = vec![false; n];
+    dist[m.i(start)] = 0.0;
+    loop {
+        let u = (0..n)
+            .filter(|&i| !done[i] && dist[i].is_finite())
+            .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))?;
+        if u == m.i(goal) {
+            return Some(dist[u]);
+        }
+        done[u] = true;
+        let a = m.shape.cell(u);
+        for &(dr, dc) in moves {
+            let (r, c) = (a.0 as isize + dr, a.1 as isize + dc);
+            if !m.shape.contains(r, c) {
+                continue;
+            }
+            let b = (r as usize, c as usize);
+            if !move_allowed(m.shape, &m.imp, a, b) {
+                continue;
+            }
+            let w = m.d4(a, b) + rw * m.pot[m.i(b)] * m.cell.dist_m(a, b);
+            if dist[u] + w < dist[m.i(b)] {
+                dist[m.i(b)] = dist[u] + w;
+            }
+        }
+    }
+}
+
+/// Every path invariant: endpoints, allowed moves, passable and uncut cells,
+/// crossed cells of long moves, and the re-summed D4 / risk / J.
+fn check_path(m: &Map, res: &PlanResult, start: Cell, goal: Cell, moves: &[(isize, isize)], rw: f64) {
+    assert_eq!(res.cells.first(), Some(&start));
+    assert_eq!(res.cells.last(), Some(&goal));
+    let (mut terrain, mut risk) = (0.0, 0.0);
+    for w in res.cells.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let step = (b.0 as isize - a.0 as isize, b.1 as isize - a.1 as isize);
+        assert!(moves.contains(&step), "move {step:?} not allowed");
+        assert!(!m.imp[m.i(a)] && !m.imp[m.i(b)]);
+        for (r, c) in crossed_cells(step.0, step.1) {
+            let x = ((a.0 as isize + r) as usize, (a.1 as isize + c) as usize);
+            assert!(!m.imp[m.i(x)], "move {a:?} -> {b:?} crosses blocked {x:?}");
+        }
+        terrain += m.d4(a, b);
+        risk += m.pot[m.i(b)] * m.cell.dist_m(a, b);
+    }
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-9 * y.abs().max(1.0);
+    assert!(close(res.terrain_cost, terrain), "{} vs {terrain}", res.terrain_cost);
+    assert!(close(res.risk, risk));
+    assert!(close(res.cost_j, terrain + rw * risk));
+}
+
+/// The error of a plan that must fail (without dumping a whole result).
+fn err(r: Result<PlanResult, OffroadError>) -> OffroadError {
+    match r {
+        Ok(res) => panic!("expected an error, got a path of {} cells", res.cells.len()),
+        Err(e) => e,
+    }
+}
+
+fn moves_of(p: PlannerKind) -> Vec<(isize, isize)> {
+    match p {
+        PlannerKind::TaBvns | PlannerKind::Optimal => optimal_moves(24),
+        _ => EIGHT.to_vec(),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    /// `optimal` equals the reference Dijkstra; no planner beats it on J;
+    /// every planner's path is valid and its costs re-sum.
+    #[test]
+    fn optimal_is_exact_and_unbeaten(
+        rows in 3usize..11, cols in 3usize..11, seed in any::<u64>(),
+        rw in prop_oneof![Just(0.0), 0.0f64..3.0], blocked in 0.0f64..0.35,
+        dx in prop_oneof![Just(1.0), 0.5f64..2.0], neigh in prop_oneof![Just(8u8), Just(24u8)],
+    ) {
+        let mut m = Map::random(rows, cols, seed, blocked, dx, 1.0);
+        let (start, goal) = ((0, 0), (rows - 1, cols - 1));
+        let (si, gi) = (m.i(start), m.i(goal));
+        m.imp[si] = false;
+        m.imp[gi] = false;
+        let base = PlanOptions { risk_weight: rw, optimal_neighbourhood: neigh, ..opts(PlannerKind::Optimal) };
+        let reference = dijkstra_j(&m, start, goal, &optimal_moves(neigh), rw);
+        match (plan(&m.view(), start, goal, &base), reference) {
+            (Ok(res), Some(j)) => {
+                prop_assert!((res.cost_j - j).abs() <= 1e-9 * j.max(1.0), "optimal {} vs dijkstra {j}", res.cost_j);
+                prop_assert!((res.search_cost - j).abs() <= 1e-9 * j.max(1.0));
+                check_path(&m, &res, start, goal, &optimal_moves(neigh), rw);
+                for p in ALL {
+                    let o = PlanOptions { planner: p, ..base.clone() };
+                    let other = plan(&m.view(), start, goal, &o).unwrap();
+                    check_path(&m, &other, start, goal, &moves_of(p), rw);
+                    if neigh == 24 || !matches!(p, PlannerKind::TaBvns) {
+                        prop_assert!(other.cost_j >= res.cost_j * (1.0 - 1e-9), "{p:?} beat optimal");
+                    }
+                    let closed = other.closed.iter().filter(|&&c| c != 0).count() as u64;
+                    prop_assert!(closed <= other.search_nodes);
+                }
+            }
+            (Err(OffroadError::NoPath(..)), None) => {
+                for p in ALL {
+                    let e = err(plan(&m.view(), start, goal, &opts(p)));
+                    prop_assert!(matches!(e, OffroadError::NoPath(..)), "{p:?}: {e}");
+                }
+            }
+            (got, want) => prop_assert!(false, "optimal {got:?} vs reference {want:?}"),
+        }
+    }
+
+    /// `plan_on_costmap` equals a Dijkstra over `d·(c_a + c_b)/2`.
+    #[test]
+    fn costmap_is_exact(rows in 2usize..10, cols in 2usize..10, seed in any::<u64>(), cut in any::<bool>()) {
+        let m = Map::random(rows, cols, seed, 0.25, 1.0, 1.0);
+        let cost: Vec<f64> = (0..rows * cols).map(|i| if m.imp[i] && i != 0 && i != rows * cols - 1 { f64::NAN } else { m.surf[i] }).collect();
+        let blocked: Vec<bool> = cost.iter().map(|c| c.is_nan()).collect();
+        let (start, goal) = ((0, 0), (rows - 1, cols - 1));
+        // Reference: relax over the 8 moves until nothing changes (Bellman-Ford).
+        let n = rows * cols;
+        let mut dist = vec![f64::INFINITY; n];
+        dist[0] = 0.0;
+        for _ in 0..n {
+            for u in 0..n {
+                if !dist[u].is_finite() { continue; }
+                let a = m.shape.cell(u);
+                for (dr, dc) in EIGHT {
+                    let (r, c) = (a.0 as isize + dr, a.1 as isize + dc);
+                    if !m.shape.contains(r, c) { continue; }
+                    let b = (r as usize, c as usize);
+                    let ok = if cut { !blocked[m.i(b)] } else { move_allowed(m.shape, &blocked, a, b) };
+                    if ok {
+                        let d = if dr != 0 && dc != 0 { 2f64.sqrt() } else { 1.0 };
+                        let w = d * 0.5 * (cost[u] + cost[m.i(b)]);
+                        dist[m.i(b)] = dist[m.i(b)].min(dist[u] + w);
+                    }
+                }
+            }
+        }
+        let want = dist[n - 1];
+        match plan_on_costmap(&cost, m.shape, start, goal, cut, &PlanOptions::default()) {
+            Ok(res) => {
+                prop_assert!((res.cost_j - want).abs() <= 1e-9 * want.max(1.0), "{} vs {want}", res.cost_j);
+                prop_assert_eq!(res.cost_j, res.terrain_cost);
+            }
+            Err(OffroadError::NoPath(..)) => prop_assert!(want.is_infinite()),
+            Err(e) => prop_assert!(false, "{e}"),
+        }
+    }
+}
+
+/// The golden map: 7×7, 1 m cells, a wall `#` the path must go around, an
+/// elevation ramp rising to the east, surface cost 1 + (col mod 3), climbs
+/// paying `k0 = 10`, θ = 0.05·row and a potential of 1 next to the wall.
+///
+/// ```text
+///   0 1 2 3 4 5 6
+/// 0 . . . . . . G
+/// 1 . . . . . . .
+/// 2 . # # # # # .
+/// 3 . . . . . # .
+/// 4 . . . . . # .
+/// 5 . . . . . . .
+/// 6 S . . . . . .
+/// ```
+fn golden_map() -> Map {
+    let mut m = Map::flat(7, 7);
+    for r in 0..7 {
+        for c in 0..7 {
+            let i = m.i((r, c));
+            m.elev[i] = 0.25 * c as f64;
+            m.theta[i] = 0.05 * r as f64;
+            m.surf[i] = 1.0 + (c % 3) as f64;
+            m.k0[i] = 10.0;
+        }
+    }
+    for c in 1..6 {
+        let i = m.i((2, c));
+        m.imp[i] = true;
+    }
+    for r in 3..5 {
+        let i = m.i((r, 5));
+        m.imp[i] = true;
+    }
+    for i in 0..49 {
+        let (r, c) = m.shape.cell(i);
+        let near = (0..49).any(|j| {
+            m.imp[j] && {
+                let (a, b) = m.shape.cell(j);
+                a.abs_diff(r) <= 1 && b.abs_diff(c) <= 1
+            }
+        });
+        if near && !m.imp[i] {
+            m.pot[i] = 1.0;
+        }
+    }
+    m
+}
+
+/// Pinned: any change to a search (order, ties, moves, costs) shows here.
+/// `astar-2d` is hand-checkable: around the wall's west end, 10 straight
+/// moves and one diagonal, 10 + √2 m.
+#[test]
+fn golden_numbers_on_the_hand_made_map() {
+    let m = golden_map();
+    let (start, goal) = ((6, 0), (0, 6));
+    // (planner, search nodes, forward, backward, path cells, length m, J)
+    let golden = [
+        (PlannerKind::Astar2d, 30, 30, 0, 12, 10.0 + 2f64.sqrt(), 33.322_704),
+        (PlannerKind::Astar3d, 36, 36, 0, 12, 10.0 + 2f64.sqrt(), 32.898_480),
+        (PlannerKind::TaAstar, 23, 23, 0, 12, 10.0 + 2f64.sqrt(), 32.898_480),
+        (PlannerKind::TaBvns, 21, 11, 10, 12, 14.307_136, 45.180_723),
+        (PlannerKind::Optimal, 36, 36, 0, 8, 11.236_068, 28.290_541),
+    ];
+    for (p, nodes, fwd, bwd, cells, len_m, j) in golden {
+        let res = plan(&m.view(), start, goal, &opts(p)).unwrap();
+        let len: f64 = res.cells.windows(2).map(|w| m.cell.dist_m(w[0], w[1])).sum();
+        assert_eq!((res.search_nodes, res.forward_nodes, res.backward_nodes), (nodes, fwd, bwd), "{p:?}");
+        assert_eq!(res.cells.len(), cells, "{p:?}");
+        assert!((len - len_m).abs() < 1e-6, "{p:?}: length {len}");
+        assert!((res.cost_j - j).abs() < 1e-6, "{p:?}: J {}", res.cost_j);
+        check_path(&m, &res, start, goal, &moves_of(p), 0.0);
+        assert_eq!(res.meeting_cell, if p == PlannerKind::TaBvns { Some((2, 0)) } else { None });
+    }
+    let astar = plan(&m.view(), start, goal, &opts(PlannerKind::Astar2d)).unwrap();
+    assert_eq!(
+        astar.cells,
+        vec![(6, 0), (5, 0), (4, 0), (3, 0), (2, 0), (1, 0), (1, 1), (1, 2), (1, 3), (1, 4), (0, 5), (0, 6)]
+    );
+    let best = plan(&m.view(), start, goal, &opts(PlannerKind::Optimal)).unwrap();
+    assert_eq!(best.cells, vec![(6, 0), (4, 0), (2, 0), (1, 0), (1, 1), (0, 3), (0, 4), (0, 6)]);
+}
+
+/// D9 on a 1×9 corridor: the searches alternate one expansion each and meet
+/// in the middle; the backward search charges the directed cost of driving
+/// start → goal, so on a ramp where climbing is expensive its accumulated
+/// cost equals the forward D4 of the path, in both directions.
+#[test]
+fn bidirectional_meeting_and_directed_costs_on_a_ramp() {
+    let mut m = Map::flat(1, 9);
+    for c in 0..9 {
+        m.elev[c] = 0.5 * c as f64;
+        m.k0[c] = 10.0;
+    }
+    let o = opts(PlannerKind::TaBvns);
+    // Uphill: 8 m of surface cost 1 plus 4 m of climb at k0 = 10.
+    let up = plan(&m.view(), (0, 0), (0, 8), &o).unwrap();
+    assert_eq!(up.meeting_cell, Some((0, 4)));
+    assert_eq!((up.forward_nodes, up.backward_nodes, up.search_nodes), (5, 5, 10));
+    assert!((up.terrain_cost - 48.0).abs() < 1e-12);
+    assert!((up.search_cost - 48.0).abs() < 1e-12, "search accumulated {}", up.search_cost);
+    assert_eq!(up.closed, vec![1, 1, 1, 1, 3, 2, 2, 2, 2]);
+    // Downhill is free of climbs.
+    let down = plan(&m.view(), (0, 8), (0, 0), &o).unwrap();
+    assert!((down.terrain_cost - 8.0).abs() < 1e-12);
+    assert!((down.search_cost - 8.0).abs() < 1e-12);
+    let cells: Vec<Cell> = (0..9).rev().map(|c| (0, c)).collect();
+    assert_eq!(down.cells, cells);
+}
+
+/// D10: on an open flat map, from the centre toward each of the 8 directions,
+/// the variable neighbourhood takes the 2-cell moves along the target vector;
+/// with it off only unit moves are used; a blocked neighbour disables it.
+#[test]
+fn variable_neighbourhood_goes_two_cells_toward_the_target() {
+    let m = Map::flat(17, 17);
+    let base =
+        PlanOptions { bidirectional: false, exponential_weighting: false, ..opts(PlannerKind::TaBvns) };
+    for (sr, sc) in EIGHT {
+        let goal = ((8 + 8 * sr) as usize, (8 + 8 * sc) as usize);
+        let res = plan(&m.view(), (8, 8), goal, &base).unwrap();
+        let want: Vec<Cell> =
+            (0..5).map(|k| ((8 + 2 * k * sr) as usize, (8 + 2 * k * sc) as usize)).collect();
+        assert_eq!(res.cells, want, "direction ({sr}, {sc})");
+        let off =
+            plan(&m.view(), (8, 8), goal, &PlanOptions { variable_neighbourhood: false, ..base.clone() })
+                .unwrap();
+        assert_eq!(off.cells.len(), 9, "direction ({sr}, {sc}) without D10");
+    }
+    // A quadrant target off the diagonal: from (8, 8) toward (12, 10) the
+    // (2, 1) move has f = 0.85·√5 = 1.90 and (2, 2) has 0.1·√8 + 0.75·2 = 1.78,
+    // so the search takes (2, 2), then the axis move (2, 0).
+    let res = plan(&m.view(), (8, 8), (12, 10), &base).unwrap();
+    assert_eq!(res.cells, vec![(8, 8), (10, 10), (12, 10)]);
+    // An obstacle south of the start: not all 8 neighbours are passable, so the
+    // first move north is a unit move; the rest are 2-cell moves.
+    let mut blocked = m.clone();
+    let i = blocked.i((9, 8));
+    blocked.imp[i] = true;
+    let res = plan(&blocked.view(), (8, 8), (1, 8), &base).unwrap();
+    assert_eq!(res.cells, vec![(8, 8), (7, 8), (5, 8), (3, 8), (1, 8)]);
+}
+
+#[test]
+fn start_equals_goal_is_a_one_cell_path() {
+    let m = golden_map();
+    for p in ALL {
+        let res = plan(&m.view(), (3, 3), (3, 3), &opts(p)).unwrap();
+        assert_eq!(res.cells, vec![(3, 3)]);
+        assert_eq!((res.cost_j, res.terrain_cost, res.risk, res.search_nodes), (0.0, 0.0, 0.0, 1));
+    }
+}
+
+#[test]
+fn errors_are_typed() {
+    let m = golden_map();
+    let v = m.view();
+    let o = opts(PlannerKind::TaBvns);
+    assert_eq!(err(plan(&v, (7, 0), (0, 0), &o)), OffroadError::StartOutsideMap((7, 0), 7, 7));
+    assert_eq!(err(plan(&v, (0, 0), (0, 9), &o)), OffroadError::GoalOutsideMap((0, 9), 7, 7));
+    assert_eq!(err(plan(&v, (2, 1), (0, 0), &o)), OffroadError::StartBlocked((2, 1)));
+    assert_eq!(err(plan(&v, (0, 0), (3, 5), &o)), OffroadError::GoalBlocked((3, 5)));
+    // A goal walled in: every planner reports NoPath.
+    let mut walled = Map::flat(5, 5);
+    for c in [(1, 2), (1, 3), (1, 4), (2, 2), (3, 2), (3, 3), (3, 4), (2, 4)] {
+        let i = walled.i(c);
+        walled.imp[i] = true;
+    }
+    for p in ALL {
+        assert_eq!(err(plan(&walled.view(), (0, 0), (2, 3), &opts(p))), OffroadError::NoPath((0, 0), (2, 3)));
+    }
+    let bad = [
+        PlanOptions { alpha: -0.1, ..o.clone() },
+        PlanOptions { beta: f64::NAN, ..o.clone() },
+        PlanOptions { w: f64::INFINITY, ..o.clone() },
+        PlanOptions { g_balance: Some(-1.0), ..o.clone() },
+        PlanOptions { max_time_ms: Some(0.0), ..o.clone() },
+        PlanOptions { max_expansions: Some(0), ..o.clone() },
+        PlanOptions { optimal_neighbourhood: 16, ..o.clone() },
+        PlanOptions { risk_weight: -1.0, ..o.clone() },
+    ];
+    for b in bad {
+        assert!(matches!(plan(&v, (6, 0), (0, 6), &b), Err(OffroadError::InvalidParameter(_))), "{b:?}");
+    }
+    // A passable cell with a negative surface cost is unusable input.
+    let mut neg = golden_map();
+    neg.surf[0] = -1.0;
+    assert!(matches!(plan(&neg.view(), (6, 0), (0, 6), &o), Err(OffroadError::InvalidInput(_))));
+    let shape = GridShape::new(2, 2);
+    let e = err(plan_on_costmap(&[1.0, -1.0, 1.0, 1.0], shape, (0, 0), (1, 1), true, &o));
+    assert!(matches!(e, OffroadError::InvalidInput(_)));
+    let e = err(plan_on_costmap(&[1.0, 1.0, 1.0], shape, (0, 0), (1, 1), true, &o));
+    assert!(matches!(e, OffroadError::InvalidInput(_)));
+    let e = err(plan_on_costmap(&[f64::INFINITY, 1.0, 1.0, 1.0], shape, (0, 0), (1, 1), true, &o));
+    assert_eq!(e, OffroadError::StartBlocked((0, 0)));
+}
+
+/// Corner cutting on a cost raster: two blocked orthogonals forbid the diagonal.
+#[test]
+fn costmap_corner_cutting_rule() {
+    let nan = f64::NAN;
+    let cost = [1.0, nan, 1.0, nan, 1.0, 1.0, 1.0, 1.0, 1.0];
+    let shape = GridShape::new(3, 3);
+    let o = PlanOptions::default();
+    let cut = plan_on_costmap(&cost, shape, (0, 0), (1, 1), true, &o).unwrap();
+    assert_eq!(cut.cells, vec![(0, 0), (1, 1)]);
+    assert!((cut.cost_j - 2f64.sqrt()).abs() < 1e-12);
+    let e = err(plan_on_costmap(&cost, shape, (0, 0), (1, 1), false, &o));
+    assert_eq!(e, OffroadError::NoPath((0, 0), (1, 1)));
+}
+
+/// Limits are timeouts, never "no path".
+#[test]
+fn limits_are_timeouts() {
+    let m = Map::flat(120, 120);
+    for p in ALL {
+        let o = PlanOptions { max_expansions: Some(1), ..opts(p) };
+        let e = err(plan(&m.view(), (0, 0), (119, 119), &o));
+        assert!(matches!(e, OffroadError::Timeout { expansions: 1, .. }), "{p:?}: {e}");
+    }
+    // A wall-clock limit, checked every 1024 expansions: one cheap cell makes
+    // the optimal heuristic weak, so the search closes thousands of cells.
+    let mut slow = Map::flat(120, 120);
+    slow.surf.iter_mut().for_each(|s| *s = 10.0);
+    slow.surf[5] = 1.0;
+    let o = PlanOptions { max_time_ms: Some(1e-6), ..opts(PlannerKind::Optimal) };
+    let e = err(plan(&slow.view(), (0, 0), (119, 119), &o));
+    assert!(matches!(e, OffroadError::Timeout { expansions: 1024, .. }), "{e}");
+    let cost = vec![1.0; 120 * 120];
+    let o = PlanOptions { max_expansions: Some(5), ..PlanOptions::default() };
+    let e = err(plan_on_costmap(&cost, GridShape::new(120, 120), (0, 0), (119, 119), false, &o));
+    assert!(matches!(e, OffroadError::Timeout { expansions: 5, .. }));
+}
