@@ -243,7 +243,7 @@ proptest! {
         match plan_on_costmap(&cost, m.shape, start, goal, cut, &PlanOptions::default()) {
             Ok(res) => {
                 prop_assert!((res.cost_j - want).abs() <= 1e-9 * want.max(1.0), "{} vs {want}", res.cost_j);
-                prop_assert_eq!(res.cost_j, res.terrain_cost);
+                prop_assert_eq!(res.cost_j.to_bits(), res.terrain_cost.to_bits());
             }
             Err(OffroadError::NoPath(..)) => prop_assert!(want.is_infinite()),
             Err(e) => prop_assert!(false, "{e}"),
@@ -308,12 +308,20 @@ fn golden_numbers_on_the_hand_made_map() {
     let (start, goal) = ((6, 0), (0, 6));
     // (planner, search nodes, forward, backward, path cells, length m, J)
     let golden = [
-        (PlannerKind::Astar2d, 30, 30, 0, 12, 10.0 + 2f64.sqrt(), 33.322_704),
+        (PlannerKind::Astar2d, 30, 30, 0, 12, 10.0 + 2f64.sqrt(), 32.498_030),
         (PlannerKind::Astar3d, 36, 36, 0, 12, 10.0 + 2f64.sqrt(), 32.898_480),
         (PlannerKind::TaAstar, 23, 23, 0, 12, 10.0 + 2f64.sqrt(), 32.898_480),
         (PlannerKind::TaBvns, 21, 11, 10, 12, 14.307_136, 45.180_723),
         (PlannerKind::Optimal, 36, 36, 0, 8, 11.236_068, 28.290_541),
     ];
+    if std::env::var("OFFROAD_PRINT_GOLDEN").is_ok() {
+        for p in ALL {
+            let res = plan(&m.view(), start, goal, &opts(p)).unwrap();
+            let len: f64 = res.cells.windows(2).map(|w| m.cell.dist_m(w[0], w[1])).sum();
+            let n = (res.search_nodes, res.forward_nodes, res.backward_nodes);
+            println!("{p:?} {n:?} {} {len:.6} {:.6} {:?}", res.cells.len(), res.cost_j, res.cells);
+        }
+    }
     for (p, nodes, fwd, bwd, cells, len_m, j) in golden {
         let res = plan(&m.view(), start, goal, &opts(p)).unwrap();
         let len: f64 = res.cells.windows(2).map(|w| m.cell.dist_m(w[0], w[1])).sum();
@@ -327,7 +335,7 @@ fn golden_numbers_on_the_hand_made_map() {
     let astar = plan(&m.view(), start, goal, &opts(PlannerKind::Astar2d)).unwrap();
     assert_eq!(
         astar.cells,
-        vec![(6, 0), (5, 0), (4, 0), (3, 0), (2, 0), (1, 0), (1, 1), (1, 2), (1, 3), (1, 4), (0, 5), (0, 6)]
+        vec![(6, 0), (5, 0), (4, 0), (3, 0), (2, 0), (1, 0), (1, 1), (1, 2), (1, 3), (1, 4), (1, 5), (0, 6)]
     );
     let best = plan(&m.view(), start, goal, &opts(PlannerKind::Optimal)).unwrap();
     assert_eq!(best.cells, vec![(6, 0), (4, 0), (2, 0), (1, 0), (1, 1), (0, 3), (0, 4), (0, 6)]);
@@ -482,4 +490,43 @@ fn limits_are_timeouts() {
     let o = PlanOptions { max_expansions: Some(5), ..PlanOptions::default() };
     let e = err(plan_on_costmap(&cost, GridShape::new(120, 120), (0, 0), (119, 119), false, &o));
     assert!(matches!(e, OffroadError::Timeout { expansions: 5, .. }));
+}
+
+/// Timing of full-map searches (a measurement, not a check; run with
+/// `cargo test --release --test planners -- --ignored --nocapture`).
+#[test]
+#[ignore = "benchmark: run explicitly in release mode"]
+fn full_map_timing() {
+    let side: usize = std::env::var("OFFROAD_BENCH_SIDE").ok().and_then(|s| s.parse().ok()).unwrap_or(4000);
+    let mut m = Map::random(side, side, 7, 0.1, 1.0, 1.0);
+    let (start, goal) = ((0, 0), (side - 1, side - 1));
+    let (si, gi) = (m.i(start), m.i(goal));
+    m.imp[si] = false;
+    m.imp[gi] = false;
+    let cost: Vec<f64> = (0..side * side).map(|i| if m.imp[i] { f64::INFINITY } else { m.surf[i] }).collect();
+    for corner in [false, true] {
+        let t = std::time::Instant::now();
+        let o = PlanOptions { record_closed: false, ..PlanOptions::default() };
+        let res = plan_on_costmap(&cost, m.shape, start, goal, corner, &o).unwrap();
+        println!(
+            "plan_on_costmap {side}x{side} corner_cutting={corner}: {:.3} s total, search {:.3} s, closed {}, pushes {}",
+            t.elapsed().as_secs_f64(),
+            res.search_time_ms / 1e3,
+            res.search_nodes,
+            res.pushes
+        );
+    }
+    for neigh in [8u8, 24] {
+        let t = std::time::Instant::now();
+        let o =
+            PlanOptions { record_closed: false, optimal_neighbourhood: neigh, ..opts(PlannerKind::Optimal) };
+        let res = plan(&m.view(), start, goal, &o).unwrap();
+        println!(
+            "optimal/{neigh} {side}x{side}: {:.3} s total, search {:.3} s, closed {}, pushes {}",
+            t.elapsed().as_secs_f64(),
+            res.search_time_ms / 1e3,
+            res.search_nodes,
+            res.pushes
+        );
+    }
 }

@@ -5,11 +5,11 @@
 //! the minimum.
 
 use super::cost::{climb_cost, sec, step_3d};
-use super::moves::{compile, Move, EIGHT, RING16};
+use super::moves::{cell_of, compile, is_interior, Move, EIGHT, RING16};
 use super::{PlanOptions, Searched};
 use crate::error::Result;
 use crate::grid::Cell;
-use crate::search::best_first;
+use crate::search::{best_first, SearchConfig};
 use crate::terrain::TerrainView;
 
 /// A* over `moves` with step cost `step(a, b, d_m)` and heuristic
@@ -35,16 +35,25 @@ where
         shape.len(),
         shape.idx(start),
         |i, buf| {
-            let (r, c) = (i / shape.cols, i % shape.cols);
-            for mv in moves {
-                if let Some(j) = mv.apply(shape, r, c, blocked) {
-                    buf.push((j, step(i, j, mv.dist_m)));
+            let (r, c) = cell_of(i, shape.cols);
+            if is_interior(shape, r, c, 2) {
+                for mv in moves {
+                    if let Some(j) = mv.apply_inside(i, blocked) {
+                        buf.push((j, step(i, j, mv.dist_m)));
+                    }
+                }
+            } else {
+                for mv in moves {
+                    if let Some(j) = mv.apply(shape, r, c, blocked) {
+                        buf.push((j, step(i, j, mv.dist_m)));
+                    }
                 }
             }
         },
-        |m, g, _parent| g + h_per_m * cell.dist_m(shape.cell(m), goal),
+        |m, g, _parent| g + h_per_m * cell.dist_m(cell_of(m, shape.cols), goal),
         |i| i == goal_i,
-        reopen,
+        // Consistent heuristic: popped priorities never decrease.
+        SearchConfig { reopen, monotone: true },
         &opts.limits(),
     )?;
     Ok(Searched::from_unidirectional(&out, shape, opts.record_closed))

@@ -2,16 +2,16 @@
 //! cost raster, scikit-image `MCP_Geometric`'s model: the move `a → b` of
 //! `d` cells (1 or √2) costs `d·(c_a + c_b)/2`.
 
-use super::moves::{compile, Move, EIGHT};
+use super::moves::{cell_of, compile, is_interior, Move, EIGHT};
 use super::{PlanOptions, PlanResult, Searched};
 use crate::error::{invalid, Result};
 use crate::grid::{Cell, CellSize, GridShape};
-use crate::search::best_first;
+use crate::search::{best_first, SearchConfig};
 
 /// Octile distance in cells (1 straight, √2 diagonal) from index `a` to `b`.
 #[inline]
 pub(super) fn octile(shape: GridShape, a: usize, b: Cell) -> f64 {
-    let (r, c) = shape.cell(a);
+    let (r, c) = cell_of(a, shape.cols);
     let (dr, dc) = (r.abs_diff(b.0) as f64, c.abs_diff(b.1) as f64);
     let (lo, hi) = if dr < dc { (dr, dc) } else { (dc, dr) };
     hi - lo + std::f64::consts::SQRT_2 * lo
@@ -64,17 +64,26 @@ pub(super) fn run(
         shape.len(),
         shape.idx(start),
         |i, buf| {
-            let (r, c) = (i / shape.cols, i % shape.cols);
-            let ci = cost[i];
-            for mv in &moves {
-                if let Some(j) = mv.apply(shape, r, c, &blocked) {
-                    buf.push((j, mv.dist_m * 0.5 * (ci + cost[j])));
+            let (r, c) = cell_of(i, shape.cols);
+            let half = 0.5 * cost[i];
+            if is_interior(shape, r, c, 1) {
+                for mv in &moves {
+                    if let Some(j) = mv.apply_inside(i, &blocked) {
+                        buf.push((j, mv.dist_m * (half + 0.5 * cost[j])));
+                    }
+                }
+            } else {
+                for mv in &moves {
+                    if let Some(j) = mv.apply(shape, r, c, &blocked) {
+                        buf.push((j, mv.dist_m * (half + 0.5 * cost[j])));
+                    }
                 }
             }
         },
         |m, g, _| g + h * octile(shape, m, goal),
         |i| i == goal_i,
-        true,
+        // Consistent heuristic: a monotone search, re-opening against rounding.
+        SearchConfig { reopen: true, monotone: true },
         &opts.limits(),
     )?;
     let searched = Searched::from_unidirectional(&out, shape, opts.record_closed);

@@ -138,6 +138,34 @@ impl Move {
     }
 }
 
+impl Move {
+    /// As [`Move::apply`] from the cell at index `i`, for a caller that knows
+    /// the end cell is inside the map (e.g. `i` is at least 2 cells from
+    /// every edge): no bounds arithmetic on the hot path.
+    #[inline]
+    pub fn apply_inside(&self, i: usize, blocked: &[bool]) -> Option<usize> {
+        let j = (i as isize + self.offset) as usize;
+        if blocked[j] || self.crossed.iter().any(|&o| blocked[(i as isize + o) as usize]) {
+            return None;
+        }
+        Some(j)
+    }
+}
+
+/// `(row, col)` of a row-major index with a 32-bit division (indices of a
+/// search fit `u32`), much cheaper than a 64-bit one on the hot path.
+#[inline]
+pub fn cell_of(i: usize, cols: usize) -> (usize, usize) {
+    let (i, cols) = (i as u32, cols as u32);
+    ((i / cols) as usize, (i % cols) as usize)
+}
+
+/// True when `(r, c)` is at least `margin` cells from every edge.
+#[inline]
+pub fn is_interior(shape: GridShape, r: usize, c: usize, margin: usize) -> bool {
+    r >= margin && c >= margin && r + margin < shape.rows && c + margin < shape.cols
+}
+
 /// Compiles a list of moves for a raster.
 pub fn compile(moves: &[(isize, isize)], shape: GridShape, cell: CellSize) -> Vec<Move> {
     moves.iter().map(|&(dr, dc)| Move::new(dr, dc, shape, cell)).collect()

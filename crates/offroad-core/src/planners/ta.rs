@@ -18,7 +18,7 @@ use super::moves::{compile, vn_extra, Move, EIGHT};
 use super::{PlanOptions, Searched};
 use crate::error::Result;
 use crate::grid::Cell;
-use crate::search::{best_first, bidirectional};
+use crate::search::{best_first, bidirectional, SearchConfig};
 use crate::terrain::TerrainView;
 
 /// The switches of the terrain-adaptive search.
@@ -126,7 +126,8 @@ pub(super) fn run(
             |i, buf| ta.moves_from(i, t, |j, d| buf.push((j, d4_step(view, i, j, d)))),
             |m, g, p| ta.priority(m, g, p, t),
             |i| i == t,
-            false,
+            // D7/D8 priorities are not monotone: the binary heap, no re-opening.
+            SearchConfig::default(),
             &limits,
         )?;
         return Ok(Searched::from_unidirectional(&out, shape, opts.record_closed));

@@ -5,16 +5,20 @@
 //! its `g` and its parent), and a goal test ends the search. The search never
 //! knows about rasters.
 //!
-//! Memory: per node an `f64` cost-to-come, a `u32` parent and a `u8` state,
-//! i.e. **13 bytes per node** for one search (26 for the two of
-//! [`bidirectional`]), plus the heap (24 bytes per live entry). Indices are
-//! stored as `u32`, so a search handles at most `u32::MAX - 1` nodes.
+//! Memory: per node an `f64` cost-to-come whose sign bit marks the node
+//! closed, and a `u32` parent: **12 bytes per node** for one search (24 for
+//! the two of [`bidirectional`]), plus the open list (24 bytes per live
+//! entry). Indices are stored as `u32`, so a search handles at most
+//! `u32::MAX - 1` nodes.
 //!
 //! The open list is a [`std::collections::BinaryHeap`] with lazy deletion: an
 //! improved node is pushed again and the stale entry is skipped when popped.
+//! Monotone searches (Dijkstra, A* with a consistent heuristic: the popped
+//! priorities never decrease) may use a radix heap instead
+//! ([`SearchConfig::monotone`]), several times faster on large maps.
 //!
 //! ```
-//! use offroad_core::search::{best_first, Limits};
+//! use offroad_core::search::{best_first, Limits, SearchConfig};
 //! // A line graph 0 - 1 - 2 - 3 with unit steps; Dijkstra (priority = g).
 //! let out = best_first(
 //!     4,
@@ -25,7 +29,7 @@
 //!     },
 //!     |_node, g, _parent| g,
 //!     |i| i == 3,
-//!     false,
+//!     SearchConfig::default(),
 //!     &Limits::default(),
 //! )
 //! .unwrap();
@@ -35,6 +39,7 @@
 //! ```
 
 mod bidirectional;
+mod radix;
 
 pub use bidirectional::{bidirectional, BiOutcome};
 
@@ -43,13 +48,10 @@ use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use crate::error::{OffroadError, Result};
+use radix::{key_of, Item, RadixHeap};
 
 /// Parent value of a root node (and of a node never reached).
 pub const NO_PARENT: u32 = u32::MAX;
-
-const UNSEEN: u8 = 0;
-const OPEN: u8 = 1;
-const CLOSED: u8 = 2;
 
 /// How often (in closed nodes) the wall clock is read.
 const CLOCK_EVERY: u64 = 1024;
@@ -61,6 +63,18 @@ pub struct Limits {
     pub max_expansions: Option<u64>,
     /// At most this much wall time, checked every 1024 closed nodes.
     pub max_time_ms: Option<f64>,
+}
+
+/// How a search treats its open list.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SearchConfig {
+    /// Re-open a closed node when a cheaper `g` reaches it.
+    pub reopen: bool,
+    /// The priorities are non-negative and never below the last popped one
+    /// (Dijkstra, consistent A*): use the radix heap. Ties then pop last
+    /// pushed first instead of deepest first. A priority that falls below the
+    /// last popped one by rounding is raised to it; pair with `reopen`.
+    pub monotone: bool,
 }
 
 /// Counters of one search.
@@ -157,10 +171,13 @@ impl Eq for Entry {}
 /// [`best_first`] do it.
 #[derive(Debug, Clone)]
 pub struct Frontier {
+    /// Cost-to-come (`inf` = never reached); the sign bit set = closed (the
+    /// magnitude stays the cost), so the closed test reads the line the
+    /// cost update needs anyway.
     g: Vec<f64>,
     parent: Vec<u32>,
-    state: Vec<u8>,
     heap: BinaryHeap<Entry>,
+    radix: Option<RadixHeap>,
     reopen: bool,
     buf: Vec<(usize, f64)>,
     /// What this search did so far.
@@ -174,6 +191,14 @@ impl Frontier {
     /// # Errors
     /// [`OffroadError::TooLarge`] when `n` does not fit the `u32` indices.
     pub fn new(n: usize, reopen: bool) -> Result<Self> {
+        Self::with_config(n, SearchConfig { reopen, monotone: false })
+    }
+
+    /// An empty search over `n` nodes with the given open-list behaviour.
+    ///
+    /// # Errors
+    /// [`OffroadError::TooLarge`] when `n` does not fit the `u32` indices.
+    pub fn with_config(n: usize, config: SearchConfig) -> Result<Self> {
         if n >= NO_PARENT as usize {
             return Err(OffroadError::TooLarge(format!(
                 "a search handles at most {} nodes, got {n}",
@@ -183,9 +208,9 @@ impl Frontier {
         Ok(Self {
             g: vec![f64::INFINITY; n],
             parent: vec![NO_PARENT; n],
-            state: vec![UNSEEN; n],
             heap: BinaryHeap::new(),
-            reopen,
+            radix: config.monotone.then(RadixHeap::new),
+            reopen: config.reopen,
             buf: Vec::with_capacity(32),
             counters: Counters::default(),
         })
@@ -195,20 +220,36 @@ impl Frontier {
     pub fn seed(&mut self, node: usize, priority: f64) {
         self.g[node] = 0.0;
         self.parent[node] = NO_PARENT;
-        self.state[node] = OPEN;
-        self.heap.push(Entry { f: priority, g: 0.0, node: node as u32 });
+        self.push(priority, 0.0, node);
+    }
+
+    #[inline]
+    fn push(&mut self, f: f64, g: f64, node: usize) {
+        match &mut self.radix {
+            Some(r) => r.push(Item { key: key_of(f), g, node: node as u32 }),
+            None => self.heap.push(Entry { f, g, node: node as u32 }),
+        }
         self.counters.pushes += 1;
+    }
+
+    #[inline]
+    fn pop_entry(&mut self) -> Option<(f64, u32)> {
+        match &mut self.radix {
+            Some(r) => r.pop().map(|it| (it.g, it.node)),
+            None => self.heap.pop().map(|e| (e.g, e.node)),
+        }
     }
 
     /// Selects the open node of least priority, closes it and returns it;
     /// `None` when the open list is empty.
     pub fn pop(&mut self) -> Option<usize> {
-        while let Some(e) = self.heap.pop() {
-            let i = e.node as usize;
-            if self.state[i] == CLOSED || e.g > self.g[i] {
-                continue; // lazy deletion: a stale entry
+        while let Some((g, node)) = self.pop_entry() {
+            let i = node as usize;
+            let gi = self.g[i];
+            if gi.is_sign_negative() || g > gi {
+                continue; // lazy deletion: closed, or a stale entry
             }
-            self.state[i] = CLOSED;
+            self.g[i] = -gi;
             self.counters.closed += 1;
             return Some(i);
         }
@@ -227,23 +268,22 @@ impl Frontier {
         let mut buf = std::mem::take(&mut self.buf);
         buf.clear();
         successors(node, &mut buf);
-        let g0 = self.g[node];
+        let g0 = self.g[node].abs();
         for &(m, step) in &buf {
-            let st = self.state[m];
-            if st == CLOSED && !self.reopen {
+            let old = self.g[m];
+            let closed = old.is_sign_negative();
+            if closed && !self.reopen {
                 continue;
             }
             let gm = g0 + step;
-            if gm < self.g[m] {
-                if st == CLOSED {
+            if gm < old.abs() {
+                if closed {
                     self.counters.reopenings += 1;
                 }
                 self.g[m] = gm;
                 self.parent[m] = node as u32;
-                self.state[m] = OPEN;
                 let f = priority(m, gm, node);
-                self.heap.push(Entry { f, g: gm, node: m as u32 });
-                self.counters.pushes += 1;
+                self.push(f, gm, m);
             }
         }
         self.buf = buf;
@@ -252,7 +292,7 @@ impl Frontier {
     /// Cost-to-come of a node (`inf` when never reached).
     #[inline]
     pub fn g(&self, node: usize) -> f64 {
-        self.g[node]
+        self.g[node].abs()
     }
 
     /// Parent of a node, `None` for a root or an unreached node.
@@ -265,7 +305,7 @@ impl Frontier {
     /// True when the node is closed.
     #[inline]
     pub fn is_closed(&self, node: usize) -> bool {
-        self.state[node] == CLOSED
+        self.g[node].is_sign_negative()
     }
 
     /// The chain of parents from the root to `node`, root first.
@@ -293,7 +333,7 @@ pub struct Outcome {
 
 /// Best-first search from `start` over `n` nodes until a selected node passes
 /// `is_goal`. With `priority = g + h` and a consistent `h` this is A*; with
-/// `priority = g` it is Dijkstra.
+/// `priority = g` it is Dijkstra. `config` chooses re-opening and the queue.
 ///
 /// # Errors
 /// [`OffroadError::Timeout`] when a limit is hit first,
@@ -304,7 +344,7 @@ pub fn best_first<S, P, G>(
     mut successors: S,
     mut priority: P,
     mut is_goal: G,
-    reopen: bool,
+    config: SearchConfig,
     limits: &Limits,
 ) -> Result<Outcome>
 where
@@ -313,7 +353,7 @@ where
     G: FnMut(usize) -> bool,
 {
     let limiter = Limiter::new(*limits);
-    let mut frontier = Frontier::new(n, reopen)?;
+    let mut frontier = Frontier::with_config(n, config)?;
     frontier.seed(start, 0.0);
     loop {
         limiter.check(frontier.counters.closed)?;
