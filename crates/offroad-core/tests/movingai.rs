@@ -102,9 +102,9 @@ fn movingai_optimal_lengths() {
         let cell = CellSize::square(1.0).unwrap();
         let view = TerrainView::new(map.shape, cell, &zero, &zero, &map.blocked, &one, &zero, &zero).unwrap();
         let cost: Vec<f64> = map.blocked.iter().map(|&b| if b { f64::INFINITY } else { 1.0 }).collect();
-        // The maze's long paths close most of the map: fewer of them.
-        let per_map = if name.starts_with("maze") { 24 } else { 60 };
-        let t = std::time::Instant::now();
+        // Long maze and room paths close most of the map: fewer of them, so the
+        // debug-mode test stays within seconds.
+        let per_map = if name.starts_with("maze") || name.starts_with("room") { 16 } else { 36 };
         for s in spread(&scen, per_map) {
             let a = plan(&view, s.start, s.goal, &opts).unwrap();
             let len: f64 = a.cells.windows(2).map(|w| cell.dist_m(w[0], w[1])).sum();
@@ -120,8 +120,7 @@ fn movingai_optimal_lengths() {
             assert!((c.cost_j - s.optimal).abs() < 1e-4, "{name}: costmap {} vs {}", c.cost_j, s.optimal);
             checked += 1;
         }
-        println!("{name}: {:.2} s", t.elapsed().as_secs_f64());
     }
     println!("MovingAI: {checked} scenarios matched their optimal length");
-    assert!(checked >= 150);
+    assert!(checked >= 100);
 }

@@ -22,6 +22,8 @@ pub(super) struct Item {
 #[derive(Debug, Clone)]
 pub(super) struct RadixHeap {
     buckets: Vec<Vec<Item>>,
+    /// Bit `b` set = bucket `b` is not empty (finds the next bucket without a scan).
+    nonempty: u128,
     last: u64,
     len: usize,
 }
@@ -43,13 +45,15 @@ fn bucket_of(key: u64, last: u64) -> usize {
 
 impl RadixHeap {
     pub fn new() -> Self {
-        Self { buckets: (0..65).map(|_| Vec::new()).collect(), last: 0, len: 0 }
+        Self { buckets: (0..65).map(|_| Vec::new()).collect(), nonempty: 0, last: 0, len: 0 }
     }
 
     #[inline]
     pub fn push(&mut self, mut item: Item) {
         item.key = item.key.max(self.last);
-        self.buckets[bucket_of(item.key, self.last)].push(item);
+        let b = bucket_of(item.key, self.last);
+        self.buckets[b].push(item);
+        self.nonempty |= 1 << b;
         self.len += 1;
     }
 
@@ -60,12 +64,15 @@ impl RadixHeap {
         if self.len == 0 {
             return None;
         }
-        if self.buckets[0].is_empty() {
-            let b = self.buckets.iter().position(|v| !v.is_empty())?;
+        if self.nonempty & 1 == 0 {
+            let b = self.nonempty.trailing_zeros() as usize;
             let items = std::mem::take(&mut self.buckets[b]);
+            self.nonempty &= !(1 << b);
             self.last = items.iter().map(|it| it.key).min().unwrap_or(self.last);
             for it in &items {
-                self.buckets[bucket_of(it.key, self.last)].push(*it);
+                let nb = bucket_of(it.key, self.last);
+                self.buckets[nb].push(*it);
+                self.nonempty |= 1 << nb;
             }
             // Keep the emptied bucket's allocation for reuse.
             let mut items = items;
@@ -75,7 +82,11 @@ impl RadixHeap {
             }
         }
         self.len -= 1;
-        self.buckets[0].pop()
+        let it = self.buckets[0].pop();
+        if self.buckets[0].is_empty() {
+            self.nonempty &= !1;
+        }
+        it
     }
 }
 
