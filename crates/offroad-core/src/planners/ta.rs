@@ -24,8 +24,11 @@ use crate::terrain::TerrainView;
 /// The switches of the terrain-adaptive search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) struct Mechanisms {
+    /// D9 alternating forward/backward search.
     pub bidirectional: bool,
+    /// D10 11/13-neighbourhoods.
     pub variable_neighbourhood: bool,
+    /// D7 `e^{h·G}` factor on `h`.
     pub exponential_weighting: bool,
 }
 
