@@ -516,7 +516,9 @@ fn full_map_timing() {
             res.pushes
         );
     }
-    for neigh in [8u8, 24] {
+    let neighbourhoods: &[u8] =
+        if std::env::var("OFFROAD_BENCH_COSTMAP_ONLY").is_ok() { &[] } else { &[8, 24] };
+    for &neigh in neighbourhoods {
         let t = std::time::Instant::now();
         let o =
             PlanOptions { record_closed: false, optimal_neighbourhood: neigh, ..opts(PlannerKind::Optimal) };

@@ -8,7 +8,7 @@
 //! Memory: per node an `f64` cost-to-come whose sign bit marks the node
 //! closed, and a `u32` parent: **12 bytes per node** for one search (24 for
 //! the two of [`bidirectional`]), plus the open list (24 bytes per live
-//! entry). Indices are stored as `u32`, so a search handles at most
+//! entry; 16 in the radix heap). Indices are stored as `u32`, so a search handles at most
 //! `u32::MAX - 1` nodes.
 //!
 //! The open list is a [`std::collections::BinaryHeap`] with lazy deletion: an
@@ -70,8 +70,9 @@ pub struct Limits {
 pub struct SearchConfig {
     /// Re-open a closed node when a cheaper `g` reaches it.
     pub reopen: bool,
-    /// The priorities are non-negative and never below the last popped one
-    /// (Dijkstra, consistent A*): use the radix heap. Ties then pop last
+    /// The priority is `g + h(node)` with a consistent, non-negative `h`
+    /// (Dijkstra, consistent A*), so popped priorities never decrease and a
+    /// node's cheapest entry pops first: use the radix heap. Ties then pop last
     /// pushed first instead of deepest first. A priority that falls below the
     /// last popped one by rounding is raised to it; pair with `reopen`.
     pub monotone: bool,
@@ -226,7 +227,7 @@ impl Frontier {
     #[inline]
     fn push(&mut self, f: f64, g: f64, node: usize) {
         match &mut self.radix {
-            Some(r) => r.push(Item { key: key_of(f), g, node: node as u32 }),
+            Some(r) => r.push(Item { key: key_of(f), node: node as u32 }),
             None => self.heap.push(Entry { f, g, node: node as u32 }),
         }
         self.counters.pushes += 1;
@@ -235,7 +236,8 @@ impl Frontier {
     #[inline]
     fn pop_entry(&mut self) -> Option<(f64, u32)> {
         match &mut self.radix {
-            Some(r) => r.pop().map(|it| (it.g, it.node)),
+            // The closed test alone (see `radix::Item`): report no stale g.
+            Some(r) => r.pop().map(|it| (f64::NEG_INFINITY, it.node)),
             None => self.heap.pop().map(|e| (e.g, e.node)),
         }
     }

@@ -9,11 +9,13 @@
 //! by one rounding ulp) is raised to it; the search re-opens nodes, so the
 //! result stays exact.
 
-/// One queued item: key bits, cost-to-come, node.
+/// One queued item: key bits and node (16 bytes). No cost-to-come is kept:
+/// with monotone priorities `f = g + h(node)` a node's cheapest entry pops
+/// first, so "already closed" is the whole stale test, and a node is always
+/// closed with the best `g` of its record.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Item {
     pub key: u64,
-    pub g: f64,
     pub node: u32,
 }
 
@@ -106,18 +108,18 @@ mod tests {
             let r = (s >> 11) as f64 / (1u64 << 53) as f64;
             if round % 3 != 2 {
                 let f = last + 10.0 * r;
-                h.push(Item { key: key_of(f), g: f, node: round });
+                h.push(Item { key: key_of(f), node: round });
                 reference.push(f);
             } else if let Some(it) = h.pop() {
                 reference.sort_by(|a, b| b.total_cmp(a));
                 let want = reference.pop().unwrap();
-                assert_eq!(it.g.to_bits(), want.to_bits());
-                last = it.g;
+                assert_eq!(it.key, want.to_bits());
+                last = want;
             }
         }
         while let Some(it) = h.pop() {
             reference.sort_by(|a, b| b.total_cmp(a));
-            assert_eq!(it.g.to_bits(), reference.pop().unwrap().to_bits());
+            assert_eq!(it.key, reference.pop().unwrap().to_bits());
         }
         assert!(reference.is_empty());
     }
