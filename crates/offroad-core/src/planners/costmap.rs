@@ -4,7 +4,7 @@
 
 use super::moves::{cell_of, compile, is_interior, Move, EIGHT};
 use super::{PlanOptions, PlanResult, Searched};
-use crate::error::{invalid, Result};
+use crate::error::{invalid, OffroadError, Result};
 use crate::grid::{Cell, CellSize, GridShape};
 use crate::search::{best_first, SearchConfig};
 
@@ -17,21 +17,37 @@ pub(super) fn octile(shape: GridShape, a: usize, b: Cell) -> f64 {
     hi - lo + std::f64::consts::SQRT_2 * lo
 }
 
-/// Blocked mask and least finite cost of a cost raster.
-fn blocked_and_min(cost: &[f64]) -> Result<(Vec<bool>, f64)> {
+/// Least finite cost of a cost raster (a NaN or infinite cost blocks its
+/// cell; the search reads blockage straight from the raster, no mask).
+fn min_cost(cost: &[f64]) -> Result<f64> {
     let mut min = f64::INFINITY;
-    let mut blocked = Vec::with_capacity(cost.len());
     for (i, &c) in cost.iter().enumerate() {
         if c < 0.0 {
             return Err(invalid(format!("cost raster has a negative cost {c} at index {i}")));
         }
-        let b = !c.is_finite();
-        if !b {
+        if c.is_finite() {
             min = min.min(c);
         }
-        blocked.push(b);
     }
-    Ok((blocked, min))
+    Ok(min)
+}
+
+/// Start and goal inside and on a finite cost.
+fn check_ends(cost: &[f64], shape: GridShape, start: Cell, goal: Cell) -> Result<()> {
+    let inside = |c: Cell| c.0 < shape.rows && c.1 < shape.cols;
+    if !inside(start) {
+        return Err(OffroadError::StartOutsideMap(start, shape.rows, shape.cols));
+    }
+    if !inside(goal) {
+        return Err(OffroadError::GoalOutsideMap(goal, shape.rows, shape.cols));
+    }
+    if !cost[shape.idx(start)].is_finite() {
+        return Err(OffroadError::StartBlocked(start));
+    }
+    if !cost[shape.idx(goal)].is_finite() {
+        return Err(OffroadError::GoalBlocked(goal));
+    }
+    Ok(())
 }
 
 /// See [`super::plan_on_costmap`].
@@ -48,8 +64,8 @@ pub(super) fn run(
         return Err(invalid("cost raster is empty"));
     }
     shape.check_len("cost", cost)?;
-    let (blocked, min_cost) = blocked_and_min(cost)?;
-    super::cost::check_endpoints(shape, &blocked, start, goal)?;
+    let min_cost = min_cost(cost)?;
+    check_ends(cost, shape, start, goal)?;
     let clock = std::time::Instant::now();
     let unit = CellSize::square(1.0)?;
     let mut moves: Vec<Move> = compile(&EIGHT, shape, unit);
@@ -66,18 +82,18 @@ pub(super) fn run(
         |i, buf| {
             let (r, c) = cell_of(i, shape.cols);
             let half = 0.5 * cost[i];
-            if is_interior(shape, r, c, 1) {
-                for mv in &moves {
-                    if let Some(j) = mv.apply_inside(i, &blocked) {
-                        buf.push((j, mv.dist_m * (half + 0.5 * cost[j])));
-                    }
+            let inside = is_interior(shape, r, c, 1);
+            for mv in &moves {
+                if !inside && !shape.contains(r as isize + mv.dr, c as isize + mv.dc) {
+                    continue;
                 }
-            } else {
-                for mv in &moves {
-                    if let Some(j) = mv.apply(shape, r, c, &blocked) {
-                        buf.push((j, mv.dist_m * (half + 0.5 * cost[j])));
-                    }
+                let j = (i as isize + mv.offset) as usize;
+                let cj = cost[j];
+                if !cj.is_finite() || mv.crossed.iter().any(|&o| !cost[(i as isize + o) as usize].is_finite())
+                {
+                    continue;
                 }
+                buf.push((j, mv.dist_m * (half + 0.5 * cj)));
             }
         },
         |m, g, _| g + h * octile(shape, m, goal),
