@@ -18,14 +18,17 @@ use super::moves::{compile, vn_extra, Move, EIGHT};
 use super::{PlanOptions, Searched};
 use crate::error::Result;
 use crate::grid::Cell;
-use crate::search::{best_first, bidirectional};
+use crate::search::{best_first, bidirectional, SearchConfig};
 use crate::terrain::TerrainView;
 
 /// The switches of the terrain-adaptive search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) struct Mechanisms {
+    /// D9 alternating forward/backward search.
     pub bidirectional: bool,
+    /// D10 11/13-neighbourhoods.
     pub variable_neighbourhood: bool,
+    /// D7 `e^{h·G}` factor on `h`.
     pub exponential_weighting: bool,
 }
 
@@ -126,7 +129,8 @@ pub(super) fn run(
             |i, buf| ta.moves_from(i, t, |j, d| buf.push((j, d4_step(view, i, j, d)))),
             |m, g, p| ta.priority(m, g, p, t),
             |i| i == t,
-            false,
+            // D7/D8 priorities are not monotone: the binary heap, no re-opening.
+            SearchConfig::default(),
             &limits,
         )?;
         return Ok(Searched::from_unidirectional(&out, shape, opts.record_closed));
