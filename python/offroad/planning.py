@@ -80,6 +80,8 @@ class PlanResult:
     risk_weight·Σ P·d), `terrain_cost` Σ D4, `search_nodes` the cells closed by
     all searches (`forward_nodes` + `backward_nodes`). `closed` is the boolean
     mask of closed cells (`closed_by`: 1 forward, 2 backward, 3 both).
+    `search_cost` is the cost the planner's own search accumulated (Euclidean
+    metres for astar-2d, the 3D cost for astar-3d, D4 for the TA planners).
     """
 
     planner: str
@@ -94,6 +96,7 @@ class PlanResult:
     cost_J: float
     terrain_cost: float
     risk: float
+    search_cost: float
     meeting_cell: tuple[int, int] | None
     closed_by: np.ndarray | None
     options: PlanOptions | None = None
@@ -212,6 +215,7 @@ def _result(raw: dict[str, Any], opts: PlanOptions, xy: np.ndarray) -> PlanResul
         cost_J=raw["cost_J"],
         terrain_cost=raw["terrain_cost"],
         risk=raw["risk"],
+        search_cost=raw["search_cost"],
         meeting_cell=None if mc is None else (int(mc[0]), int(mc[1])),
         closed_by=raw["closed_by"],
         options=opts,

@@ -70,6 +70,7 @@ fn result_dict(py: Python<'_>, r: PlanResult, shape: GridShape) -> PyResult<Boun
     d.set_item("cost_J", r.cost_j)?;
     d.set_item("terrain_cost", r.terrain_cost)?;
     d.set_item("risk", r.risk)?;
+    d.set_item("search_cost", r.search_cost)?;
     d.set_item("meeting_cell", r.meeting_cell)?;
     d.set_item("search_time_ms", r.search_time_ms)?;
     if r.closed.is_empty() {
