@@ -15,12 +15,16 @@ def test_demo_writes_files_and_prints_table(tmp_path):
     head = next(ln for ln in lines if ln.startswith("planner"))
     for col in ("nodes", "time ms", "length m", "J", "gap", "slope %", "steer deg", "feasible"):
         assert col in head
-    names = [*offroad.PLANNERS, "ta-bvns + bezier", "ta-bvns + g2"]
-    table = [
-        ln for ln in lines if ln.split(" ")[0] in offroad.PLANNERS or ln.startswith("ta-bvns +")
+    names = [
+        *offroad.PLANNERS,
+        "ta-bvns + bezier",
+        "ta-bvns + g2",
+        "optimal + bezier",
+        "optimal + g2",
     ]
+    table = [ln for ln in lines if ln.split(" ")[0] in offroad.PLANNERS]
     assert [ln[:18].strip() for ln in table] == names
-    (opt,) = [ln for ln in table if ln.startswith("optimal")]
+    (opt,) = [ln for ln in table if ln.startswith("optimal ") and "+" not in ln[:18]]
     assert "+0.0%" in opt
     expected = [
         "map.png",
@@ -31,6 +35,8 @@ def test_demo_writes_files_and_prints_table(tmp_path):
         *(f"route_{p}.png" for p in offroad.PLANNERS),
         "route_ta-bvns_bezier.png",
         "route_ta-bvns_g2.png",
+        "route_optimal_bezier.png",
+        "route_optimal_g2.png",
     ]
     for name in expected:
         assert f"wrote {tmp_path / name}" in text

@@ -1,7 +1,7 @@
 """`offroad demo`: the built-in default scenario (the paper's 200 m map), end to end.
 
-Every planner on the same map, TA-BVNS-A* filtered and smoothed with both
-smoothers, a table of the honest metrics (D13) and the figures: the terrain
+Every planner on the same map, TA-BVNS-A* and the exact optimum filtered and
+smoothed with both smoothers, a table of the honest metrics (D13) and the figures: the terrain
 layers (`offroad.plot.write_layer_figures`) and one route figure per row
 (`offroad.figures.write_route_figure`).
 """
@@ -82,15 +82,15 @@ def run_demo(
     for p, res in plans.items():
         rows.append(path_row(size_m, p, sc, res, opt_j, vehicle, times_ms=[res.search_time_ms]))
         routes.append((f"route_{p}.png", res, None))
-    for s in SMOOTHERS:
-        sp = smooth(terrain, plans["ta-bvns"], vehicle=vehicle, smoother=s)
-        ms = plans["ta-bvns"].search_time_ms + sp.filter_time_ms + sp.smooth_time_ms
-        row = path_row(
-            size_m, "ta-bvns", sc, plans["ta-bvns"], opt_j, vehicle, smoothed=sp, times_ms=[ms]
-        )
-        row["planner"] = f"ta-bvns + {s}"
-        rows.append(row)
-        routes.append((f"route_ta-bvns_{s}.png", plans["ta-bvns"], sp))
+    # The paper's pipeline (TA-BVNS-A* + filtering + smoothing), and the exact optimum smoothed.
+    for p in ("ta-bvns", "optimal"):
+        for s in SMOOTHERS:
+            sp = smooth(terrain, plans[p], vehicle=vehicle, smoother=s)
+            ms = plans[p].search_time_ms + sp.filter_time_ms + sp.smooth_time_ms
+            row = path_row(size_m, p, sc, plans[p], opt_j, vehicle, smoothed=sp, times_ms=[ms])
+            row["planner"] = f"{p} + {s}"
+            rows.append(row)
+            routes.append((f"route_{p}_{s}.png", plans[p], sp))
     out("")
     for line in format_table(rows):
         out(line)
