@@ -10,6 +10,7 @@
 //! planners of [`planners`]) → node filtering and smoothing ([`smooth`]) →
 //! [`metrics`]. This crate has no Python, no I/O and prints nothing.
 
+pub mod asc;
 pub mod error;
 pub mod grid;
 pub mod metrics;
