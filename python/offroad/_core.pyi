@@ -5,6 +5,7 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__all__: list[str]
 
 class OffroadError(Exception): ...
 class InvalidInputError(OffroadError): ...
@@ -34,3 +35,64 @@ def build_terrain(
     obstacles: npt.NDArray[np.bool_] | None = None,
 ) -> dict[str, npt.NDArray[Any]]: ...
 def terrain_bytes_estimate(rows: int, cols: int) -> int: ...
+def plan(
+    elevation: npt.NDArray[np.float64],
+    theta: npt.NDArray[np.float64],
+    impassable: npt.NDArray[np.bool_],
+    surface_cost: npt.NDArray[np.float64],
+    slope_penalty: npt.NDArray[np.float64],
+    potential: npt.NDArray[np.float64],
+    dx: float,
+    dy: float,
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    options: Any,
+) -> dict[str, Any]: ...
+def plan_on_costmap(
+    cost: npt.NDArray[np.float64],
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    corner_cutting: bool,
+    options: Any,
+) -> dict[str, Any]: ...
+def smooth_path(
+    elevation: npt.NDArray[np.float64],
+    theta: npt.NDArray[np.float64],
+    impassable: npt.NDArray[np.bool_],
+    surface_cost: npt.NDArray[np.float64],
+    slope_penalty: npt.NDArray[np.float64],
+    potential: npt.NDArray[np.float64],
+    dx: float,
+    dy: float,
+    cells: npt.NDArray[np.int64],
+    vehicle: Any,
+    smoother: str,
+    filter_params: Any,
+    smooth_params: Any,
+) -> dict[str, Any]: ...
+def evaluate_cells(
+    elevation: npt.NDArray[np.float64],
+    theta: npt.NDArray[np.float64],
+    impassable: npt.NDArray[np.bool_],
+    surface_cost: npt.NDArray[np.float64],
+    slope_penalty: npt.NDArray[np.float64],
+    potential: npt.NDArray[np.float64],
+    dx: float,
+    dy: float,
+    cells: npt.NDArray[np.int64],
+    vehicle: Any,
+    risk_weight: float,
+) -> dict[str, Any]: ...
+def evaluate_points(
+    elevation: npt.NDArray[np.float64],
+    theta: npt.NDArray[np.float64],
+    impassable: npt.NDArray[np.bool_],
+    surface_cost: npt.NDArray[np.float64],
+    slope_penalty: npt.NDArray[np.float64],
+    potential: npt.NDArray[np.float64],
+    dx: float,
+    dy: float,
+    points: npt.NDArray[np.float64],
+    vehicle: Any,
+    risk_weight: float,
+) -> dict[str, Any]: ...
