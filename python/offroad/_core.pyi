@@ -5,7 +5,32 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
-__all__: list[str]
+__all__ = [
+    "GoalBlockedError",
+    "GoalOutsideMapError",
+    "InternalError",
+    "InvalidInputError",
+    "InvalidParameterError",
+    "NoPathError",
+    "OffroadError",
+    "PlannerTimeoutError",
+    "PlanningError",
+    "StartBlockedError",
+    "StartOutsideMapError",
+    "TooLargeError",
+    "UnknownNameError",
+    "__version__",
+    "build_terrain",
+    "core_defaults_debug",
+    "evaluate_cells",
+    "evaluate_points",
+    "plan",
+    "plan_on_costmap",
+    "smooth_path",
+    "terrain_bytes_estimate",
+    "validate_cost_params",
+    "validate_vehicle",
+]
 
 class OffroadError(Exception): ...
 class InvalidInputError(OffroadError): ...
