@@ -64,7 +64,7 @@ def test_plot_route_draws_on_the_given_ax(route):
         "searched cells",
         "ta-bvns grid path",
         "smoothed (bezier)",
-        "key nodes",
+        "filtered (key nodes)",
         "start",
         "goal",
     ):

@@ -131,11 +131,13 @@ def plot_route(
         ax.plot(
             key[:, 0],
             key[:, 1],
-            "o",
-            color="white",
+            "o--",
+            color="#1f3cff",
+            lw=0.9,
+            markerfacecolor="white",
             markeredgecolor="#1f3cff",
             markersize=5,
-            label="key nodes",
+            label="filtered (key nodes)",
         )
     for cell, marker, name in ((result.cells[0], "o", "start"), (result.cells[-1], "*", "goal")):
         ((x, y),) = cells_to_plot_xy(terrain, [cell])
