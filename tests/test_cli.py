@@ -68,6 +68,17 @@ def test_layers_on_a_scenario(tmp_path):
     assert (tmp_path / "slope_percent.tif").is_file()
 
 
+def test_layers_on_a_geotiff(tmp_path, jacksboro_tif):
+    import rasterio
+
+    out = tmp_path / "layers"
+    p = run("layers", jacksboro_tif, "--undulation-method", "roughness", "--out", out, check_rc=0)
+    assert "74.57 x 92.47 m" in p.stdout or "74.5732 x 92.475 m" in p.stdout
+    assert all(q.read_bytes()[:8] == PNG for q in out.glob("*.png"))
+    with rasterio.open(jacksboro_tif) as src, rasterio.open(out / "slope_percent.tif") as lay:
+        assert lay.crs == src.crs and lay.transform == src.transform and lay.shape == src.shape
+
+
 def test_plan_json_validates_against_the_schema():
     import jsonschema
 
