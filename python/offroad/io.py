@@ -37,6 +37,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from offroad import _core
 from offroad._atomic import atomic_path
 from offroad.dem import Dem
 from offroad.errors import InvalidInputError
@@ -165,106 +166,30 @@ def load_raster_like(path: str | os.PathLike[str], dem: Dem, what: str = "raster
 
 # ---------------------------------------------------------------- ESRI ASCII grid
 
-_ASC_KEYS = (
-    "ncols",
-    "nrows",
-    "xllcorner",
-    "xllcenter",
-    "yllcorner",
-    "yllcenter",
-    "cellsize",
-    "dx",
-    "dy",
-    "nodata_value",
-)
-
-
 def read_asc(path: str | os.PathLike[str]) -> Dem:
     """Parses an ESRI ASCII grid strictly; nodata cells become NaN.
 
     Header lines are ``key value`` (keys case-insensitive, any order, each at most
-    once); then exactly ``nrows × ncols`` numbers, row 0 north.
+    once); then exactly ``nrows × ncols`` numbers, row 0 north. The parser is the
+    Rust core's (``offroad_core::asc``, exposed as ``_core.parse_asc``): it counts
+    the values before allocating, so a header declaring an absurd size is refused
+    without using the memory it claims.
 
     Raises:
-        InvalidInputError: a missing, duplicate or unknown header key, a bad
-            number, or too few/many values (truncated or corrupt file).
+        InvalidInputError: a non-ASCII byte, a missing, duplicate or unknown header
+            key, a bad or non-finite number, an absurd size, or too few/many
+            values (truncated or corrupt file); the message names the path.
     """
     p = Path(path)
     try:
-        text = p.read_text(encoding="ascii")
-    except (OSError, UnicodeDecodeError) as exc:
+        data = p.read_bytes()
+    except OSError as exc:
         raise InvalidInputError(f"{p}: cannot read as an ASCII grid ({exc})") from None
-    tokens = text.split()
-    header: dict[str, float] = {}
-    i = 0
-    while i < len(tokens) and tokens[i][:1].isalpha():
-        key = tokens[i].lower()
-        if key not in _ASC_KEYS:
-            raise InvalidInputError(f"{p}: unknown ASCII grid header key '{tokens[i]}'")
-        if key in header:
-            raise InvalidInputError(f"{p}: header key '{tokens[i]}' appears twice")
-        if i + 1 >= len(tokens):
-            raise InvalidInputError(f"{p}: header key '{tokens[i]}' has no value")
-        header[key] = _asc_number(p, tokens[i + 1], key)
-        i += 2
-    for need in ("ncols", "nrows"):
-        if need not in header:
-            raise InvalidInputError(f"{p}: the ASCII grid header lacks '{need}'")
-    ncols, nrows = header["ncols"], header["nrows"]
-    if ncols != int(ncols) or nrows != int(nrows) or ncols < 1 or nrows < 1:
-        raise InvalidInputError(f"{p}: ncols and nrows must be positive integers")
-    dx, dy = _asc_cell_size(p, header)
-    x_ll = _asc_pick(p, header, "xllcorner", "xllcenter", -0.5 * dx)
-    y_ll = _asc_pick(p, header, "yllcorner", "yllcenter", -0.5 * dy)
-    rows, cols = int(nrows), int(ncols)
-    body = tokens[i:]
-    if len(body) != rows * cols:
-        what = "truncated" if len(body) < rows * cols else "corrupt"
-        raise InvalidInputError(
-            f"{p}: {what} ASCII grid: expected {rows} × {cols} = {rows * cols} values, "
-            f"found {len(body)}"
-        )
     try:
-        values = np.array(body, dtype=np.float64).reshape(rows, cols)
-    except ValueError:
-        bad = next(t for t in body if not _is_float(t))
-        raise InvalidInputError(f"{p}: corrupt ASCII grid: '{bad}' is not a number") from None
-    if "nodata_value" in header:
-        values[values == header["nodata_value"]] = np.nan
-    return Dem(values, cell_size_m=(dx, dy), origin=(x_ll, y_ll + rows * dy))
-
-
-def _is_float(token: str) -> bool:
-    try:
-        float(token)
-    except ValueError:
-        return False
-    return True
-
-
-def _asc_number(p: Path, token: str, key: str) -> float:
-    if not _is_float(token):
-        raise InvalidInputError(f"{p}: header '{key}' has a non-numeric value '{token}'")
-    return float(token)
-
-
-def _asc_cell_size(p: Path, header: dict[str, float]) -> tuple[float, float]:
-    if "cellsize" in header:
-        if "dx" in header or "dy" in header:
-            raise InvalidInputError(f"{p}: give either 'cellsize' or 'dx'/'dy', not both")
-        return (header["cellsize"], header["cellsize"])
-    if "dx" in header and "dy" in header:
-        return (header["dx"], header["dy"])
-    raise InvalidInputError(f"{p}: the ASCII grid header lacks 'cellsize' (or 'dx' and 'dy')")
-
-
-def _asc_pick(p: Path, header: dict[str, float], corner: str, center: str, shift: float) -> float:
-    """The lower-left corner coordinate from either the corner or the centre key."""
-    if (corner in header) == (center in header):
-        raise InvalidInputError(
-            f"{p}: the ASCII grid header needs exactly one of {corner}/{center}"
-        )
-    return header[corner] if corner in header else header[center] + shift
+        g = _core.parse_asc(data)
+    except InvalidInputError as exc:
+        raise InvalidInputError(f"{p}: {exc}") from None
+    return Dem(g["values"], cell_size_m=g["cell_size"], origin=g["origin"])
 
 
 def write_asc(path: str | os.PathLike[str], dem: Dem, nodata: float = -9999.0) -> Path:

@@ -4,6 +4,7 @@
 
 use pyo3::prelude::*;
 
+mod asc;
 mod config;
 mod errors;
 mod planning;
@@ -25,5 +26,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(smoothing::smooth_path, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::evaluate_cells, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::evaluate_points, m)?)?;
+    m.add_function(wrap_pyfunction!(asc::parse_asc, m)?)?;
+    m.add_function(wrap_pyfunction!(asc::_panic_for_tests, m)?)?;
     Ok(())
 }
