@@ -20,10 +20,12 @@ __all__ = [
     "TooLargeError",
     "UnknownNameError",
     "__version__",
+    "_panic_for_tests",
     "build_terrain",
     "core_defaults_debug",
     "evaluate_cells",
     "evaluate_points",
+    "parse_asc",
     "plan",
     "plan_on_costmap",
     "smooth_path",
@@ -121,3 +123,5 @@ def evaluate_points(
     vehicle: Any,
     risk_weight: float,
 ) -> dict[str, Any]: ...
+def parse_asc(data: bytes) -> dict[str, Any]: ...
+def _panic_for_tests() -> None: ...
