@@ -325,3 +325,28 @@ fn diagonal_gap_is_no_path_for_every_planner() {
         assert_eq!(r.unwrap_err(), OffroadError::NoPath((0, 0), (2, 2)), "{}", kind.name());
     }
 }
+
+/// Fuzz regression (`terrain_build`, input `[168, 3, 168, 3, 91, 0]`): an
+/// 8 × 3 DEM with dy = 91·2⁻¹⁰⁷⁴ m (subnormal, positive, finite) made the
+/// potential's kernel radius infinite and `build_terrain` never returned.
+/// A cell size far below the potential radius is now refused up front.
+#[test]
+fn fuzz_regression_subnormal_cell_size_is_refused_not_a_hang() {
+    let dy = f64::from_bits(91);
+    assert!(dy > 0.0 && dy.is_finite());
+    let n = 8 * 3;
+    let input = TerrainInput {
+        shape: GridShape::new(8, 3),
+        cell: CellSize::new(10.25, dy).unwrap(),
+        elevation: &vec![0.0; n],
+        surface: None,
+        rolling_resistance: None,
+        obstacles: None,
+    };
+    let err = build_terrain(&input, &CostParams::default(), 0).unwrap_err();
+    assert!(matches!(err, OffroadError::TooLarge(_)), "{err}");
+    assert!(err.to_string().contains("potential radius of 20 m"), "{err}");
+    // 20 m over 10 cm cells is 200 cells: accepted.
+    let fine = TerrainInput { cell: CellSize::square(0.1).unwrap(), ..input };
+    assert!(build_terrain(&fine, &CostParams::default(), 0).is_ok());
+}

@@ -196,6 +196,7 @@ pub fn build_terrain(input: &TerrainInput<'_>, params: &CostParams, seed: u64) -
     params.validate()?;
     let table = surface::class_table(params);
     validate::validate_input(input, &table)?;
+    validate::validate_kernel_extent(input.cell, params)?;
     let (shape, cell) = (input.shape, input.cell);
     let n = shape.len();
     // The copy is made in parallel bands: first touch of fresh pages is

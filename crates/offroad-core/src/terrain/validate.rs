@@ -72,3 +72,31 @@ pub(crate) fn validate_input(input: &TerrainInput<'_>, table: &ClassTable) -> Re
     }
     Ok(())
 }
+
+/// The largest potential-kernel half extent accepted, in cells: `ρ / min(dx, dy)`.
+/// Beyond it the kernel (and its FFT tiles) would need gigabytes, or for a
+/// subnormal cell size loop practically forever (found by the `terrain_build`
+/// fuzz target, see docs/robustness.md).
+pub(crate) const MAX_KERNEL_HALF_CELLS: f64 = 1024.0;
+
+/// Refuses cell sizes so small against `ρ_obs`/`ρ_und` (D6) that the
+/// potential's kernel would not fit in memory, before anything is allocated.
+///
+/// # Errors
+/// [`crate::OffroadError::TooLarge`] naming the radius, the cell size and the limit.
+pub(crate) fn validate_kernel_extent(
+    cell: crate::grid::CellSize,
+    params: &crate::params::CostParams,
+) -> Result<()> {
+    let rho = params.rho_obs_m.max(params.rho_und_m);
+    let side = cell.dx.min(cell.dy);
+    let cells = rho / side;
+    if cells > MAX_KERNEL_HALF_CELLS {
+        return Err(crate::OffroadError::TooLarge(format!(
+            "the potential radius of {rho} m spans {cells:.3e} cells of {} x {} m; at most {MAX_KERNEL_HALF_CELLS} \
+             cells are supported: use a coarser DEM or smaller rho_obs_m / rho_und_m (D6)",
+            cell.dx, cell.dy
+        )));
+    }
+    Ok(())
+}
