@@ -63,14 +63,7 @@ def build_terrain(
 ) -> dict[str, npt.NDArray[Any]]: ...
 def terrain_bytes_estimate(rows: int, cols: int) -> int: ...
 def plan(
-    elevation: npt.NDArray[np.float64],
-    theta: npt.NDArray[np.float64],
-    impassable: npt.NDArray[np.bool_],
-    surface_cost: npt.NDArray[np.float64],
-    slope_penalty: npt.NDArray[np.float64],
-    potential: npt.NDArray[np.float64],
-    dx: float,
-    dy: float,
+    terrain: Any,
     start: tuple[int, int],
     goal: tuple[int, int],
     options: Any,
@@ -83,14 +76,7 @@ def plan_on_costmap(
     options: Any,
 ) -> dict[str, Any]: ...
 def smooth_path(
-    elevation: npt.NDArray[np.float64],
-    theta: npt.NDArray[np.float64],
-    impassable: npt.NDArray[np.bool_],
-    surface_cost: npt.NDArray[np.float64],
-    slope_penalty: npt.NDArray[np.float64],
-    potential: npt.NDArray[np.float64],
-    dx: float,
-    dy: float,
+    terrain: Any,
     cells: npt.NDArray[np.int64],
     vehicle: Any,
     smoother: str,
@@ -98,27 +84,13 @@ def smooth_path(
     smooth_params: Any,
 ) -> dict[str, Any]: ...
 def evaluate_cells(
-    elevation: npt.NDArray[np.float64],
-    theta: npt.NDArray[np.float64],
-    impassable: npt.NDArray[np.bool_],
-    surface_cost: npt.NDArray[np.float64],
-    slope_penalty: npt.NDArray[np.float64],
-    potential: npt.NDArray[np.float64],
-    dx: float,
-    dy: float,
+    terrain: Any,
     cells: npt.NDArray[np.int64],
     vehicle: Any,
     risk_weight: float,
 ) -> dict[str, Any]: ...
 def evaluate_points(
-    elevation: npt.NDArray[np.float64],
-    theta: npt.NDArray[np.float64],
-    impassable: npt.NDArray[np.bool_],
-    surface_cost: npt.NDArray[np.float64],
-    slope_penalty: npt.NDArray[np.float64],
-    potential: npt.NDArray[np.float64],
-    dx: float,
-    dy: float,
+    terrain: Any,
     points: npt.NDArray[np.float64],
     vehicle: Any,
     risk_weight: float,

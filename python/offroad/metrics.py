@@ -64,17 +64,6 @@ def evaluate(
 
     vehicle = _Vehicle() if vehicle is None else vehicle
     t = terrain
-    dx, dy = t.cell_size_m
-    layers = (
-        t.elevation,
-        t.theta,
-        t.impassable,
-        t.surface_cost,
-        t.slope_penalty,
-        t.potential,
-        float(dx),
-        float(dy),
-    )
     if isinstance(path, SmoothedPath):
         points = path.xy
     elif hasattr(path, "cells"):
@@ -90,11 +79,11 @@ def evaluate(
         else:
             points = a
     if points is None:
-        raw = _core.evaluate_cells(*layers, cells, vehicle, float(risk_weight))
+        raw = _core.evaluate_cells(t, cells, vehicle, float(risk_weight))
     else:
         pts = np.asarray(points, dtype=np.float64)
         if not np.all(np.isfinite(pts)):
             raise InvalidInputError("path points must be finite")
         local = world_to_local(t.dem, pts)
-        raw = _core.evaluate_points(*layers, local, vehicle, float(risk_weight))
+        raw = _core.evaluate_points(t, local, vehicle, float(risk_weight))
     return PathMetrics(**raw)

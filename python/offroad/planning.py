@@ -172,20 +172,7 @@ def plan(
     vehicle = _Vehicle() if vehicle is None else vehicle
     opts = options_from(planner, vehicle, options)
     t = terrain
-    dx, dy = t.cell_size_m
-    raw = _core.plan(
-        t.elevation,
-        t.theta,
-        t.impassable,
-        t.surface_cost,
-        t.slope_penalty,
-        t.potential,
-        float(dx),
-        float(dy),
-        _cell("start", start),
-        _cell("goal", goal),
-        opts,
-    )
+    raw = _core.plan(t, _cell("start", start), _cell("goal", goal), opts)
     result = _result(raw, opts, t.dem.cell_to_xy(raw["cells"]))
     result.times_ms["search"] = result.search_time_ms
     result.times_ms["layers"] = t.build_time_ms

@@ -148,22 +148,7 @@ def smooth(
     smooth_params = SmoothParams() if smooth_params is None else smooth_params
     cells = path_cells(result)
     t = terrain
-    dx, dy = t.cell_size_m
-    raw = _core.smooth_path(
-        t.elevation,
-        t.theta,
-        t.impassable,
-        t.surface_cost,
-        t.slope_penalty,
-        t.potential,
-        float(dx),
-        float(dy),
-        cells,
-        vehicle,
-        smoother,
-        filter_params,
-        smooth_params,
-    )
+    raw = _core.smooth_path(t, cells, vehicle, smoother, filter_params, smooth_params)
     xy = local_to_world(t.dem, np.column_stack([raw["x"], raw["y"]]))
     return SmoothedPath(
         smoother=smoother,

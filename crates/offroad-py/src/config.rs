@@ -6,10 +6,7 @@ use offroad_core::params::{CostParams, SlopeMethod, SurfaceClass, UndulationMeth
 use pyo3::prelude::*;
 
 use crate::errors::to_py;
-
-fn field<'py, T: FromPyObjectOwned<'py>>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<T> {
-    obj.getattr(name)?.extract::<T>().map_err(Into::into)
-}
+use crate::view::field;
 
 /// Reads an `offroad.CostParams` (or any object with its fields).
 pub fn cost_params(obj: &Bound<'_, PyAny>) -> PyResult<CostParams> {

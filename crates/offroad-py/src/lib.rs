@@ -10,6 +10,7 @@ mod errors;
 mod planning;
 mod smoothing;
 mod terrain;
+mod view;
 
 /// The native module. Its public face is the `offroad` package.
 #[pymodule]

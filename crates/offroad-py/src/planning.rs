@@ -2,38 +2,34 @@
 
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
-use offroad_core::grid::{Cell, CellSize, GridShape};
+use offroad_core::grid::{Cell, GridShape};
 use offroad_core::planners::{self, PlanOptions, PlanResult, PlannerKind};
-use offroad_core::terrain::TerrainView;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::{guard, to_py, InvalidInputError};
 use crate::terrain::slice2;
-
-fn opt<'py, T: pyo3::conversion::FromPyObjectOwned<'py>>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<T> {
-    obj.getattr(name)?.extract::<T>().map_err(Into::into)
-}
+use crate::view::{field, Layers};
 
 /// Reads an `offroad.PlanOptions` (same field names as the Rust struct).
 pub fn plan_options(obj: &Bound<'_, PyAny>) -> PyResult<PlanOptions> {
-    let planner: String = opt(obj, "planner")?;
+    let planner: String = field(obj, "planner")?;
     Ok(PlanOptions {
         planner: PlannerKind::parse(&planner).map_err(to_py)?,
-        alpha: opt(obj, "alpha")?,
-        beta: opt(obj, "beta")?,
-        gamma: opt(obj, "gamma")?,
-        w: opt(obj, "w")?,
-        g_balance: opt(obj, "g_balance")?,
-        safety_distance_m: opt(obj, "safety_distance_m")?,
-        bidirectional: opt(obj, "bidirectional")?,
-        variable_neighbourhood: opt(obj, "variable_neighbourhood")?,
-        exponential_weighting: opt(obj, "exponential_weighting")?,
-        risk_weight: opt(obj, "risk_weight")?,
-        max_expansions: opt(obj, "max_expansions")?,
-        max_time_ms: opt(obj, "max_time_ms")?,
-        record_closed: opt(obj, "record_closed")?,
-        optimal_neighbourhood: opt(obj, "optimal_neighbourhood")?,
+        alpha: field(obj, "alpha")?,
+        beta: field(obj, "beta")?,
+        gamma: field(obj, "gamma")?,
+        w: field(obj, "w")?,
+        g_balance: field(obj, "g_balance")?,
+        safety_distance_m: field(obj, "safety_distance_m")?,
+        bidirectional: field(obj, "bidirectional")?,
+        variable_neighbourhood: field(obj, "variable_neighbourhood")?,
+        exponential_weighting: field(obj, "exponential_weighting")?,
+        risk_weight: field(obj, "risk_weight")?,
+        max_expansions: field(obj, "max_expansions")?,
+        max_time_ms: field(obj, "max_time_ms")?,
+        record_closed: field(obj, "record_closed")?,
+        optimal_neighbourhood: field(obj, "optimal_neighbourhood")?,
     })
 }
 
@@ -85,37 +81,19 @@ fn result_dict(py: Python<'_>, r: PlanResult, shape: GridShape) -> PyResult<Boun
 
 /// Plans on the terrain layers. Returns a dict (see `offroad.planning`).
 #[pyfunction]
-#[pyo3(signature = (elevation, theta, impassable, surface_cost, slope_penalty, potential, dx, dy, start, goal, options))]
+#[pyo3(signature = (terrain, start, goal, options))]
 #[allow(clippy::needless_pass_by_value)]
 pub fn plan<'py>(
     py: Python<'py>,
-    elevation: PyReadonlyArray2<'py, f64>,
-    theta: PyReadonlyArray2<'py, f64>,
-    impassable: PyReadonlyArray2<'py, bool>,
-    surface_cost: PyReadonlyArray2<'py, f64>,
-    slope_penalty: PyReadonlyArray2<'py, f64>,
-    potential: PyReadonlyArray2<'py, f64>,
-    dx: f64,
-    dy: f64,
+    terrain: &Bound<'py, PyAny>,
     start: (i64, i64),
     goal: (i64, i64),
     options: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let opts = plan_options(options)?;
-    let s = elevation.shape();
-    let shape = GridShape::new(s[0], s[1]);
-    let cell = CellSize::new(dx, dy).map_err(to_py)?;
-    let view = TerrainView::new(
-        shape,
-        cell,
-        slice2(&elevation, "elevation")?,
-        slice2(&theta, "theta")?,
-        slice2(&impassable, "impassable")?,
-        slice2(&surface_cost, "surface_cost")?,
-        slice2(&slope_penalty, "slope_penalty")?,
-        slice2(&potential, "potential")?,
-    )
-    .map_err(to_py)?;
+    let layers = Layers::from_terrain(terrain)?;
+    let view = layers.view()?;
+    let shape = view.shape;
     let (start, goal) = (cell_arg("start", start, shape)?, cell_arg("goal", goal, shape)?);
     let r = py.detach(|| guard(|| planners::plan(&view, start, goal, &opts)))?;
     result_dict(py, r, shape)

@@ -3,50 +3,15 @@
 
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
-use offroad_core::grid::{Cell, CellSize, GridShape};
+use offroad_core::grid::{Cell, GridShape};
 use offroad_core::metrics::{self, PathMetrics};
 use offroad_core::smooth::{self, FilterParams, SmoothParams, Smoother, ViolationKind};
-use offroad_core::terrain::TerrainView;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::{guard, to_py, InvalidInputError};
 use crate::terrain::slice2;
-
-/// The six layers a view needs, as read-only numpy arrays.
-pub struct Layers<'py> {
-    elevation: PyReadonlyArray2<'py, f64>,
-    theta: PyReadonlyArray2<'py, f64>,
-    impassable: PyReadonlyArray2<'py, bool>,
-    surface_cost: PyReadonlyArray2<'py, f64>,
-    slope_penalty: PyReadonlyArray2<'py, f64>,
-    potential: PyReadonlyArray2<'py, f64>,
-    cell: CellSize,
-}
-
-impl Layers<'_> {
-    fn view(&self) -> PyResult<TerrainView<'_>> {
-        let s = self.elevation.shape();
-        TerrainView::new(
-            GridShape::new(s[0], s[1]),
-            self.cell,
-            slice2(&self.elevation, "elevation")?,
-            slice2(&self.theta, "theta")?,
-            slice2(&self.impassable, "impassable")?,
-            slice2(&self.surface_cost, "surface_cost")?,
-            slice2(&self.slope_penalty, "slope_penalty")?,
-            slice2(&self.potential, "potential")?,
-        )
-        .map_err(to_py)
-    }
-}
-
-fn field<'py, T: pyo3::conversion::FromPyObjectOwned<'py>>(
-    obj: &Bound<'py, PyAny>,
-    name: &str,
-) -> PyResult<T> {
-    obj.getattr(name)?.extract::<T>().map_err(Into::into)
-}
+use crate::view::{field, Layers};
 
 fn cells_of(a: &PyReadonlyArray2<'_, i64>, shape: GridShape) -> PyResult<Vec<Cell>> {
     let s = a.shape();
@@ -90,26 +55,18 @@ fn cells_array<'py>(py: Python<'py>, cells: &[Cell]) -> PyResult<Bound<'py, PyAn
 
 /// Filters and smooths a grid path. Returns a dict (see `offroad.smoothing`).
 #[pyfunction]
-#[pyo3(signature = (elevation, theta, impassable, surface_cost, slope_penalty, potential, dx, dy, cells, vehicle, smoother, filter_params, smooth_params))]
+#[pyo3(signature = (terrain, cells, vehicle, smoother, filter_params, smooth_params))]
 #[allow(clippy::needless_pass_by_value)]
 pub fn smooth_path<'py>(
     py: Python<'py>,
-    elevation: PyReadonlyArray2<'py, f64>,
-    theta: PyReadonlyArray2<'py, f64>,
-    impassable: PyReadonlyArray2<'py, bool>,
-    surface_cost: PyReadonlyArray2<'py, f64>,
-    slope_penalty: PyReadonlyArray2<'py, f64>,
-    potential: PyReadonlyArray2<'py, f64>,
-    dx: f64,
-    dy: f64,
+    terrain: &Bound<'py, PyAny>,
     cells: PyReadonlyArray2<'py, i64>,
     vehicle: &Bound<'py, PyAny>,
     smoother: &str,
     filter_params: &Bound<'py, PyAny>,
     smooth_params: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cell = CellSize::new(dx, dy).map_err(to_py)?;
-    let layers = Layers { elevation, theta, impassable, surface_cost, slope_penalty, potential, cell };
+    let layers = Layers::from_terrain(terrain)?;
     let view = layers.view()?;
     let path = cells_of(&cells, view.shape)?;
     let vehicle = crate::config::vehicle(vehicle)?;
@@ -168,24 +125,16 @@ fn metrics_dict(py: Python<'_>, m: PathMetrics) -> PyResult<Bound<'_, PyDict>> {
 
 /// Metrics of a grid path with the exact D4 cost of each move.
 #[pyfunction]
-#[pyo3(signature = (elevation, theta, impassable, surface_cost, slope_penalty, potential, dx, dy, cells, vehicle, risk_weight))]
+#[pyo3(signature = (terrain, cells, vehicle, risk_weight))]
 #[allow(clippy::needless_pass_by_value)]
 pub fn evaluate_cells<'py>(
     py: Python<'py>,
-    elevation: PyReadonlyArray2<'py, f64>,
-    theta: PyReadonlyArray2<'py, f64>,
-    impassable: PyReadonlyArray2<'py, bool>,
-    surface_cost: PyReadonlyArray2<'py, f64>,
-    slope_penalty: PyReadonlyArray2<'py, f64>,
-    potential: PyReadonlyArray2<'py, f64>,
-    dx: f64,
-    dy: f64,
+    terrain: &Bound<'py, PyAny>,
     cells: PyReadonlyArray2<'py, i64>,
     vehicle: &Bound<'py, PyAny>,
     risk_weight: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cell = CellSize::new(dx, dy).map_err(to_py)?;
-    let layers = Layers { elevation, theta, impassable, surface_cost, slope_penalty, potential, cell };
+    let layers = Layers::from_terrain(terrain)?;
     let view = layers.view()?;
     let path = cells_of(&cells, view.shape)?;
     let vehicle = crate::config::vehicle(vehicle)?;
@@ -195,24 +144,16 @@ pub fn evaluate_cells<'py>(
 
 /// Metrics of a polyline of points in local metres (origin = the DEM's top-left corner).
 #[pyfunction]
-#[pyo3(signature = (elevation, theta, impassable, surface_cost, slope_penalty, potential, dx, dy, points, vehicle, risk_weight))]
+#[pyo3(signature = (terrain, points, vehicle, risk_weight))]
 #[allow(clippy::needless_pass_by_value)]
 pub fn evaluate_points<'py>(
     py: Python<'py>,
-    elevation: PyReadonlyArray2<'py, f64>,
-    theta: PyReadonlyArray2<'py, f64>,
-    impassable: PyReadonlyArray2<'py, bool>,
-    surface_cost: PyReadonlyArray2<'py, f64>,
-    slope_penalty: PyReadonlyArray2<'py, f64>,
-    potential: PyReadonlyArray2<'py, f64>,
-    dx: f64,
-    dy: f64,
+    terrain: &Bound<'py, PyAny>,
     points: PyReadonlyArray2<'py, f64>,
     vehicle: &Bound<'py, PyAny>,
     risk_weight: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cell = CellSize::new(dx, dy).map_err(to_py)?;
-    let layers = Layers { elevation, theta, impassable, surface_cost, slope_penalty, potential, cell };
+    let layers = Layers::from_terrain(terrain)?;
     let view = layers.view()?;
     let s = points.shape();
     if s[1] != 2 || s[0] == 0 {
