@@ -350,3 +350,51 @@ fn fuzz_regression_subnormal_cell_size_is_refused_not_a_hang() {
     let fine = TerrainInput { cell: CellSize::square(0.1).unwrap(), ..input };
     assert!(build_terrain(&fine, &CostParams::default(), 0).is_ok());
 }
+
+/// Fuzz regression (`terrain_build`, crash-16b07dfd…): a 2 × 2 DEM with one
+/// height of −1.7·10³⁰⁸ m (finite) overflowed the slope window to NaN on a
+/// passable cell. Such heights are now refused.
+#[test]
+fn fuzz_regression_absurd_finite_elevation_is_refused() {
+    let z = [0.1, f64::from_le_bytes([0, 21, 115, 223, 255, 255, 239, 255]), 0.0, 0.0];
+    assert!(z[1].is_finite() && z[1] < -1e300);
+    let input = TerrainInput {
+        shape: GridShape::new(2, 2),
+        cell: CellSize::new(16.0, 14.25).unwrap(),
+        elevation: &z,
+        surface: None,
+        rolling_resistance: None,
+        obstacles: None,
+    };
+    let err = build_terrain(&input, &CostParams::default(), 0).unwrap_err();
+    assert!(err.to_string().contains("not plausible"), "{err}");
+    let fine = [0.1, -1e9, 0.0, 0.0]; // the bound itself is accepted
+    assert!(build_terrain(&TerrainInput { elevation: &fine, ..input }, &CostParams::default(), 0).is_ok());
+}
+
+/// Fuzz regression (`smooth_polyline`, timeout-e8f42b2f…): a 2 × 2 map with
+/// dy ≈ 1.5·10²³¹ m made the smoother sample 10²³² points (never returned).
+/// The same happens with a sane map and a tiny `sample_spacing_m`. Both are
+/// refused before sampling.
+#[test]
+fn fuzz_regression_too_many_samples_is_refused_not_a_hang() {
+    let dy = f64::from_le_bytes([0, 0, 255, 111, 41, 45, 255, 111]);
+    let t = terrain(2, 2, 16.0, dy, &[0.0; 4], &[0; 4], &[false; 4], 0);
+    let cells = [(0, 0), (1, 0)];
+    let err = smooth_path(
+        &t.view(),
+        &cells,
+        &Vehicle::default(),
+        Smoother::Bezier,
+        &FilterParams::default(),
+        &SmoothParams::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(err, OffroadError::TooLarge(_)), "{err}");
+    let t = terrain(2, 2, 1.0, 1.0, &[0.0; 4], &[0; 4], &[false; 4], 0);
+    let tiny = SmoothParams { sample_spacing_m: 1e-9, ..SmoothParams::default() };
+    let err =
+        smooth_path(&t.view(), &cells, &Vehicle::default(), Smoother::G2, &FilterParams::default(), &tiny)
+            .unwrap_err();
+    assert!(err.to_string().contains("samples"), "{err}");
+}

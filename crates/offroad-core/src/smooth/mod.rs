@@ -224,6 +224,26 @@ fn validate_cells(view: &TerrainView<'_>, cells: &[Cell], grid_moves: bool) -> R
     Ok(())
 }
 
+/// The most samples a smoothed path may have (about `length / sample_spacing_m`).
+pub const MAX_SAMPLES: f64 = 1e7;
+
+/// Refuses, before sampling, a path whose samples would not fit in memory: a
+/// tiny `sample_spacing_m` or an absurd cell size (the `smooth_polyline` fuzz
+/// target found a 1e231 m cell that made smoothing run practically forever).
+fn check_sample_count(view: &TerrainView<'_>, key_cells: &[Cell], params: &SmoothParams) -> Result<()> {
+    let length: f64 = key_cells.windows(2).map(|w| view.cell.dist_m(w[0], w[1])).sum();
+    let samples = length / params.sample_spacing_m;
+    if samples <= MAX_SAMPLES {
+        Ok(())
+    } else {
+        Err(OffroadError::TooLarge(format!(
+            "the path is {length:.3e} m long: at sample_spacing_m = {} that is {samples:.3e} samples, \
+             more than the {MAX_SAMPLES:e} supported; use a larger spacing",
+            params.sample_spacing_m
+        )))
+    }
+}
+
 /// Filters a grid path (D11), repairs corners no smoother could blend (with
 /// `params.repair_corners`, [`repair_keys`]), smooths it with `smoother` and
 /// re-checks every sample (D12). The samples start exactly at the start cell's centre and end
@@ -273,6 +293,7 @@ pub fn smooth_keys(
     validate_cells(view, key_cells, false)?;
     params.validate()?;
     vehicle.validate()?;
+    check_sample_count(view, key_cells, params)?;
     let t1 = Instant::now();
     let key_cells = key_cells.to_vec();
     let keys: Vec<Point> = key_cells.iter().map(|&c| cell_center(c, view.cell)).collect();

@@ -6,6 +6,9 @@ use super::surface::{is_blocking_code, ClassTable};
 use super::TerrainInput;
 use crate::error::{invalid, Result};
 
+/// The largest elevation magnitude accepted, metres (Earth's relief is within ±1.1·10⁴ m).
+pub(crate) const MAX_ABS_ELEVATION_M: f64 = 1e9;
+
 /// Checks shape, lengths, elevations, surface codes and given `f_r`.
 ///
 /// # Errors
@@ -32,6 +35,14 @@ pub(crate) fn validate_input(input: &TerrainInput<'_>, table: &ClassTable) -> Re
     for (i, &z) in input.elevation.iter().enumerate() {
         if z.is_infinite() {
             return Err(invalid(format!("elevation is {z} at cell {:?}; use NaN for nodata", shape.cell(i))));
+        }
+        if z.abs() > MAX_ABS_ELEVATION_M {
+            // Differences of such heights overflow to ±inf and the slope to NaN on a
+            // passable cell (found by the `terrain_build` fuzz target).
+            return Err(invalid(format!(
+                "elevation is {z:e} at cell {:?}; heights beyond ±{MAX_ABS_ELEVATION_M:e} m are not plausible",
+                shape.cell(i)
+            )));
         }
         any_finite |= z.is_finite();
     }
