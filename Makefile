@@ -42,3 +42,24 @@ bench: install ## Run the benchmarks (measure and print; results under benchmark
 clean: ## Remove build artefacts
 	cargo clean
 	rm -rf offroad-demo .pytest_cache python/offroad/*.so
+
+FUZZ_TARGETS := asc_parse terrain_build plan_grid smooth_polyline
+FUZZ_SECONDS ?= 60
+# cargo-fuzz needs nightly flags: RUSTC_BOOTSTRAP=1 lets the stable toolchain accept them.
+FUZZ_ENV := RUSTC_BOOTSTRAP=1
+
+.PHONY: fuzz-tool
+fuzz-tool:
+	@command -v cargo-fuzz >/dev/null 2>&1 || $(FUZZ_ENV) cargo install cargo-fuzz --locked --quiet \
+		|| { echo "note: cargo-fuzz could not be installed (offline?): fuzzing skipped"; exit 0; }
+
+.PHONY: fuzz
+fuzz: fuzz-tool ## Run every fuzz target for FUZZ_SECONDS (default 60 s each)
+	@if ! command -v cargo-fuzz >/dev/null 2>&1; then echo "note: no cargo-fuzz: fuzzing skipped"; exit 0; fi; \
+	cd fuzz && for t in $(FUZZ_TARGETS); do \
+		$(FUZZ_ENV) cargo fuzz run -O $$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=512 -timeout=10 -rss_limit_mb=1536 || exit 1; \
+	done
+
+.PHONY: fuzz-smoke
+fuzz-smoke: ## Run every fuzz target for ~15 s (CI)
+	$(MAKE) fuzz FUZZ_SECONDS=15
