@@ -166,6 +166,7 @@ def load_raster_like(path: str | os.PathLike[str], dem: Dem, what: str = "raster
 
 # ---------------------------------------------------------------- ESRI ASCII grid
 
+
 def read_asc(path: str | os.PathLike[str]) -> Dem:
     """Parses an ESRI ASCII grid strictly; nodata cells become NaN.
 
