@@ -22,9 +22,10 @@ demo: install ## Install, then run the main job on the built-in paper scenario (
 	offroad demo --out offroad-demo
 
 .PHONY: test
-test: install ## Install, then run the whole test suite (cargo test + pytest)
+test: install ## Install, then run the whole test suite (cargo test, pytest, a short fuzz smoke run)
 	cargo test --quiet
 	$(PYTHON) -m pytest -q
+	$(MAKE) --no-print-directory fuzz-smoke
 
 .PHONY: lint
 lint: ## cargo fmt --check, clippy -D warnings, ruff
