@@ -46,6 +46,8 @@ clean: ## Remove build artefacts
 
 FUZZ_TARGETS := asc_parse terrain_build plan_grid smooth_polyline
 FUZZ_SECONDS ?= 60
+# libFuzzer's seed: 0 = a random one; the smoke run fixes it so CI tries the same inputs every time.
+FUZZ_SEED ?= 0
 # cargo-fuzz needs nightly flags: RUSTC_BOOTSTRAP=1 lets the stable toolchain accept them.
 FUZZ_ENV := RUSTC_BOOTSTRAP=1
 
@@ -58,9 +60,9 @@ fuzz-tool:
 fuzz: fuzz-tool ## Run every fuzz target for FUZZ_SECONDS (default 60 s each)
 	@if ! command -v cargo-fuzz >/dev/null 2>&1; then echo "note: no cargo-fuzz: fuzzing skipped"; exit 0; fi; \
 	cd fuzz && for t in $(FUZZ_TARGETS); do \
-		$(FUZZ_ENV) cargo fuzz run -O $$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=512 -timeout=10 -rss_limit_mb=1536 || exit 1; \
+		$(FUZZ_ENV) cargo fuzz run -O $$t -- -max_total_time=$(FUZZ_SECONDS) -seed=$(FUZZ_SEED) -max_len=512 -timeout=10 -rss_limit_mb=1536 || exit 1; \
 	done
 
 .PHONY: fuzz-smoke
-fuzz-smoke: ## Run every fuzz target for ~15 s (CI)
-	$(MAKE) fuzz FUZZ_SECONDS=15
+fuzz-smoke: ## Run every fuzz target for ~15 s with a fixed seed (part of make test)
+	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=15 FUZZ_SEED=1

@@ -398,3 +398,54 @@ fn fuzz_regression_too_many_samples_is_refused_not_a_hang() {
             .unwrap_err();
     assert!(err.to_string().contains("samples"), "{err}");
 }
+
+/// Fuzz regression (`smooth_polyline`, timeout): a 16 m × 1.9e53 m cell made the
+/// filter's cost integral take ~1e52 metre steps before the sample-count check;
+/// the integral now takes at most 64 steps per cell crossed, so the call returns
+/// at once (the smoother then refuses the path as too long to sample).
+#[test]
+fn fuzz_regression_huge_anisotropic_cells_do_not_hang_the_filter() {
+    let dy = f64::from_le_bytes([0, 7, 100, 111, 112, 33, 0, 75]);
+    assert!(dy > 1e50);
+    let t = terrain(2, 2, 16.0, dy, &[0.0; 4], &[0; 4], &[false; 4], 0);
+    let cells = [(0, 0), (0, 1), (1, 1), (1, 0)];
+    let started = std::time::Instant::now();
+    for smoother in [Smoother::Bezier, Smoother::G2] {
+        let err = smooth_path(
+            &t.view(),
+            &cells,
+            &Vehicle::default(),
+            smoother,
+            &FilterParams::default(),
+            &SmoothParams::default(),
+        )
+        .unwrap_err();
+        assert!(matches!(err, OffroadError::TooLarge(_)), "{err}");
+    }
+    assert!(started.elapsed().as_secs() < 5, "the filter must not integrate metre by metre");
+}
+
+/// Fuzz regression (`smooth_polyline`, capacity-overflow panic): with a 3e231 m
+/// cell the corner repair sampled trial curves before the sample-count check;
+/// the check now runs on the grid path first, and sampling saturates.
+#[test]
+fn fuzz_regression_huge_cells_never_overflow_the_samples() {
+    let dx = 3.008_004_448_531_006e231;
+    let t = terrain(2, 2, dx, 14.25, &[3.75, 3.75, 4.0, 7.5], &[0, 0, 0, 2], &[false, true, true, false], 46);
+    for cells in [vec![(1, 0), (0, 0)], vec![(1, 1), (0, 0), (0, 1)], vec![(0, 0), (1, 1), (1, 0), (0, 1)]] {
+        for smoother in [Smoother::Bezier, Smoother::G2] {
+            let r = smooth_path(
+                &t.view(),
+                &cells,
+                &Vehicle::default(),
+                smoother,
+                &FilterParams::default(),
+                &SmoothParams::default(),
+            );
+            match r {
+                Ok(r) => assert_eq!(r.feasible, r.violations.is_empty()),
+                Err(e) => assert!(matches!(e, OffroadError::TooLarge(_)), "{e}"),
+            }
+        }
+    }
+}

@@ -73,7 +73,9 @@ impl CubicBezier {
     pub fn steps_for(&self, spacing_m: f64) -> usize {
         let leg = |i: usize| (self.p[i + 1].0 - self.p[i].0).hypot(self.p[i + 1].1 - self.p[i].1);
         let vmax = 3.0 * leg(0).max(leg(1)).max(leg(2));
-        ((vmax / spacing_m).ceil() as usize).max(1)
+        // Saturate far below usize::MAX: callers refuse paths with more than
+        // MAX_SAMPLES samples before sampling, this only keeps a stray call finite.
+        ((vmax / spacing_m).ceil().min(super::MAX_SAMPLES) as usize).max(1)
     }
 
     /// Samples at `t = j/n`, `j = 0..=n`, with `n` from [`CubicBezier::steps_for`].

@@ -225,6 +225,9 @@ pub(crate) fn step_cost(view: &TerrainView<'_>, a: Point, b: Point, za: f64, zb:
     }
 }
 
+/// Most cost samples per cell an edge crosses in [`polyline_cost`].
+const MAX_STEPS_PER_CELL: f64 = 64.0;
+
 /// Sampled D4 cost and 2D length of the polyline through `pts`, each edge cut
 /// into equal steps of at most `step_m` (D11 test 3, D12 cost check).
 pub(crate) fn polyline_cost(view: &TerrainView<'_>, pts: &[Point], step_m: f64) -> (f64, f64) {
@@ -232,7 +235,11 @@ pub(crate) fn polyline_cost(view: &TerrainView<'_>, pts: &[Point], step_m: f64) 
     for w in pts.windows(2) {
         let (a, b) = (w[0], w[1]);
         let d = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
-        let n = ((d / step_m).ceil() as usize).max(1);
+        // At most MAX_STEPS_PER_CELL steps per cell crossed: a metre step on very
+        // large or anisotropic cells (the fuzzer's 1e53 m cell) must not run forever.
+        let cells_crossed = ((b.0 - a.0).abs() / view.cell.dx).max((b.1 - a.1).abs() / view.cell.dy);
+        let cap = (cells_crossed * MAX_STEPS_PER_CELL).ceil().max(1.0);
+        let n = ((d / step_m).ceil().min(cap) as usize).max(1);
         let mut prev = a;
         let mut zp = elevation_at(view, a);
         for j in 1..=n {

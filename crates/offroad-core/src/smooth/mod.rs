@@ -263,6 +263,9 @@ pub fn smooth_path(
 ) -> Result<SmoothResult> {
     validate_cells(view, cells, true)?;
     params.validate()?;
+    // The grid path is at least as long as any key polyline or curve built on it, so this
+    // bounds every sampling below, the corner repair's trial curves included.
+    check_sample_count(view, cells, params)?;
     let t0 = Instant::now();
     let mut key_idx = filter_nodes(view, cells, vehicle, filter)?;
     if params.repair_corners {
