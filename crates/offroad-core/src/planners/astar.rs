@@ -4,7 +4,8 @@
 //! costs at least `k·d`), so the first time the goal is selected its `g` is
 //! the minimum.
 
-use super::cost::{climb_cost, sec, step_3d};
+use super::cost::{sec, step_3d};
+use super::exact::{self, MoveTable, Padded, StepModel};
 use super::moves::{cell_of, compile, is_interior, Move, EIGHT, RING16};
 use super::{PlanOptions, Searched};
 use crate::error::Result;
@@ -93,12 +94,49 @@ pub fn optimal_moves(neighbourhood: u8) -> Vec<(isize, isize)> {
     m
 }
 
+/// `optimal`'s D4 step with the climb term (`H`, `k0` per padded cell).
+struct Climbing {
+    hk: Vec<[f64; 2]>,
+}
+
+impl StepModel for Climbing {
+    #[inline]
+    fn step(&self, a: usize, b: usize, _wa: f64, wb: f64, d: f64) -> f64 {
+        // The expressions of `cost::climb_cost`, so the sums are bit-identical.
+        let ([ha, _], [hb, kb]) = (self.hk[a], self.hk[b]);
+        let dh = hb - ha;
+        wb * d + if dh > 0.0 { kb * dh } else { 0.0 }
+    }
+}
+
+/// `optimal`'s D4 step on a terrain that never climbs (all passable cells at
+/// one elevation, or every `k0` zero): the climb term is exactly 0.
+struct Level;
+
+impl StepModel for Level {
+    #[inline]
+    fn step(&self, _a: usize, _b: usize, _wa: f64, wb: f64, d: f64) -> f64 {
+        wb * d
+    }
+}
+
+/// `sec θ`, exactly 1 on level ground without calling `cos`.
+#[inline]
+fn sec_fast(theta: f64) -> f64 {
+    if theta == 0.0 {
+        1.0
+    } else {
+        sec(theta)
+    }
+}
+
 /// `optimal`: exact minimum of `J = Σ D4 + risk_weight·Σ P(b)·d`.
 ///
 /// The per-metre part `surface_cost·sec θ + risk_weight·P` of every cell is
-/// computed once (one `cos` per cell instead of one per move). The heuristic
-/// `(min surface_cost + risk_weight·min P)·Euclid` is admissible and
-/// consistent: every move costs at least that slope times its length.
+/// computed once (one `cos` per sloped cell instead of one per move) into the
+/// padded nodes of [`exact`]. The heuristic `(min surface_cost + risk_weight·
+/// min P)·Euclid` is admissible and consistent: every move costs at least that
+/// slope times its length.
 pub(super) fn optimal(
     view: &TerrainView<'_>,
     start: Cell,
@@ -108,31 +146,45 @@ pub(super) fn optimal(
     min_potential: f64,
 ) -> Result<Searched> {
     let rw = opts.risk_weight;
-    let per_m: Vec<f64> = (0..view.shape.len())
-        .map(|i| {
-            if view.impassable[i] {
-                f64::INFINITY
-            } else {
-                view.surface_cost[i] * sec(view.theta[i]) + rw * view.potential[i]
-            }
-        })
-        .collect();
-    let moves = compile(&optimal_moves(opts.optimal_neighbourhood), view.shape, view.cell);
+    let shape = view.shape;
+    let cell = view.cell;
+    let steps = optimal_moves(opts.optimal_neighbourhood);
+    let pad = if opts.optimal_neighbourhood == 24 { 2 } else { 1 };
+    let grid = Padded::new(shape, pad)?;
+    let moves = MoveTable::new(&steps, grid.width, |dr, dc| cell.step_m(dr, dc), false);
+    let nodes = grid.nodes(|i| {
+        if view.impassable[i] {
+            f64::INFINITY
+        } else {
+            view.surface_cost[i] * sec_fast(view.theta[i]) + rw * view.potential[i]
+        }
+    });
     let mut h_per_m = min_surface + rw * min_potential;
     if !h_per_m.is_finite() {
         h_per_m = 0.0;
     }
+    let priority = |g: f64, m: Cell| g + h_per_m * cell.dist_m(m, goal);
+    let limits = opts.limits();
     // Floating-point rounding can make a consistent heuristic very slightly
-    // inconsistent; re-opening keeps the result exact (it never happens in
-    // exact arithmetic and is counted in `reopenings`).
-    grid_astar(
-        view,
-        start,
-        goal,
-        &moves,
-        |a, b, d| per_m[b] * d + climb_cost(view, a, b),
-        h_per_m,
-        true,
-        opts,
-    )
+    // inconsistent; the engine re-opens, so the result stays exact (it never
+    // happens in exact arithmetic and is counted in `reopenings`).
+    if climbs(view) {
+        let mut hk = vec![[0.0; 2]; grid.len()];
+        for i in 0..shape.len() {
+            hk[grid.idx(shape.cell(i))] = [view.elevation[i], view.slope_penalty[i]];
+        }
+        let model = Climbing { hk };
+        exact::astar(grid, nodes, &moves, &model, start, goal, priority, &limits, opts.record_closed)
+    } else {
+        exact::astar(grid, nodes, &moves, &Level, start, goal, priority, &limits, opts.record_closed)
+    }
+}
+
+/// True unless the D4 climb term is 0 on every move between passable cells:
+/// all passable cells at one elevation, or every passable `k0` zero.
+fn climbs(view: &TerrainView<'_>) -> bool {
+    let passable = || (0..view.shape.len()).filter(|&i| !view.impassable[i]);
+    let Some(first) = passable().next() else { return false };
+    let h0 = view.elevation[first];
+    passable().any(|i| view.elevation[i] != h0) && passable().any(|i| view.slope_penalty[i] != 0.0)
 }

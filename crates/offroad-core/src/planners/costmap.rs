@@ -2,19 +2,31 @@
 //! cost raster, scikit-image `MCP_Geometric`'s model: the move `a → b` of
 //! `d` cells (1 or √2) costs `d·(c_a + c_b)/2`.
 
-use super::moves::{cell_of, compile, is_interior, Move, EIGHT};
-use super::{PlanOptions, PlanResult, Searched};
-use crate::error::{invalid, OffroadError, Result};
-use crate::grid::{Cell, CellSize, GridShape};
-use crate::search::{best_first, SearchConfig};
+use std::f64::consts::SQRT_2;
 
-/// Octile distance in cells (1 straight, √2 diagonal) from index `a` to `b`.
+use super::exact::{self, MoveTable, Padded, StepModel};
+use super::moves::EIGHT;
+use super::PlanOptions;
+use super::PlanResult;
+use crate::error::{invalid, OffroadError, Result};
+use crate::grid::{Cell, GridShape};
+
+/// Octile distance in cells (1 straight, √2 diagonal) from `a` to `b`.
 #[inline]
-pub(super) fn octile(shape: GridShape, a: usize, b: Cell) -> f64 {
-    let (r, c) = cell_of(a, shape.cols);
-    let (dr, dc) = (r.abs_diff(b.0) as f64, c.abs_diff(b.1) as f64);
+pub(super) fn octile(a: Cell, b: Cell) -> f64 {
+    let (dr, dc) = (a.0.abs_diff(b.0) as f64, a.1.abs_diff(b.1) as f64);
     let (lo, hi) = if dr < dc { (dr, dc) } else { (dc, dr) };
-    hi - lo + std::f64::consts::SQRT_2 * lo
+    hi - lo + SQRT_2 * lo
+}
+
+/// `MCP_Geometric`'s step `d·(c_a + c_b)/2`, from the stored halves.
+struct HalfSum;
+
+impl StepModel for HalfSum {
+    #[inline]
+    fn step(&self, _a: usize, _b: usize, wa: f64, wb: f64, d: f64) -> f64 {
+        d * (wa + wb)
+    }
 }
 
 /// Least finite cost of a cost raster (a NaN or infinite cost blocks its
@@ -67,42 +79,29 @@ pub(super) fn run(
     let min_cost = min_cost(cost)?;
     check_ends(cost, shape, start, goal)?;
     let clock = std::time::Instant::now();
-    let unit = CellSize::square(1.0)?;
-    let mut moves: Vec<Move> = compile(&EIGHT, shape, unit);
-    if corner_cutting {
-        for m in &mut moves {
-            m.crossed.clear(); // a diagonal only needs its end cell
-        }
-    }
+    // D4's corner rule (a diagonal needs both orthogonals) unless cutting.
+    let grid = Padded::new(shape, 1)?;
+    let moves = MoveTable::new(
+        &EIGHT,
+        grid.width,
+        |dr, dc| if dr != 0 && dc != 0 { SQRT_2 } else { 1.0 },
+        corner_cutting,
+    );
+    // Step factor = half the cost: the move costs `d·(c_a/2 + c_b/2)`.
+    let nodes = grid.nodes(|i| if cost[i].is_finite() { 0.5 * cost[i] } else { f64::INFINITY });
     let h = if min_cost.is_finite() { min_cost } else { 0.0 };
-    let goal_i = shape.idx(goal);
-    let out = best_first(
-        shape.len(),
-        shape.idx(start),
-        |i, buf| {
-            let (r, c) = cell_of(i, shape.cols);
-            let half = 0.5 * cost[i];
-            let inside = is_interior(shape, r, c, 1);
-            for mv in &moves {
-                if !inside && !shape.contains(r as isize + mv.dr, c as isize + mv.dc) {
-                    continue;
-                }
-                let j = (i as isize + mv.offset) as usize;
-                let cj = cost[j];
-                if !cj.is_finite() || mv.crossed.iter().any(|&o| !cost[(i as isize + o) as usize].is_finite())
-                {
-                    continue;
-                }
-                buf.push((j, mv.dist_m * (half + 0.5 * cj)));
-            }
-        },
-        |m, g, _| g + h * octile(shape, m, goal),
-        |i| i == goal_i,
-        // Consistent heuristic: a monotone search, re-opening against rounding.
-        SearchConfig { reopen: true, monotone: true },
+    let priority = |g: f64, m: Cell| g + h * octile(m, goal);
+    let searched = exact::astar(
+        grid,
+        nodes,
+        &moves,
+        &HalfSum,
+        start,
+        goal,
+        priority,
         &opts.limits(),
+        opts.record_closed,
     )?;
-    let searched = Searched::from_unidirectional(&out, shape, opts.record_closed);
     let mut res = searched.into_result(shape, start, goal, clock)?;
     let total = res.search_cost;
     res.terrain_cost = total;

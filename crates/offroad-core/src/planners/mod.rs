@@ -5,6 +5,7 @@
 mod astar;
 pub mod cost;
 mod costmap;
+mod exact;
 pub mod moves;
 mod ta;
 

@@ -39,7 +39,7 @@
 //! ```
 
 mod bidirectional;
-mod radix;
+pub(crate) mod radix;
 
 pub use bidirectional::{bidirectional, BiOutcome};
 

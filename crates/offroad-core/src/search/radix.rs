@@ -14,7 +14,7 @@
 /// first, so "already closed" is the whole stale test, and a node is always
 /// closed with the best `g` of its record.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Item {
+pub(crate) struct Item {
     pub key: u64,
     pub node: u32,
 }
@@ -22,7 +22,7 @@ pub(super) struct Item {
 /// The radix heap: bucket `b` holds the keys whose highest bit differing
 /// from `last` is bit `b − 1` (bucket 0: equal to `last`).
 #[derive(Debug, Clone)]
-pub(super) struct RadixHeap {
+pub(crate) struct RadixHeap {
     buckets: Vec<Vec<Item>>,
     /// Bit `b` set = bucket `b` is not empty (finds the next bucket without a scan).
     nonempty: u128,
@@ -32,7 +32,7 @@ pub(super) struct RadixHeap {
 
 /// Key bits of a non-negative priority (negative or NaN priorities map to 0).
 #[inline]
-pub(super) fn key_of(f: f64) -> u64 {
+pub(crate) fn key_of(f: f64) -> u64 {
     if f > 0.0 {
         f.to_bits()
     } else {

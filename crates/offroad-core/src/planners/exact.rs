@@ -1,0 +1,259 @@
+//! The fast engine of the exact planners (`optimal`, [`super::plan_on_costmap`]):
+//! A* with a consistent heuristic over a fixed move set on a *padded* raster,
+//! with the radix heap of [`crate::search`].
+//!
+//! Layout (one cache-friendly pass builds it):
+//! - the raster gets a border of `pad` blocked cells (2 for the 24 moves of the
+//!   5×5 ring, 1 for 8 moves), so a move is a fixed index offset and needs no
+//!   bounds test;
+//! - per padded cell one 16-byte [`Node`]: the cost-to-come `g` (sign bit set =
+//!   closed, as in [`crate::search::Frontier`]) and the cell's step factor `w`
+//!   (`surface_cost·sec θ + risk_weight·P` for `optimal`, half the cost for the
+//!   costmap; `inf` = blocked), so the passability test of a neighbour reads
+//!   the cache line its `g` update needs anyway;
+//! - per padded cell a `u8` parent *move index* (the path walks back by the
+//!   move's offset): **17 bytes per cell** (plus 16 for `(H, k0)` when the
+//!   terrain climbs, D4).
+//!
+//! Expansion loads the `w` of the (8 or 24) move end cells into a bitmask of
+//! passable neighbours; move `k` is allowed when every bit of `need[k]` (its
+//! end cell and every cell its segment crosses, D4 / D10 supercover; the end
+//! cell alone with corner cutting) is set. Every crossed cell of a move of the
+//! 5×5 ring is itself the end cell of another move of the set, so one mask
+//! answers every test. Moves are relaxed in the order of the move list, and
+//! priorities are computed with the same floating-point expressions as the
+//! generic search, so counters and tie-breaking match it exactly.
+
+use super::moves::crossed_cells;
+use super::Searched;
+use crate::error::{OffroadError, Result};
+use crate::grid::{Cell, GridShape};
+use crate::search::radix::{key_of, Item, RadixHeap};
+use crate::search::{Counters, Limiter, Limits};
+
+/// Parent of a root (or unreached) cell.
+const ROOT: u8 = u8::MAX;
+
+/// One padded cell: cost-to-come (sign bit = closed) and step factor (`inf` = blocked).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Node {
+    /// Cost-to-come; `inf` = never reached; negative = closed.
+    pub g: f64,
+    /// The cell's step factor; `inf` = blocked (or padding).
+    pub w: f64,
+}
+
+/// The step cost of the move `a → b` (padded indices) of length `d`, given
+/// the step factors `wa`, `wb` of both cells.
+pub(super) trait StepModel {
+    /// Cost of the move; `wb` is finite (the move is allowed).
+    fn step(&self, a: usize, b: usize, wa: f64, wb: f64, d: f64) -> f64;
+}
+
+/// A move set compiled for a padded raster.
+#[derive(Debug, Clone)]
+pub(super) struct MoveTable {
+    /// `(dr, dc)` of each move, in relaxation order.
+    pub steps: Vec<(isize, isize)>,
+    /// Padded index offset of each move.
+    pub offset: Vec<isize>,
+    /// Length of each move (metres, or cells for the costmap).
+    pub dist: Vec<f64>,
+    /// Bits of the move end cells that must be passable for each move.
+    pub need: Vec<u32>,
+}
+
+impl MoveTable {
+    /// Compiles `steps` (at most 32, each crossed cell itself a step) for a
+    /// padded width; `corner_cutting` drops the crossed-cell tests.
+    pub fn new(
+        steps: &[(isize, isize)],
+        width: usize,
+        dist: impl Fn(isize, isize) -> f64,
+        corner_cutting: bool,
+    ) -> Self {
+        assert!(steps.len() <= 32, "at most 32 moves fit the passability mask");
+        let slot = |cell: (isize, isize)| {
+            steps.iter().position(|&s| s == cell).expect("every crossed cell is a move end cell")
+        };
+        let need = (0..steps.len())
+            .map(|k| {
+                let (dr, dc) = steps[k];
+                let crossed = if corner_cutting { Vec::new() } else { crossed_cells(dr, dc) };
+                crossed.into_iter().fold(1u32 << k, |m, c| m | (1u32 << slot(c)))
+            })
+            .collect();
+        Self {
+            steps: steps.to_vec(),
+            offset: steps.iter().map(|&(dr, dc)| dr * width as isize + dc).collect(),
+            dist: steps.iter().map(|&(dr, dc)| dist(dr, dc)).collect(),
+            need,
+        }
+    }
+
+    /// The largest row or column reach of a move: the padding it needs.
+    pub fn reach(&self) -> usize {
+        self.steps.iter().map(|&(dr, dc)| dr.unsigned_abs().max(dc.unsigned_abs())).max().unwrap_or(0)
+    }
+}
+
+/// A raster with a blocked border of `pad` cells.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Padded {
+    /// The original shape.
+    pub shape: GridShape,
+    /// Border width.
+    pub pad: usize,
+    /// Padded row length.
+    pub width: usize,
+}
+
+impl Padded {
+    /// The padded layout of `shape`.
+    ///
+    /// # Errors
+    /// [`OffroadError::TooLarge`] when the padded raster does not fit `u32` indices.
+    pub fn new(shape: GridShape, pad: usize) -> Result<Self> {
+        let width = shape.cols + 2 * pad;
+        let len = (shape.rows + 2 * pad) * width;
+        if len >= u32::MAX as usize {
+            return Err(OffroadError::TooLarge(format!(
+                "an exact search handles at most {} padded cells, got {len}",
+                u32::MAX - 1
+            )));
+        }
+        Ok(Self { shape, pad, width })
+    }
+
+    /// Number of padded cells.
+    pub fn len(&self) -> usize {
+        (self.shape.rows + 2 * self.pad) * self.width
+    }
+
+    /// Padded index of an original cell.
+    #[inline]
+    pub fn idx(&self, (r, c): Cell) -> usize {
+        (r + self.pad) * self.width + c + self.pad
+    }
+
+    /// Original cell of a padded index inside the raster (32-bit division).
+    #[inline]
+    pub fn cell(&self, p: usize) -> Cell {
+        let (p, w) = (p as u32, self.width as u32);
+        ((p / w) as usize - self.pad, (p % w) as usize - self.pad)
+    }
+
+    /// Padded nodes with `w = factor(original index)` inside and `inf` on the border.
+    pub fn nodes(&self, factor: impl Fn(usize) -> f64) -> Vec<Node> {
+        let blocked = Node { g: f64::INFINITY, w: f64::INFINITY };
+        let mut nodes = vec![blocked; self.len()];
+        let cols = self.shape.cols;
+        for r in 0..self.shape.rows {
+            let row = self.idx((r, 0));
+            for (c, node) in nodes[row..row + cols].iter_mut().enumerate() {
+                node.w = factor(r * cols + c);
+            }
+        }
+        nodes
+    }
+}
+
+/// A* from `start` to `goal` over `moves` on `nodes`, with priority
+/// `g + heuristic(g, cell)` (a consistent heuristic: the radix heap needs
+/// monotone priorities). Closed cells are re-opened when rounding makes a
+/// cheaper `g` reach them (counted), so the result is exact.
+///
+/// # Errors
+/// [`OffroadError::Timeout`] when a limit is hit first.
+pub(super) fn astar<M: StepModel>(
+    grid: Padded,
+    mut nodes: Vec<Node>,
+    moves: &MoveTable,
+    model: &M,
+    start: Cell,
+    goal: Cell,
+    priority: impl Fn(f64, Cell) -> f64,
+    limits: &Limits,
+    record_closed: bool,
+) -> Result<Searched> {
+    assert!(moves.reach() <= grid.pad, "the border must cover every move");
+    let limiter = Limiter::new(*limits);
+    let mut parent = vec![ROOT; grid.len()];
+    let mut heap = RadixHeap::new();
+    let mut counters = Counters::default();
+    let (s, t) = (grid.idx(start), grid.idx(goal));
+    nodes[s].g = 0.0;
+    heap.push(Item { key: key_of(0.0), node: s as u32 });
+    counters.pushes += 1;
+    let n_moves = moves.offset.len();
+    let found = loop {
+        limiter.check(counters.closed)?;
+        // Pop the next open cell (lazy deletion: skip closed entries).
+        let i = loop {
+            match heap.pop() {
+                None => break None,
+                Some(it) if nodes[it.node as usize].g.is_sign_negative() => {}
+                Some(it) => break Some(it.node as usize),
+            }
+        };
+        let Some(i) = i else { break false };
+        let gi = nodes[i].g;
+        nodes[i].g = -gi;
+        counters.closed += 1;
+        if i == t {
+            break true;
+        }
+        let wi = nodes[i].w;
+        let mut open = 0u32;
+        for (k, &off) in moves.offset.iter().enumerate() {
+            open |= u32::from(nodes[i.wrapping_add_signed(off)].w < f64::INFINITY) << k;
+        }
+        let (r, c) = grid.cell(i);
+        for k in 0..n_moves {
+            let need = moves.need[k];
+            if open & need != need {
+                continue;
+            }
+            let j = i.wrapping_add_signed(moves.offset[k]);
+            let Node { g: old, w: wj } = nodes[j];
+            let gm = gi + model.step(i, j, wi, wj, moves.dist[k]);
+            if gm < old.abs() {
+                if old.is_sign_negative() {
+                    counters.reopenings += 1;
+                }
+                nodes[j].g = gm;
+                parent[j] = k as u8;
+                let (dr, dc) = moves.steps[k];
+                let cell = ((r as isize + dr) as usize, (c as isize + dc) as usize);
+                heap.push(Item { key: key_of(priority(gm, cell)), node: j as u32 });
+                counters.pushes += 1;
+            }
+        }
+    };
+    let path = found.then(|| {
+        let mut path = vec![t];
+        let mut cur = t;
+        while parent[cur] != ROOT {
+            cur = cur.wrapping_add_signed(-moves.offset[parent[cur] as usize]);
+            path.push(cur);
+        }
+        path.reverse();
+        path.into_iter().map(|p| grid.shape.idx(grid.cell(p))).collect()
+    });
+    let closed = if record_closed {
+        let cols = grid.shape.cols;
+        (0..grid.shape.len())
+            .map(|o| u8::from(nodes[grid.idx((o / cols, o % cols))].g.is_sign_negative()))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    Ok(Searched {
+        path,
+        forward: counters,
+        backward: Counters::default(),
+        meeting: None,
+        closed,
+        cost: if found { nodes[t].g.abs() } else { f64::INFINITY },
+    })
+}
