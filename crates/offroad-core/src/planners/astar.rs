@@ -145,38 +145,57 @@ pub(super) fn optimal(
     min_surface: f64,
     min_potential: f64,
 ) -> Result<Searched> {
+    let mut h_per_m = min_surface + opts.risk_weight * min_potential;
+    if !h_per_m.is_finite() {
+        h_per_m = 0.0;
+    }
+    if opts.optimal_neighbourhood == 24 {
+        optimal_n::<24>(view, start, goal, opts, h_per_m)
+    } else {
+        optimal_n::<8>(view, start, goal, opts, h_per_m)
+    }
+}
+
+/// [`optimal`] over `N` moves (8, or 24 with a 2-cell border).
+fn optimal_n<const N: usize>(
+    view: &TerrainView<'_>,
+    start: Cell,
+    goal: Cell,
+    opts: &PlanOptions,
+    h_per_m: f64,
+) -> Result<Searched> {
     let rw = opts.risk_weight;
     let shape = view.shape;
     let cell = view.cell;
     let steps = optimal_moves(opts.optimal_neighbourhood);
-    let pad = if opts.optimal_neighbourhood == 24 { 2 } else { 1 };
-    let grid = Padded::new(shape, pad)?;
-    let moves = MoveTable::new(&steps, grid.width, |dr, dc| cell.step_m(dr, dc), false);
-    let nodes = grid.nodes(|i| {
+    let grid = Padded::new(shape, if N == 24 { 2 } else { 1 })?;
+    let moves = MoveTable::<N>::new(&steps, grid.width, |dr, dc| cell.step_m(dr, dc), false);
+    let (nodes, max_w) = grid.nodes(|i| {
         if view.impassable[i] {
             f64::INFINITY
         } else {
             view.surface_cost[i] * sec_fast(view.theta[i]) + rw * view.potential[i]
         }
     });
-    let mut h_per_m = min_surface + rw * min_potential;
-    if !h_per_m.is_finite() {
-        h_per_m = 0.0;
-    }
     let priority = |g: f64, m: Cell| g + h_per_m * cell.dist_m(m, goal);
     let limits = opts.limits();
+    // The queue's window: the longest move's surface step plus its change of
+    // h (climbs, rarer and unbounded here, wrap around the queue).
+    let max_d = moves.dist.iter().copied().fold(0.0, f64::max);
+    let span = max_d * (max_w + h_per_m);
     // Floating-point rounding can make a consistent heuristic very slightly
     // inconsistent; the engine re-opens, so the result stays exact (it never
     // happens in exact arithmetic and is counted in `reopenings`).
+    let record = opts.record_closed;
     if climbs(view) {
         let mut hk = vec![[0.0; 2]; grid.len()];
         for i in 0..shape.len() {
             hk[grid.idx(shape.cell(i))] = [view.elevation[i], view.slope_penalty[i]];
         }
         let model = Climbing { hk };
-        exact::astar(grid, nodes, &moves, &model, start, goal, priority, &limits, opts.record_closed)
+        exact::astar(grid, nodes, &moves, &model, start, goal, priority, span, &limits, record)
     } else {
-        exact::astar(grid, nodes, &moves, &Level, start, goal, priority, &limits, opts.record_closed)
+        exact::astar(grid, nodes, &moves, &Level, start, goal, priority, span, &limits, record)
     }
 }
 

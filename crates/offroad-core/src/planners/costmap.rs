@@ -81,16 +81,19 @@ pub(super) fn run(
     let clock = std::time::Instant::now();
     // D4's corner rule (a diagonal needs both orthogonals) unless cutting.
     let grid = Padded::new(shape, 1)?;
-    let moves = MoveTable::new(
+    let moves = MoveTable::<8>::new(
         &EIGHT,
         grid.width,
         |dr, dc| if dr != 0 && dc != 0 { SQRT_2 } else { 1.0 },
         corner_cutting,
     );
     // Step factor = half the cost: the move costs `d·(c_a/2 + c_b/2)`.
-    let nodes = grid.nodes(|i| if cost[i].is_finite() { 0.5 * cost[i] } else { f64::INFINITY });
+    let (nodes, max_w) = grid.nodes(|i| if cost[i].is_finite() { 0.5 * cost[i] } else { f64::INFINITY });
     let h = if min_cost.is_finite() { min_cost } else { 0.0 };
     let priority = |g: f64, m: Cell| g + h * octile(m, goal);
+    // A diagonal costs at most √2·2·max_w; h changes by at most √2·h along it.
+    let span = SQRT_2 * (2.0 * max_w + h);
+    let limits = opts.limits();
     let searched = exact::astar(
         grid,
         nodes,
@@ -99,7 +102,8 @@ pub(super) fn run(
         start,
         goal,
         priority,
-        &opts.limits(),
+        span,
+        &limits,
         opts.record_closed,
     )?;
     let mut res = searched.into_result(shape, start, goal, clock)?;

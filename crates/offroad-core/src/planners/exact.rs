@@ -1,6 +1,6 @@
 //! The fast engine of the exact planners (`optimal`, [`super::plan_on_costmap`]):
 //! A* with a consistent heuristic over a fixed move set on a *padded* raster,
-//! with the radix heap of [`crate::search`].
+//! with the bucket queue of [`crate::search`] (exact, LIFO among equal priorities).
 //!
 //! Layout (one cache-friendly pass builds it):
 //! - the raster gets a border of `pad` blocked cells (2 for the 24 moves of the
@@ -28,7 +28,7 @@ use super::moves::crossed_cells;
 use super::Searched;
 use crate::error::{OffroadError, Result};
 use crate::grid::{Cell, GridShape};
-use crate::search::radix::{key_of, Item, RadixHeap};
+use crate::search::bucket::BucketQueue;
 use crate::search::{Counters, Limiter, Limits};
 
 /// Parent of a root (or unreached) cell.
@@ -50,20 +50,21 @@ pub(super) trait StepModel {
     fn step(&self, a: usize, b: usize, wa: f64, wb: f64, d: f64) -> f64;
 }
 
-/// A move set compiled for a padded raster.
+/// A move set of `N` moves compiled for a padded raster (fixed-size arrays,
+/// so the per-move loops unroll).
 #[derive(Debug, Clone)]
-pub(super) struct MoveTable {
+pub(super) struct MoveTable<const N: usize> {
     /// `(dr, dc)` of each move, in relaxation order.
-    pub steps: Vec<(isize, isize)>,
+    pub steps: [(isize, isize); N],
     /// Padded index offset of each move.
-    pub offset: Vec<isize>,
+    pub offset: [isize; N],
     /// Length of each move (metres, or cells for the costmap).
-    pub dist: Vec<f64>,
+    pub dist: [f64; N],
     /// Bits of the move end cells that must be passable for each move.
-    pub need: Vec<u32>,
+    pub need: [u32; N],
 }
 
-impl MoveTable {
+impl<const N: usize> MoveTable<N> {
     /// Compiles `steps` (at most 32, each crossed cell itself a step) for a
     /// padded width; `corner_cutting` drops the crossed-cell tests.
     pub fn new(
@@ -72,22 +73,19 @@ impl MoveTable {
         dist: impl Fn(isize, isize) -> f64,
         corner_cutting: bool,
     ) -> Self {
-        assert!(steps.len() <= 32, "at most 32 moves fit the passability mask");
+        assert!(steps.len() == N && N <= 32, "N moves, at most 32 for the passability mask");
         let slot = |cell: (isize, isize)| {
             steps.iter().position(|&s| s == cell).expect("every crossed cell is a move end cell")
         };
-        let need = (0..steps.len())
-            .map(|k| {
+        Self {
+            steps: std::array::from_fn(|k| steps[k]),
+            offset: std::array::from_fn(|k| steps[k].0 * width as isize + steps[k].1),
+            dist: std::array::from_fn(|k| dist(steps[k].0, steps[k].1)),
+            need: std::array::from_fn(|k| {
                 let (dr, dc) = steps[k];
                 let crossed = if corner_cutting { Vec::new() } else { crossed_cells(dr, dc) };
                 crossed.into_iter().fold(1u32 << k, |m, c| m | (1u32 << slot(c)))
-            })
-            .collect();
-        Self {
-            steps: steps.to_vec(),
-            offset: steps.iter().map(|&(dr, dc)| dr * width as isize + dc).collect(),
-            dist: steps.iter().map(|&(dr, dc)| dist(dr, dc)).collect(),
-            need,
+            }),
         }
     }
 
@@ -143,57 +141,63 @@ impl Padded {
         ((p / w) as usize - self.pad, (p % w) as usize - self.pad)
     }
 
-    /// Padded nodes with `w = factor(original index)` inside and `inf` on the border.
-    pub fn nodes(&self, factor: impl Fn(usize) -> f64) -> Vec<Node> {
+    /// Padded nodes with `w = factor(original index)` inside and `inf` on
+    /// the border, and the largest finite `w` (0 when none).
+    pub fn nodes(&self, factor: impl Fn(usize) -> f64) -> (Vec<Node>, f64) {
         let blocked = Node { g: f64::INFINITY, w: f64::INFINITY };
         let mut nodes = vec![blocked; self.len()];
         let cols = self.shape.cols;
+        let mut max_w = 0.0f64;
         for r in 0..self.shape.rows {
             let row = self.idx((r, 0));
             for (c, node) in nodes[row..row + cols].iter_mut().enumerate() {
                 node.w = factor(r * cols + c);
+                if node.w < f64::INFINITY {
+                    max_w = max_w.max(node.w);
+                }
             }
         }
-        nodes
+        (nodes, max_w)
     }
 }
 
 /// A* from `start` to `goal` over `moves` on `nodes`, with priority
-/// `g + heuristic(g, cell)` (a consistent heuristic: the radix heap needs
-/// monotone priorities). Closed cells are re-opened when rounding makes a
+/// `priority(g, cell)` = `g + h(cell)` for a consistent `h`, so the priorities
+/// pushed exceed the last popped by at most a step cost plus the change of
+/// `h` along it: about `span` (the bucket queue's tuning hint). Closed cells are re-opened when rounding makes a
 /// cheaper `g` reach them (counted), so the result is exact.
 ///
 /// # Errors
 /// [`OffroadError::Timeout`] when a limit is hit first.
-pub(super) fn astar<M: StepModel>(
+pub(super) fn astar<const N: usize, M: StepModel>(
     grid: Padded,
     mut nodes: Vec<Node>,
-    moves: &MoveTable,
+    moves: &MoveTable<N>,
     model: &M,
     start: Cell,
     goal: Cell,
     priority: impl Fn(f64, Cell) -> f64,
+    span: f64,
     limits: &Limits,
     record_closed: bool,
 ) -> Result<Searched> {
     assert!(moves.reach() <= grid.pad, "the border must cover every move");
     let limiter = Limiter::new(*limits);
     let mut parent = vec![ROOT; grid.len()];
-    let mut heap = RadixHeap::new();
+    let mut heap = BucketQueue::new(span);
     let mut counters = Counters::default();
     let (s, t) = (grid.idx(start), grid.idx(goal));
     nodes[s].g = 0.0;
-    heap.push(Item { key: key_of(0.0), node: s as u32 });
+    heap.push(0.0, s as u32);
     counters.pushes += 1;
-    let n_moves = moves.offset.len();
     let found = loop {
         limiter.check(counters.closed)?;
         // Pop the next open cell (lazy deletion: skip closed entries).
         let i = loop {
             match heap.pop() {
                 None => break None,
-                Some(it) if nodes[it.node as usize].g.is_sign_negative() => {}
-                Some(it) => break Some(it.node as usize),
+                Some(p) if nodes[p as usize].g.is_sign_negative() => {}
+                Some(p) => break Some(p as usize),
             }
         };
         let Some(i) = i else { break false };
@@ -204,16 +208,20 @@ pub(super) fn astar<M: StepModel>(
             break true;
         }
         let wi = nodes[i].w;
+        // Passable end cells, then the moves whose every needed cell is passable.
         let mut open = 0u32;
-        for (k, &off) in moves.offset.iter().enumerate() {
-            open |= u32::from(nodes[i.wrapping_add_signed(off)].w < f64::INFINITY) << k;
+        for k in 0..N {
+            open |= u32::from(nodes[i.wrapping_add_signed(moves.offset[k])].w < f64::INFINITY) << k;
+        }
+        let mut allowed = 0u32;
+        for k in 0..N {
+            allowed |= u32::from(open & moves.need[k] == moves.need[k]) << k;
         }
         let (r, c) = grid.cell(i);
-        for k in 0..n_moves {
-            let need = moves.need[k];
-            if open & need != need {
-                continue;
-            }
+        // Set bits in ascending order: the move list's order.
+        while allowed != 0 {
+            let k = allowed.trailing_zeros() as usize;
+            allowed &= allowed - 1;
             let j = i.wrapping_add_signed(moves.offset[k]);
             let Node { g: old, w: wj } = nodes[j];
             let gm = gi + model.step(i, j, wi, wj, moves.dist[k]);
@@ -225,7 +233,7 @@ pub(super) fn astar<M: StepModel>(
                 parent[j] = k as u8;
                 let (dr, dc) = moves.steps[k];
                 let cell = ((r as isize + dr) as usize, (c as isize + dc) as usize);
-                heap.push(Item { key: key_of(priority(gm, cell)), node: j as u32 });
+                heap.push(priority(gm, cell), j as u32);
                 counters.pushes += 1;
             }
         }

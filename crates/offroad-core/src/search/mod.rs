@@ -39,6 +39,7 @@
 //! ```
 
 mod bidirectional;
+pub(crate) mod bucket;
 pub(crate) mod radix;
 
 pub use bidirectional::{bidirectional, BiOutcome};

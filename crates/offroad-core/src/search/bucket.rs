@@ -1,0 +1,192 @@
+//! A bucket queue (a calendar queue with an exact heap for the current
+//! bucket) for monotone searches on large grids: the priorities pushed lie
+//! within a bounded *span* above the last one popped (Dijkstra / consistent
+//! A* with bounded step costs), so they fall into a short window of buckets
+//! of width `δ`. Push is O(1) (one multiply, one `Vec` push); only the
+//! items of the current bucket (a few) are ordered, in a small binary heap.
+//!
+//! Exact: a bucket holds the keys of `[b·δ, (b+1)·δ)` and is ordered exactly
+//! when it becomes current; keys below the current bucket go to its heap, so
+//! a rounding ulp below the last popped key pops next (the caller re-opens).
+//! The span is only a tuning hint: a key farther than the window wraps around
+//! the circular array and waits there for its "year"; a long empty stretch is
+//! skipped by jumping to the least bucket present. Among equal keys the last
+//! pushed pops first (LIFO, which favours the deeper node on ties), exactly.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// Buckets in the circular array (a power of two).
+const BUCKETS: usize = 2048;
+/// The window the span hint is spread over (half the array: wrap-arounds stay rare).
+const WINDOW: f64 = (BUCKETS / 2) as f64;
+
+/// One queued item, 16 bytes: ordered by least key, then latest push.
+type Entry = (Reverse<u64>, u32, u32);
+
+/// The bucket queue; see the module notes.
+#[derive(Debug, Clone)]
+pub(crate) struct BucketQueue {
+    buckets: Vec<Vec<Entry>>,
+    heap: BinaryHeap<Entry>,
+    /// `1/δ`; 0 puts every key in one bucket (a plain binary heap).
+    inv: f64,
+    /// Absolute index of the current bucket.
+    cur: u64,
+    /// Items in `buckets` (not in `heap`).
+    parked: usize,
+    seq: u32,
+}
+
+/// Key bits of a non-negative priority (negative or NaN priorities map to 0;
+/// for non-negative floats the IEEE-754 order is the unsigned integer order).
+#[inline]
+fn bits(f: f64) -> u64 {
+    if f > 0.0 {
+        f.to_bits()
+    } else {
+        0
+    }
+}
+
+impl BucketQueue {
+    /// An empty queue for priorities that exceed the last popped one by at
+    /// most about `span` (a hint: any non-negative priority is handled).
+    pub fn new(span: f64) -> Self {
+        let inv = if span.is_finite() && span > 0.0 { WINDOW / span } else { 0.0 };
+        Self {
+            buckets: (0..BUCKETS).map(|_| Vec::new()).collect(),
+            heap: BinaryHeap::new(),
+            inv,
+            cur: 0,
+            parked: 0,
+            seq: 0,
+        }
+    }
+
+    /// Absolute bucket of a key (saturating for huge keys).
+    #[inline]
+    fn bucket(&self, key: u64) -> u64 {
+        (f64::from_bits(key) * self.inv) as u64
+    }
+
+    /// Queues `node` with priority `f`.
+    #[inline]
+    pub fn push(&mut self, f: f64, node: u32) {
+        let key = bits(f);
+        // Tie order only: wraps after 2^32 pushes, harmlessly.
+        self.seq = self.seq.wrapping_add(1);
+        let e = (Reverse(key), self.seq, node);
+        let b = self.bucket(key);
+        if b <= self.cur {
+            self.heap.push(e);
+        } else {
+            self.buckets[b as usize % BUCKETS].push(e);
+            self.parked += 1;
+        }
+    }
+
+    /// Pops a node of least priority (the last pushed among equals).
+    #[inline]
+    pub fn pop(&mut self) -> Option<u32> {
+        if self.heap.is_empty() {
+            if self.parked == 0 {
+                return None;
+            }
+            self.advance();
+        }
+        self.heap.pop().map(|(_, _, node)| node)
+    }
+
+    /// Moves `cur` to the next bucket holding keys of its own year and
+    /// loads them into the heap (`parked > 0`).
+    fn advance(&mut self) {
+        let mut empty_run = 0;
+        loop {
+            self.cur += 1;
+            let slot = self.cur as usize % BUCKETS;
+            if !self.buckets[slot].is_empty() {
+                let cur = self.cur;
+                let inv = self.inv;
+                let mut items = std::mem::take(&mut self.buckets[slot]);
+                let mut heap = std::mem::take(&mut self.heap).into_vec();
+                // Keys of this year into the heap; later years stay parked.
+                items.retain(|e| {
+                    let now = (f64::from_bits(e.0 .0) * inv) as u64 <= cur;
+                    if now {
+                        heap.push(*e);
+                    }
+                    !now
+                });
+                self.parked -= heap.len();
+                self.buckets[slot] = items;
+                self.heap = BinaryHeap::from(heap);
+                if !self.heap.is_empty() {
+                    return;
+                }
+            }
+            empty_run += 1;
+            if empty_run == BUCKETS {
+                // A whole turn without a key of the current year: jump to the
+                // least bucket present (its predecessor; the loop steps in).
+                let least = self.buckets.iter().flatten().map(|e| self.bucket(e.0 .0)).min();
+                self.cur = least.map_or(self.cur, |b| b - 1);
+                empty_run = 0;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Pops in key order (LIFO among equal keys) against a sorted reference,
+    /// for spans far below, near and far above the real one, with pushes
+    /// below the last popped key and huge gaps.
+    #[test]
+    fn pops_in_key_order_for_any_span() {
+        for span in [0.0, 1e-3, 0.5, 10.0, 1e6, f64::INFINITY] {
+            let mut q = BucketQueue::new(span);
+            // Reference: (key, push number), popped by least key, then latest push.
+            let mut reference: Vec<(f64, u32)> = Vec::new();
+            let mut s: u64 = 99;
+            let mut last = 0.0f64;
+            for round in 0..3000u32 {
+                s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+                let r = (s >> 11) as f64 / (1u64 << 53) as f64;
+                if round % 3 != 2 {
+                    // Mostly near `last`, sometimes equal, below it or far away.
+                    let f = match round % 7 {
+                        0 => last,
+                        1 => (last - 1e-12).max(0.0),
+                        2 => last + 1e5 * r,
+                        _ => last + (10.0 * r).floor() / 4.0,
+                    };
+                    q.push(f, round);
+                    reference.push((f, round));
+                } else if let Some(node) = q.pop() {
+                    let best = reference
+                        .iter()
+                        .enumerate()
+                        .min_by(|a, b| a.1 .0.total_cmp(&b.1 .0).then(b.1 .1.cmp(&a.1 .1)))
+                        .map(|(i, _)| i)
+                        .unwrap();
+                    let (f, want) = reference.swap_remove(best);
+                    assert_eq!(node, want, "span {span}");
+                    last = f;
+                }
+            }
+            while let Some(node) = q.pop() {
+                let best = reference
+                    .iter()
+                    .enumerate()
+                    .min_by(|a, b| a.1 .0.total_cmp(&b.1 .0).then(b.1 .1.cmp(&a.1 .1)))
+                    .map(|(i, _)| i)
+                    .unwrap();
+                assert_eq!(node, reference.swap_remove(best).1, "span {span}");
+            }
+            assert!(reference.is_empty());
+        }
+    }
+}
