@@ -188,10 +188,17 @@ pub(super) fn astar<const N: usize, M: StepModel>(
     let mut counters = Counters::default();
     let (s, t) = (grid.idx(start), grid.idx(goal));
     nodes[s].g = 0.0;
-    heap.push(0.0, s as u32);
+    // The seed's own priority anchors the queue's window (it pops first anyway).
+    heap.push(priority(0.0, start), s as u32);
     counters.pushes += 1;
+    // The limits are checked where they can trigger (every 1024 closed cells
+    // with a clock limit), with the same outcome as checking every cell.
+    let mut next_check = 0;
     let found = loop {
-        limiter.check(counters.closed)?;
+        if counters.closed >= next_check {
+            limiter.check(counters.closed)?;
+            next_check = limiter.next_check(counters.closed);
+        }
         // Pop the next open cell (lazy deletion: skip closed entries).
         let i = loop {
             match heap.pop() {
@@ -208,6 +215,13 @@ pub(super) fn astar<const N: usize, M: StepModel>(
             break true;
         }
         let wi = nodes[i].w;
+        if let Some(next) = heap.peek() {
+            // Touch the next cell's three rows now, so their cache misses
+            // overlap this expansion (a safe software prefetch).
+            let next = next as usize;
+            let rows = [next - grid.width, next, next + grid.width];
+            std::hint::black_box(rows.map(|p| nodes[p].w));
+        }
         // Passable end cells, then the moves whose every needed cell is passable.
         let mut open = 0u32;
         for k in 0..N {
@@ -218,23 +232,49 @@ pub(super) fn astar<const N: usize, M: StepModel>(
             allowed |= u32::from(open & moves.need[k] == moves.need[k]) << k;
         }
         let (r, c) = grid.cell(i);
-        // Set bits in ascending order: the move list's order.
-        while allowed != 0 {
-            let k = allowed.trailing_zeros() as usize;
-            allowed &= allowed - 1;
-            let j = i.wrapping_add_signed(moves.offset[k]);
-            let Node { g: old, w: wj } = nodes[j];
-            let gm = gi + model.step(i, j, wi, wj, moves.dist[k]);
-            if gm < old.abs() {
-                if old.is_sign_negative() {
-                    counters.reopenings += 1;
-                }
-                nodes[j].g = gm;
-                parent[j] = k as u8;
+        if N <= 8 {
+            // Few moves, most of them allowed: relax every move without a
+            // branch on the outcome (a blocked end cell has `w = inf`, so its
+            // `gm` never improves; `allowed` adds the crossed-cell rule),
+            // gather the improved ones in move order and push them after.
+            // Writing back an unchanged `g` or parent is a no-op.
+            let mut improved = [(0usize, 0.0f64); N];
+            let mut n_improved = 0;
+            for k in 0..N {
+                let j = i.wrapping_add_signed(moves.offset[k]);
+                let Node { g: old, w: wj } = nodes[j];
+                let gm = gi + model.step(i, j, wi, wj, moves.dist[k]);
+                let better = (allowed >> k) & 1 != 0 && gm < old.abs();
+                nodes[j].g = if better { gm } else { old };
+                let p = parent[j];
+                parent[j] = if better { k as u8 } else { p };
+                counters.reopenings += u64::from(better && old.is_sign_negative());
+                improved[n_improved] = (k, gm);
+                n_improved += usize::from(better);
+            }
+            for &(k, gm) in &improved[..n_improved] {
                 let (dr, dc) = moves.steps[k];
                 let cell = ((r as isize + dr) as usize, (c as isize + dc) as usize);
-                heap.push(priority(gm, cell), j as u32);
-                counters.pushes += 1;
+                heap.push(priority(gm, cell), i.wrapping_add_signed(moves.offset[k]) as u32);
+            }
+            counters.pushes += n_improved as u64;
+        } else {
+            // The allowed moves only, in the move list's order (set bits ascending).
+            while allowed != 0 {
+                let k = allowed.trailing_zeros() as usize;
+                allowed &= allowed - 1;
+                let j = i.wrapping_add_signed(moves.offset[k]);
+                let Node { g: old, w: wj } = nodes[j];
+                let gm = gi + model.step(i, j, wi, wj, moves.dist[k]);
+                if gm < old.abs() {
+                    counters.reopenings += u64::from(old.is_sign_negative());
+                    nodes[j].g = gm;
+                    parent[j] = k as u8;
+                    let (dr, dc) = moves.steps[k];
+                    let cell = ((r as isize + dr) as usize, (c as isize + dc) as usize);
+                    heap.push(priority(gm, cell), j as u32);
+                    counters.pushes += 1;
+                }
             }
         }
     };

@@ -13,29 +13,43 @@
 //! skipped by jumping to the least bucket present. Among equal keys the last
 //! pushed pops first (LIFO, which favours the deeper node on ties), exactly.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
 /// Buckets in the circular array (a power of two).
 const BUCKETS: usize = 2048;
 /// The window the span hint is spread over (half the array: wrap-arounds stay rare).
 const WINDOW: f64 = (BUCKETS / 2) as f64;
 
-/// One queued item, 16 bytes: ordered by least key, then latest push.
-type Entry = (Reverse<u64>, u32, u32);
+/// One queued item as one integer: key bits (high 64), the complement of
+/// the push number, the node (low 32). The least entry is the least key,
+/// then the latest push.
+type Entry = u128;
+
+#[inline]
+fn entry(key: u64, seq: u32, node: u32) -> Entry {
+    (u128::from(key) << 64) | (u128::from(!seq) << 32) | u128::from(node)
+}
+
+#[inline]
+fn key_of(e: Entry) -> f64 {
+    f64::from_bits((e >> 64) as u64)
+}
 
 /// The bucket queue; see the module notes.
 #[derive(Debug, Clone)]
 pub(crate) struct BucketQueue {
     buckets: Vec<Vec<Entry>>,
-    heap: BinaryHeap<Entry>,
-    /// `1/δ`; 0 puts every key in one bucket (a plain binary heap).
+    /// The current bucket, sorted in decreasing order (the least entry last).
+    current: Vec<Entry>,
+    /// `1/δ`; 0 puts every key in one bucket (a plain sorted list).
     inv: f64,
     /// Absolute index of the current bucket.
     cur: u64,
-    /// Items in `buckets` (not in `heap`).
+    /// Items in `buckets` (not in `current`).
     parked: usize,
     seq: u32,
+    /// Some key was pushed a whole turn of the array ahead: buckets may hold
+    /// later years, so loading one filters them (never set when the span
+    /// hint holds).
+    wrapped: bool,
 }
 
 /// Key bits of a non-negative priority (negative or NaN priorities map to 0;
@@ -56,31 +70,51 @@ impl BucketQueue {
         let inv = if span.is_finite() && span > 0.0 { WINDOW / span } else { 0.0 };
         Self {
             buckets: (0..BUCKETS).map(|_| Vec::new()).collect(),
-            heap: BinaryHeap::new(),
+            current: Vec::new(),
             inv,
             cur: 0,
             parked: 0,
             seq: 0,
+            wrapped: false,
         }
     }
 
     /// Absolute bucket of a key (saturating for huge keys).
     #[inline]
-    fn bucket(&self, key: u64) -> u64 {
-        (f64::from_bits(key) * self.inv) as u64
+    fn bucket(&self, key: f64) -> u64 {
+        (key * self.inv) as u64
     }
 
     /// Queues `node` with priority `f`.
-    #[inline]
+    #[inline(always)]
     pub fn push(&mut self, f: f64, node: u32) {
         let key = bits(f);
         // Tie order only: wraps after 2^32 pushes, harmlessly.
         self.seq = self.seq.wrapping_add(1);
-        let e = (Reverse(key), self.seq, node);
-        let b = self.bucket(key);
-        if b <= self.cur {
-            self.heap.push(e);
+        let e = entry(key, self.seq, node);
+        let b = self.bucket(f64::from_bits(key));
+        if b > self.cur && b - self.cur < BUCKETS as u64 {
+            self.buckets[b as usize % BUCKETS].push(e);
+            self.parked += 1;
         } else {
+            self.push_rare(e, b);
+        }
+    }
+
+    /// A push into the current bucket (kept sorted; a few entries) or a
+    /// whole turn ahead.
+    #[cold]
+    #[inline(never)]
+    fn push_rare(&mut self, e: Entry, b: u64) {
+        if self.parked == 0 && self.current.is_empty() {
+            // An empty queue re-anchors at the key (the first push of a search).
+            self.cur = b;
+            self.current.push(e);
+        } else if b <= self.cur {
+            let at = self.current.partition_point(|&x| x > e);
+            self.current.insert(at, e);
+        } else {
+            self.wrapped = true;
             self.buckets[b as usize % BUCKETS].push(e);
             self.parked += 1;
         }
@@ -89,39 +123,47 @@ impl BucketQueue {
     /// Pops a node of least priority (the last pushed among equals).
     #[inline]
     pub fn pop(&mut self) -> Option<u32> {
-        if self.heap.is_empty() {
+        if self.current.is_empty() {
             if self.parked == 0 {
                 return None;
             }
             self.advance();
         }
-        self.heap.pop().map(|(_, _, node)| node)
+        self.current.pop().map(|e| e as u32)
+    }
+
+    /// The node [`BucketQueue::pop`] would return next if nothing smaller is
+    /// pushed first, when it is in the current bucket (a prefetch hint).
+    #[inline]
+    pub fn peek(&self) -> Option<u32> {
+        self.current.last().map(|&e| e as u32)
     }
 
     /// Moves `cur` to the next bucket holding keys of its own year and
-    /// loads them into the heap (`parked > 0`).
+    /// makes them the sorted current bucket (`parked > 0`, `current` empty).
     fn advance(&mut self) {
         let mut empty_run = 0;
         loop {
             self.cur += 1;
             let slot = self.cur as usize % BUCKETS;
             if !self.buckets[slot].is_empty() {
-                let cur = self.cur;
-                let inv = self.inv;
-                let mut items = std::mem::take(&mut self.buckets[slot]);
-                let mut heap = std::mem::take(&mut self.heap).into_vec();
-                // Keys of this year into the heap; later years stay parked.
-                items.retain(|e| {
-                    let now = (f64::from_bits(e.0 .0) * inv) as u64 <= cur;
-                    if now {
-                        heap.push(*e);
-                    }
-                    !now
-                });
-                self.parked -= heap.len();
-                self.buckets[slot] = items;
-                self.heap = BinaryHeap::from(heap);
-                if !self.heap.is_empty() {
+                // Swap the (empty) current list with the bucket: no copy.
+                std::mem::swap(&mut self.current, &mut self.buckets[slot]);
+                let (cur, inv) = (self.cur, self.inv);
+                if self.wrapped && self.current.iter().any(|&e| (key_of(e) * inv) as u64 > cur) {
+                    // Keys of later years stay parked.
+                    let later = &mut self.buckets[slot];
+                    self.current.retain(|&e| {
+                        let now = (key_of(e) * inv) as u64 <= cur;
+                        if !now {
+                            later.push(e);
+                        }
+                        now
+                    });
+                }
+                self.parked -= self.current.len();
+                if !self.current.is_empty() {
+                    self.current.sort_unstable_by(|a, b| b.cmp(a));
                     return;
                 }
             }
@@ -129,7 +171,7 @@ impl BucketQueue {
             if empty_run == BUCKETS {
                 // A whole turn without a key of the current year: jump to the
                 // least bucket present (its predecessor; the loop steps in).
-                let least = self.buckets.iter().flatten().map(|e| self.bucket(e.0 .0)).min();
+                let least = self.buckets.iter().flatten().map(|&e| self.bucket(key_of(e))).min();
                 self.cur = least.map_or(self.cur, |b| b - 1);
                 empty_run = 0;
             }

@@ -128,6 +128,20 @@ impl Limiter {
         Ok(())
     }
 
+    /// The next closed count at which [`Limiter::check`] can fail after
+    /// `closed` (a caller may skip the calls in between): the expansion
+    /// limit or the next clock reading, whichever comes first.
+    #[inline]
+    pub fn next_check(&self, closed: u64) -> u64 {
+        let by_count = self.limits.max_expansions.filter(|&m| m > closed).unwrap_or(u64::MAX);
+        let by_clock = if self.limits.max_time_ms.is_some() {
+            (closed / CLOCK_EVERY + 1) * CLOCK_EVERY
+        } else {
+            u64::MAX
+        };
+        by_count.min(by_clock)
+    }
+
     fn timeout(&self, expansions: u64, limit: String) -> OffroadError {
         OffroadError::Timeout { expansions, elapsed_ms: self.elapsed_ms(), limit }
     }
