@@ -2,10 +2,11 @@
 //! blocked, corner to corner), the case of `benchmarks/bench_planners.py`:
 //!
 //! ```text
-//! cargo run --release --example search_bench -- costmap|costmap-cc|optimal8|optimal24 [side] [repeats]
+//! cargo run --release --example search_bench -- costmap|costmap-cc|optimal8|optimal24 [side] [repeats] [hilly]
 //! ```
 //!
-//! Prints the wall time of each run, the closed cells, pushes and the cost.
+//! `optimal*` runs on a flat terrain (the benchmark's), or with `hilly` on
+//! random elevations, slopes and `k0` (the D4 climb term, as `full_map_timing`). Prints the wall time of each run, the closed cells, pushes and the cost.
 
 use offroad_core::planners::{plan, plan_on_costmap, PlanOptions, PlannerKind};
 use offroad_core::{CellSize, GridShape, TerrainView};
@@ -32,8 +33,13 @@ fn main() {
     let blocked: Vec<bool> = cost.iter().map(|c| !c.is_finite()).collect();
     let surface: Vec<f64> = cost.iter().map(|&c| if c.is_finite() { c } else { 0.0 }).collect();
     let zero = vec![0.0; n];
+    let hilly = args.get(4).is_some_and(|a| a == "hilly");
+    let mut layer =
+        |scale: f64| -> Vec<f64> { (0..n).map(|_| if hilly { scale * next() } else { 0.0 }).collect() };
+    let (elevation, theta, k0) = (layer(3.0), layer(0.5), layer(20.0));
     let cell = CellSize::square(1.0).expect("unit cells");
-    let view = TerrainView::new(shape, cell, &zero, &zero, &blocked, &surface, &zero, &zero).expect("view");
+    let view =
+        TerrainView::new(shape, cell, &elevation, &theta, &blocked, &surface, &k0, &zero).expect("view");
     let base = PlanOptions { record_closed: false, ..PlanOptions::default() };
     let (start, goal) = ((0, 0), (side - 1, side - 1));
     for _ in 0..repeats {

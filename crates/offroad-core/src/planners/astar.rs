@@ -94,16 +94,14 @@ pub fn optimal_moves(neighbourhood: u8) -> Vec<(isize, isize)> {
     m
 }
 
-/// `optimal`'s D4 step with the climb term (`H`, `k0` per padded cell).
-struct Climbing {
-    hk: Vec<[f64; 2]>,
-}
+/// `optimal`'s D4 step with the climb term: `(H, k0)` in every node.
+struct Climbing;
 
 impl StepModel for Climbing {
+    type X = [f64; 2];
     #[inline]
-    fn step(&self, a: usize, b: usize, _wa: f64, wb: f64, d: f64) -> f64 {
+    fn step(&self, _wa: f64, wb: f64, [ha, _]: [f64; 2], [hb, kb]: [f64; 2], d: f64) -> f64 {
         // The expressions of `cost::climb_cost`, so the sums are bit-identical.
-        let ([ha, _], [hb, kb]) = (self.hk[a], self.hk[b]);
         let dh = hb - ha;
         wb * d + if dh > 0.0 { kb * dh } else { 0.0 }
     }
@@ -114,8 +112,9 @@ impl StepModel for Climbing {
 struct Level;
 
 impl StepModel for Level {
+    type X = ();
     #[inline]
-    fn step(&self, _a: usize, _b: usize, _wa: f64, wb: f64, d: f64) -> f64 {
+    fn step(&self, _wa: f64, wb: f64, (): (), (): (), d: f64) -> f64 {
         wb * d
     }
 }
@@ -170,32 +169,30 @@ fn optimal_n<const N: usize>(
     let steps = optimal_moves(opts.optimal_neighbourhood);
     let grid = Padded::new(shape, if N == 24 { 2 } else { 1 })?;
     let moves = MoveTable::<N>::new(&steps, grid.width, |dr, dc| cell.step_m(dr, dc), false);
-    let (nodes, max_w) = grid.nodes(|i| {
+    let factor = |i: usize| {
         if view.impassable[i] {
             f64::INFINITY
         } else {
             view.surface_cost[i] * sec_fast(view.theta[i]) + rw * view.potential[i]
         }
-    });
+    };
     let priority = |g: f64, m: Cell| g + h_per_m * cell.dist_m(m, goal);
     let limits = opts.limits();
     // The queue's window: the longest move's surface step plus its change of
     // h (climbs, rarer and unbounded here, wrap around the queue).
     let max_d = moves.dist.iter().copied().fold(0.0, f64::max);
-    let span = max_d * (max_w + h_per_m);
+    let span = |max_w: f64| max_d * (max_w + h_per_m);
     // Floating-point rounding can make a consistent heuristic very slightly
     // inconsistent; the engine re-opens, so the result stays exact (it never
     // happens in exact arithmetic and is counted in `reopenings`).
     let record = opts.record_closed;
     if climbs(view) {
-        let mut hk = vec![[0.0; 2]; grid.len()];
-        for i in 0..shape.len() {
-            hk[grid.idx(shape.cell(i))] = [view.elevation[i], view.slope_penalty[i]];
-        }
-        let model = Climbing { hk };
-        exact::astar(grid, nodes, &moves, &model, start, goal, priority, span, &limits, record)
+        let (nodes, max_w) =
+            grid.nodes([0.0; 2], |i| (factor(i), [view.elevation[i], view.slope_penalty[i]]));
+        exact::astar(grid, nodes, &moves, &Climbing, start, goal, priority, span(max_w), &limits, record)
     } else {
-        exact::astar(grid, nodes, &moves, &Level, start, goal, priority, span, &limits, record)
+        let (nodes, max_w) = grid.nodes((), |i| (factor(i), ()));
+        exact::astar(grid, nodes, &moves, &Level, start, goal, priority, span(max_w), &limits, record)
     }
 }
 

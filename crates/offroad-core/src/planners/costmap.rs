@@ -23,8 +23,9 @@ pub(super) fn octile(a: Cell, b: Cell) -> f64 {
 struct HalfSum;
 
 impl StepModel for HalfSum {
+    type X = ();
     #[inline]
-    fn step(&self, _a: usize, _b: usize, wa: f64, wb: f64, d: f64) -> f64 {
+    fn step(&self, wa: f64, wb: f64, (): (), (): (), d: f64) -> f64 {
         d * (wa + wb)
     }
 }
@@ -88,7 +89,8 @@ pub(super) fn run(
         corner_cutting,
     );
     // Step factor = half the cost: the move costs `d·(c_a/2 + c_b/2)`.
-    let (nodes, max_w) = grid.nodes(|i| if cost[i].is_finite() { 0.5 * cost[i] } else { f64::INFINITY });
+    let (nodes, max_w) =
+        grid.nodes((), |i| (if cost[i].is_finite() { 0.5 * cost[i] } else { f64::INFINITY }, ()));
     let h = if min_cost.is_finite() { min_cost } else { 0.0 };
     let priority = |g: f64, m: Cell| g + h * octile(m, goal);
     // A diagonal costs at most √2·2·max_w; h changes by at most √2·h along it.

@@ -34,20 +34,26 @@ use crate::search::{Counters, Limiter, Limits};
 /// Parent of a root (or unreached) cell.
 const ROOT: u8 = u8::MAX;
 
-/// One padded cell: cost-to-come (sign bit = closed) and step factor (`inf` = blocked).
+/// One padded cell: cost-to-come (sign bit = closed), step factor (`inf` =
+/// blocked) and the model's extra per-cell data `x` (none, or `(H, k0)`),
+/// all on one cache line.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Node {
+pub(super) struct Node<X> {
     /// Cost-to-come; `inf` = never reached; negative = closed.
     pub g: f64,
     /// The cell's step factor; `inf` = blocked (or padding).
     pub w: f64,
+    /// The step model's extra data of the cell.
+    pub x: X,
 }
 
-/// The step cost of the move `a → b` (padded indices) of length `d`, given
-/// the step factors `wa`, `wb` of both cells.
+/// The step cost of the move `a → b` of length `d`, from the step factors
+/// `wa`, `wb` and the extra data `xa`, `xb` of both cells.
 pub(super) trait StepModel {
-    /// Cost of the move; `wb` is finite (the move is allowed).
-    fn step(&self, a: usize, b: usize, wa: f64, wb: f64, d: f64) -> f64;
+    /// Extra per-cell data of the model (`()` when the factors suffice).
+    type X: Copy;
+    /// Cost of the move; `inf` when `wb` is (a blocked end cell).
+    fn step(&self, wa: f64, wb: f64, xa: Self::X, xb: Self::X, d: f64) -> f64;
 }
 
 /// A move set of `N` moves compiled for a padded raster (fixed-size arrays,
@@ -141,17 +147,17 @@ impl Padded {
         ((p / w) as usize - self.pad, (p % w) as usize - self.pad)
     }
 
-    /// Padded nodes with `w = factor(original index)` inside and `inf` on
-    /// the border, and the largest finite `w` (0 when none).
-    pub fn nodes(&self, factor: impl Fn(usize) -> f64) -> (Vec<Node>, f64) {
-        let blocked = Node { g: f64::INFINITY, w: f64::INFINITY };
+    /// Padded nodes with `(w, x) = factor(original index)` inside and
+    /// `(inf, border)` on the border, and the largest finite `w` (0 when none).
+    pub fn nodes<X: Copy>(&self, border: X, factor: impl Fn(usize) -> (f64, X)) -> (Vec<Node<X>>, f64) {
+        let blocked = Node { g: f64::INFINITY, w: f64::INFINITY, x: border };
         let mut nodes = vec![blocked; self.len()];
         let cols = self.shape.cols;
         let mut max_w = 0.0f64;
         for r in 0..self.shape.rows {
             let row = self.idx((r, 0));
             for (c, node) in nodes[row..row + cols].iter_mut().enumerate() {
-                node.w = factor(r * cols + c);
+                (node.w, node.x) = factor(r * cols + c);
                 if node.w < f64::INFINITY {
                     max_w = max_w.max(node.w);
                 }
@@ -171,7 +177,7 @@ impl Padded {
 /// [`OffroadError::Timeout`] when a limit is hit first.
 pub(super) fn astar<const N: usize, M: StepModel>(
     grid: Padded,
-    mut nodes: Vec<Node>,
+    mut nodes: Vec<Node<M::X>>,
     moves: &MoveTable<N>,
     model: &M,
     start: Cell,
@@ -214,7 +220,7 @@ pub(super) fn astar<const N: usize, M: StepModel>(
         if i == t {
             break true;
         }
-        let wi = nodes[i].w;
+        let (wi, xi) = (nodes[i].w, nodes[i].x);
         if let Some(next) = heap.peek() {
             // Touch the next cell's three rows now, so their cache misses
             // overlap this expansion (a safe software prefetch).
@@ -242,8 +248,8 @@ pub(super) fn astar<const N: usize, M: StepModel>(
             let mut n_improved = 0;
             for k in 0..N {
                 let j = i.wrapping_add_signed(moves.offset[k]);
-                let Node { g: old, w: wj } = nodes[j];
-                let gm = gi + model.step(i, j, wi, wj, moves.dist[k]);
+                let Node { g: old, w: wj, x: xj } = nodes[j];
+                let gm = gi + model.step(wi, wj, xi, xj, moves.dist[k]);
                 let better = (allowed >> k) & 1 != 0 && gm < old.abs();
                 nodes[j].g = if better { gm } else { old };
                 let p = parent[j];
@@ -264,8 +270,8 @@ pub(super) fn astar<const N: usize, M: StepModel>(
                 let k = allowed.trailing_zeros() as usize;
                 allowed &= allowed - 1;
                 let j = i.wrapping_add_signed(moves.offset[k]);
-                let Node { g: old, w: wj } = nodes[j];
-                let gm = gi + model.step(i, j, wi, wj, moves.dist[k]);
+                let Node { g: old, w: wj, x: xj } = nodes[j];
+                let gm = gi + model.step(wi, wj, xi, xj, moves.dist[k]);
                 if gm < old.abs() {
                     counters.reopenings += u64::from(old.is_sign_negative());
                     nodes[j].g = gm;
