@@ -2,8 +2,9 @@
 //! Dijkstra, path validity of every planner, the D9/D10 mechanisms, golden
 //! numbers on a hand-made map, errors and limits.
 
-use offroad_core::planners::moves::{crossed_cells, move_allowed, EIGHT};
+use offroad_core::planners::moves::{compile, crossed_cells, move_allowed, EIGHT};
 use offroad_core::planners::{optimal_moves, plan, plan_on_costmap, PlanOptions, PlanResult, PlannerKind};
+use offroad_core::search::{best_first, Limits, SearchConfig};
 use offroad_core::{Cell, CellSize, GridShape, OffroadError, TerrainView};
 use proptest::prelude::*;
 
@@ -128,6 +129,112 @@ fn dijkstra_j(m: &Map, start: Cell, goal: Cell, moves: &[(isize, isize)], rw: f6
     }
 }
 
+/// What a search found: path, accumulated cost, closed cells, pushes.
+type Found = Option<(Vec<Cell>, f64, u64, u64)>;
+
+/// The exact planners as they were before the padded engine: the generic
+/// [`best_first`] (radix heap, re-opening) over compiled moves, with the same
+/// step and priority expressions. Without exact priority ties both searches
+/// pop the same cells in the same order, so everything must agree exactly.
+fn generic_search(
+    m: &Map,
+    start: Cell,
+    goal: Cell,
+    moves: &[(isize, isize)],
+    cell: CellSize,
+    blocked: &[bool],
+    step: impl Fn(usize, usize, f64) -> f64,
+    h: impl Fn(Cell) -> f64,
+) -> Found {
+    let shape = m.shape;
+    let compiled = compile(moves, shape, cell);
+    let out = best_first(
+        shape.len(),
+        shape.idx(start),
+        |i, buf: &mut Vec<(usize, f64)>| {
+            let (r, c) = shape.cell(i);
+            for mv in &compiled {
+                if let Some(j) = mv.apply(shape, r, c, blocked) {
+                    buf.push((j, step(i, j, mv.dist_m)));
+                }
+            }
+        },
+        |j, g, _| g + h(shape.cell(j)),
+        |i| i == shape.idx(goal),
+        SearchConfig { reopen: true, monotone: true },
+        &Limits::default(),
+    )
+    .unwrap();
+    let g = out.found?;
+    let path = out.frontier.path_to(g).into_iter().map(|i| shape.cell(i)).collect();
+    Some((path, out.frontier.g(g), out.frontier.counters.closed, out.frontier.counters.pushes))
+}
+
+/// The old `optimal`: per-metre factors `surface·sec θ + rw·P`, D4 climbs,
+/// heuristic `(min surface + rw·min P)·Euclid`.
+fn generic_optimal(m: &Map, start: Cell, goal: Cell, neigh: u8, rw: f64) -> Found {
+    let per_m: Vec<f64> =
+        (0..m.shape.len()).map(|i| m.surf[i] * (1.0 / m.theta[i].cos()) + rw * m.pot[i]).collect();
+    let passable = || (0..m.shape.len()).filter(|&i| !m.imp[i]);
+    let h_per_m = passable().map(|i| m.surf[i]).fold(f64::INFINITY, f64::min)
+        + rw * passable().map(|i| m.pot[i]).fold(f64::INFINITY, f64::min);
+    let step = |a: usize, b: usize, d: f64| {
+        let dh = m.elev[b] - m.elev[a];
+        per_m[b] * d + if dh > 0.0 { m.k0[b] * dh } else { 0.0 }
+    };
+    let h = |c: Cell| h_per_m * m.cell.dist_m(c, goal);
+    generic_search(m, start, goal, &optimal_moves(neigh), m.cell, &m.imp, step, h)
+}
+
+/// The old `plan_on_costmap`: `d·(c_a/2 + c_b/2)`, heuristic `min cost × octile`.
+fn generic_costmap(m: &Map, cost: &[f64], start: Cell, goal: Cell, cut: bool) -> Found {
+    let blocked: Vec<bool> = cost.iter().map(|c| !c.is_finite()).collect();
+    let min = cost.iter().copied().filter(|c| c.is_finite()).fold(f64::INFINITY, f64::min);
+    let step = |a: usize, b: usize, d: f64| d * (0.5 * cost[a] + 0.5 * cost[b]);
+    let h = |c: Cell| {
+        let (dr, dc) = (c.0.abs_diff(goal.0) as f64, c.1.abs_diff(goal.1) as f64);
+        let (lo, hi) = if dr < dc { (dr, dc) } else { (dc, dr) };
+        min * (hi - lo + 2f64.sqrt() * lo)
+    };
+    let unit = CellSize::square(1.0).unwrap();
+    if cut {
+        // Corner cutting: a move needs its end cell only.
+        let shape = m.shape;
+        let out = best_first(
+            shape.len(),
+            shape.idx(start),
+            |i, buf: &mut Vec<(usize, f64)>| {
+                let (r, c) = shape.cell(i);
+                for &(dr, dc) in &EIGHT {
+                    let (rr, cc) = (r as isize + dr, c as isize + dc);
+                    if shape.contains(rr, cc) && !blocked[shape.idx((rr as usize, cc as usize))] {
+                        let j = shape.idx((rr as usize, cc as usize));
+                        buf.push((j, step(i, j, unit.step_m(dr, dc))));
+                    }
+                }
+            },
+            |j, g, _| g + h(shape.cell(j)),
+            |i| i == shape.idx(goal),
+            SearchConfig { reopen: true, monotone: true },
+            &Limits::default(),
+        )
+        .unwrap();
+        let g = out.found?;
+        let path = out.frontier.path_to(g).into_iter().map(|i| shape.cell(i)).collect();
+        return Some((path, out.frontier.g(g), out.frontier.counters.closed, out.frontier.counters.pushes));
+    }
+    generic_search(m, start, goal, &EIGHT, unit, &blocked, step, h)
+}
+
+/// The result of a plan as a [`Found`] (`None` for `NoPath`).
+fn found(r: Result<PlanResult, OffroadError>) -> Found {
+    match r {
+        Ok(res) => Some((res.cells, res.search_cost, res.search_nodes, res.pushes)),
+        Err(OffroadError::NoPath(..)) => None,
+        Err(e) => panic!("{e}"),
+    }
+}
+
 /// Every path invariant: endpoints, allowed moves, passable and uncut cells,
 /// crossed cells of long moves, and the re-summed D4 / risk / J.
 fn check_path(m: &Map, res: &PlanResult, start: Cell, goal: Cell, moves: &[(isize, isize)], rw: f64) {
@@ -248,6 +355,38 @@ proptest! {
             Err(OffroadError::NoPath(..)) => prop_assert!(want.is_infinite()),
             Err(e) => prop_assert!(false, "{e}"),
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The padded engine of `optimal` and `plan_on_costmap` against the
+    /// generic search it replaced: same path, same cost to the bit, same
+    /// closed cells and pushes (random real costs: no priority ties). Climbs
+    /// up to 60 and costs up to 1e4 push priorities far past the bucket
+    /// queue's window, so its wrap-around is exercised.
+    #[test]
+    fn exact_engine_matches_the_generic_search(
+        rows in 2usize..14, cols in 2usize..14, seed in any::<u64>(), blocked in 0.0f64..0.3,
+        dx in prop_oneof![Just(1.0), 0.5f64..2.0], rw in prop_oneof![Just(0.0), 0.0f64..2.0],
+        neigh in prop_oneof![Just(8u8), Just(24u8)], cut in any::<bool>(), wild in any::<bool>(),
+    ) {
+        let mut m = Map::random(rows, cols, seed, blocked, dx, 1.0);
+        let (start, goal) = ((0, 0), (rows - 1, cols - 1));
+        let (si, gi) = (m.i(start), m.i(goal));
+        m.imp[si] = false;
+        m.imp[gi] = false;
+        if wild {
+            m.k0.iter_mut().for_each(|k| *k *= 3.0);
+            m.surf.iter_mut().enumerate().for_each(|(i, s)| if i % 5 == 0 { *s *= 2e3 });
+        }
+        let o = PlanOptions { risk_weight: rw, optimal_neighbourhood: neigh, ..opts(PlannerKind::Optimal) };
+        let fast = found(plan(&m.view(), start, goal, &o));
+        prop_assert_eq!(fast, generic_optimal(&m, start, goal, neigh, rw));
+        let cost: Vec<f64> = (0..rows * cols).map(|i| if m.imp[i] { f64::INFINITY } else { m.surf[i] }).collect();
+        let fast = found(plan_on_costmap(&cost, m.shape, start, goal, cut, &PlanOptions::default()));
+        prop_assert_eq!(fast, generic_costmap(&m, &cost, start, goal, cut));
     }
 }
 

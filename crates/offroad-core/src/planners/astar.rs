@@ -198,6 +198,9 @@ fn optimal_n<const N: usize>(
 
 /// True unless the D4 climb term is 0 on every move between passable cells:
 /// all passable cells at one elevation, or every passable `k0` zero.
+// Exact comparisons: only exactly equal heights (or an exactly zero k0) give
+// an exactly zero climb term.
+#[allow(clippy::float_cmp)]
 fn climbs(view: &TerrainView<'_>) -> bool {
     let passable = || (0..view.shape.len()).filter(|&i| !view.impassable[i]);
     let Some(first) = passable().next() else { return false };

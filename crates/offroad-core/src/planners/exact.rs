@@ -197,6 +197,8 @@ pub(super) fn astar<const N: usize, M: StepModel>(
     // The seed's own priority anchors the queue's window (it pops first anyway).
     heap.push(priority(0.0, start), s as u32);
     counters.pushes += 1;
+    // The improved moves of one expansion (initialised once, not per cell).
+    let mut improved = [(0usize, 0.0f64); N];
     // The limits are checked where they can trigger (every 1024 closed cells
     // with a clock limit), with the same outcome as checking every cell.
     let mut next_check = 0;
@@ -244,7 +246,6 @@ pub(super) fn astar<const N: usize, M: StepModel>(
             // `gm` never improves; `allowed` adds the crossed-cell rule),
             // gather the improved ones in move order and push them after.
             // Writing back an unchanged `g` or parent is a no-op.
-            let mut improved = [(0usize, 0.0f64); N];
             let mut n_improved = 0;
             for k in 0..N {
                 let j = i.wrapping_add_signed(moves.offset[k]);
@@ -284,6 +285,21 @@ pub(super) fn astar<const N: usize, M: StepModel>(
             }
         }
     };
+    Ok(finish(grid, &nodes, &parent, moves, t, found, counters, record_closed))
+}
+
+/// The [`Searched`] of a finished search: the path walked back from the goal
+/// `t` by the parent moves, the closed mask in original indices, the counters.
+fn finish<const N: usize, X: Copy>(
+    grid: Padded,
+    nodes: &[Node<X>],
+    parent: &[u8],
+    moves: &MoveTable<N>,
+    t: usize,
+    found: bool,
+    counters: Counters,
+    record_closed: bool,
+) -> Searched {
     let path = found.then(|| {
         let mut path = vec![t];
         let mut cur = t;
@@ -302,12 +318,12 @@ pub(super) fn astar<const N: usize, M: StepModel>(
     } else {
         Vec::new()
     };
-    Ok(Searched {
+    Searched {
         path,
         forward: counters,
         backward: Counters::default(),
         meeting: None,
         closed,
         cost: if found { nodes[t].g.abs() } else { f64::INFINITY },
-    })
+    }
 }

@@ -86,6 +86,9 @@ impl BucketQueue {
     }
 
     /// Queues `node` with priority `f`.
+    // Measured (callgrind): with a plain `#[inline]` LLVM keeps this out of
+    // line in the search loop, one call per push.
+    #[allow(clippy::inline_always)]
     #[inline(always)]
     pub fn push(&mut self, f: f64, node: u32) {
         let key = bits(f);
