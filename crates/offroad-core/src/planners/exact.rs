@@ -327,3 +327,103 @@ fn finish<const N: usize, X: Copy>(
         cost: if found { nodes[t].g.abs() } else { f64::INFINITY },
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values on hand-checkable inputs
+mod tests {
+    use super::*;
+    use crate::planners::moves::{EIGHT, RING16};
+
+    /// The passability masks, by hand: a diagonal needs its two orthogonals
+    /// (D4), `(2, 1)` the cells `(1, 0)`, `(1, 1)`, `(2, 2)` five cells (D10).
+    #[test]
+    fn move_masks_of_the_corner_rule_and_the_ring() {
+        let eight = MoveTable::<8>::new(&EIGHT, 10, |_, _| 1.0, false);
+        // N, NE, E, SE, S, SW, W, NW: a diagonal = itself + both neighbours in the list.
+        let want = [0b1, 0b111, 0b100, 0b1_1100, 0b1_0000, 0b111_0000, 0b100_0000, 0b1100_0001];
+        assert_eq!(eight.need, want);
+        assert_eq!(eight.offset, [-10, -9, 1, 11, 10, 9, -1, -11]);
+        let cut = MoveTable::<8>::new(&EIGHT, 10, |_, _| 1.0, true);
+        assert_eq!(cut.need, std::array::from_fn(|k| 1 << k));
+        let mut all = EIGHT.to_vec();
+        all.extend_from_slice(&RING16);
+        let ring = MoveTable::<24>::new(&all, 10, |dr, dc| ((dr * dr + dc * dc) as f64).sqrt(), false);
+        let bit = |cell| 1u32 << all.iter().position(|&m| m == cell).unwrap();
+        // (2, 1) = move 15: crosses (1, 0) and (1, 1).
+        assert_eq!(ring.need[15], bit((2, 1)) | bit((1, 0)) | bit((1, 1)));
+        // (2, 2) = move 14: crosses (0, 1), (1, 0), (1, 1), (1, 2), (2, 1).
+        let five = [(0, 1), (1, 0), (1, 1), (1, 2), (2, 1)].into_iter().fold(bit((2, 2)), |m, c| m | bit(c));
+        assert_eq!(ring.need[14], five);
+        assert_eq!((ring.reach(), eight.reach()), (2, 1));
+        assert!((ring.dist[14] - 8f64.sqrt()).abs() < 1e-15);
+    }
+
+    /// Padded indices round-trip; the border is blocked; `max_w` ignores `inf`.
+    #[test]
+    fn padded_layout() {
+        let shape = GridShape::new(3, 4);
+        let grid = Padded::new(shape, 2).unwrap();
+        assert_eq!((grid.width, grid.len()), (8, 56));
+        assert_eq!(grid.idx((0, 0)), 18);
+        for i in 0..shape.len() {
+            assert_eq!(grid.cell(grid.idx(shape.cell(i))), shape.cell(i));
+        }
+        let (nodes, max_w) = grid.nodes((), |i| (if i == 5 { f64::INFINITY } else { i as f64 }, ()));
+        assert_eq!(max_w, 11.0);
+        let inside: Vec<usize> = (0..shape.len()).map(|i| grid.idx(shape.cell(i))).collect();
+        for (p, node) in nodes.iter().enumerate() {
+            let want = inside.iter().position(|&q| q == p).map_or(f64::INFINITY, |i| {
+                if i == 5 {
+                    f64::INFINITY
+                } else {
+                    i as f64
+                }
+            });
+            assert_eq!(node.w.to_bits(), want.to_bits(), "padded cell {p}");
+            assert_eq!(node.g, f64::INFINITY);
+        }
+        assert!(Padded::new(GridShape::new(70_000, 70_000), 1).is_err());
+    }
+
+    /// On a 1×4 corridor with one blocked cell the search reports no path;
+    /// on a 2×2 square of unit factors it goes straight along the diagonal.
+    #[test]
+    fn tiny_searches() {
+        struct Dest;
+        impl StepModel for Dest {
+            type X = ();
+            fn step(&self, _wa: f64, wb: f64, (): (), (): (), d: f64) -> f64 {
+                wb * d
+            }
+        }
+        let moves = |grid: Padded| {
+            MoveTable::<8>::new(&EIGHT, grid.width, |dr, dc| ((dr * dr + dc * dc) as f64).sqrt(), false)
+        };
+        let line = Padded::new(GridShape::new(1, 4), 1).unwrap();
+        let (nodes, _) = line.nodes((), |i| (if i == 2 { f64::INFINITY } else { 1.0 }, ()));
+        let out =
+            astar(line, nodes, &moves(line), &Dest, (0, 0), (0, 3), |g, _| g, 1.0, &Limits::default(), true)
+                .unwrap();
+        assert_eq!((out.path, out.closed, out.forward.closed), (None, vec![1, 1, 0, 0], 2));
+        let square = Padded::new(GridShape::new(2, 2), 1).unwrap();
+        let (nodes, _) = square.nodes((), |_| (1.0, ()));
+        let out = astar(
+            square,
+            nodes,
+            &moves(square),
+            &Dest,
+            (0, 0),
+            (1, 1),
+            |g, _| g,
+            1.0,
+            &Limits::default(),
+            false,
+        )
+        .unwrap();
+        assert_eq!(out.path, Some(vec![0, 3]));
+        assert_eq!(out.cost, 2f64.sqrt());
+        // Start closes, then (0, 1) and (1, 0) at 1 pop before the goal at √2.
+        assert_eq!((out.forward.closed, out.forward.pushes), (4, 4));
+        assert!(out.closed.is_empty());
+    }
+}
