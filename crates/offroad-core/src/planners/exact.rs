@@ -223,13 +223,6 @@ pub(super) fn astar<const N: usize, M: StepModel>(
             break true;
         }
         let (wi, xi) = (nodes[i].w, nodes[i].x);
-        if let Some(next) = heap.peek() {
-            // Touch the next cell's three rows now, so their cache misses
-            // overlap this expansion (a safe software prefetch).
-            let next = next as usize;
-            let rows = [next - grid.width, next, next + grid.width];
-            std::hint::black_box(rows.map(|p| nodes[p].w));
-        }
         // Passable end cells, then the moves whose every needed cell is passable.
         let mut open = 0u32;
         for k in 0..N {

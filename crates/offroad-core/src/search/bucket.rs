@@ -135,13 +135,6 @@ impl BucketQueue {
         self.current.pop().map(|e| e as u32)
     }
 
-    /// The node [`BucketQueue::pop`] would return next if nothing smaller is
-    /// pushed first, when it is in the current bucket (a prefetch hint).
-    #[inline]
-    pub fn peek(&self) -> Option<u32> {
-        self.current.last().map(|&e| e as u32)
-    }
-
     /// Moves `cur` to the next bucket holding keys of its own year and
     /// makes them the sorted current bucket (`parked > 0`, `current` empty).
     fn advance(&mut self) {
