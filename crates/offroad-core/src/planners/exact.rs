@@ -198,7 +198,7 @@ pub(super) fn astar<const N: usize, M: StepModel>(
     heap.push(priority(0.0, start), s as u32);
     counters.pushes += 1;
     // The improved moves of one expansion (initialised once, not per cell).
-    let mut improved = [(0usize, 0.0f64); N];
+    let mut improved = [(0usize, 0.0f64, false); N];
     // The limits are checked where they can trigger (every 1024 closed cells
     // with a clock limit), with the same outcome as checking every cell.
     let mut next_check = 0;
@@ -223,42 +223,53 @@ pub(super) fn astar<const N: usize, M: StepModel>(
             break true;
         }
         let (wi, xi) = (nodes[i].w, nodes[i].x);
-        // Passable end cells, then the moves whose every needed cell is passable.
-        let mut open = 0u32;
-        for k in 0..N {
-            open |= u32::from(nodes[i.wrapping_add_signed(moves.offset[k])].w < f64::INFINITY) << k;
-        }
-        let mut allowed = 0u32;
-        for k in 0..N {
-            allowed |= u32::from(open & moves.need[k] == moves.need[k]) << k;
-        }
         let (r, c) = grid.cell(i);
+        // Passable end cells, then the moves whose every needed cell is passable.
+        let allowed = |open: u32| {
+            let mut allowed = 0u32;
+            for k in 0..N {
+                allowed |= u32::from(open & moves.need[k] == moves.need[k]) << k;
+            }
+            allowed
+        };
         if N <= 8 {
-            // Few moves, most of them allowed: relax every move without a
-            // branch on the outcome (a blocked end cell has `w = inf`, so its
-            // `gm` never improves; `allowed` adds the crossed-cell rule),
-            // gather the improved ones in move order and push them after.
-            // Writing back an unchanged `g` or parent is a no-op.
+            // Few moves, most of them allowed: read the neighbours once, relax
+            // every move without a branch on the outcome (a blocked end cell
+            // has `w = inf`, so its `gm` never improves; `allowed` adds the
+            // crossed-cell rule; writing back an unchanged `g` is a no-op),
+            // gather the improved ones in move order, then set their parents
+            // and push them.
+            let near: [Node<M::X>; N] =
+                std::array::from_fn(|k| nodes[i.wrapping_add_signed(moves.offset[k])]);
+            let mut open = 0u32;
+            for (k, nb) in near.iter().enumerate() {
+                open |= u32::from(nb.w < f64::INFINITY) << k;
+            }
+            let allowed = allowed(open);
             let mut n_improved = 0;
             for k in 0..N {
-                let j = i.wrapping_add_signed(moves.offset[k]);
-                let Node { g: old, w: wj, x: xj } = nodes[j];
+                let Node { g: old, w: wj, x: xj } = near[k];
                 let gm = gi + model.step(wi, wj, xi, xj, moves.dist[k]);
                 let better = (allowed >> k) & 1 != 0 && gm < old.abs();
-                nodes[j].g = if better { gm } else { old };
-                let p = parent[j];
-                parent[j] = if better { k as u8 } else { p };
-                counters.reopenings += u64::from(better && old.is_sign_negative());
-                improved[n_improved] = (k, gm);
+                nodes[i.wrapping_add_signed(moves.offset[k])].g = if better { gm } else { old };
+                improved[n_improved] = (k, gm, old.is_sign_negative());
                 n_improved += usize::from(better);
             }
-            for &(k, gm) in &improved[..n_improved] {
+            for &(k, gm, was_closed) in &improved[..n_improved] {
+                let j = i.wrapping_add_signed(moves.offset[k]);
+                parent[j] = k as u8;
+                counters.reopenings += u64::from(was_closed);
                 let (dr, dc) = moves.steps[k];
                 let cell = ((r as isize + dr) as usize, (c as isize + dc) as usize);
-                heap.push(priority(gm, cell), i.wrapping_add_signed(moves.offset[k]) as u32);
+                heap.push(priority(gm, cell), j as u32);
             }
             counters.pushes += n_improved as u64;
         } else {
+            let mut open = 0u32;
+            for k in 0..N {
+                open |= u32::from(nodes[i.wrapping_add_signed(moves.offset[k])].w < f64::INFINITY) << k;
+            }
+            let mut allowed = allowed(open);
             // The allowed moves only, in the move list's order (set bits ascending).
             while allowed != 0 {
                 let k = allowed.trailing_zeros() as usize;
