@@ -224,28 +224,23 @@ pub(super) fn astar<const N: usize, M: StepModel>(
         }
         let (wi, xi) = (nodes[i].w, nodes[i].x);
         let (r, c) = grid.cell(i);
-        // Passable end cells, then the moves whose every needed cell is passable.
-        let allowed = |open: u32| {
-            let mut allowed = 0u32;
-            for k in 0..N {
-                allowed |= u32::from(open & moves.need[k] == moves.need[k]) << k;
-            }
-            allowed
-        };
+        // Read the neighbours once: passable end cells, then the moves whose
+        // every needed cell is passable.
+        let near: [Node<M::X>; N] = std::array::from_fn(|k| nodes[i.wrapping_add_signed(moves.offset[k])]);
+        let mut open = 0u32;
+        for (k, nb) in near.iter().enumerate() {
+            open |= u32::from(nb.w < f64::INFINITY) << k;
+        }
+        let mut allowed = 0u32;
+        for k in 0..N {
+            allowed |= u32::from(open & moves.need[k] == moves.need[k]) << k;
+        }
         if N <= 8 {
-            // Few moves, most of them allowed: read the neighbours once, relax
-            // every move without a branch on the outcome (a blocked end cell
-            // has `w = inf`, so its `gm` never improves; `allowed` adds the
-            // crossed-cell rule; writing back an unchanged `g` is a no-op),
-            // gather the improved ones in move order, then set their parents
-            // and push them.
-            let near: [Node<M::X>; N] =
-                std::array::from_fn(|k| nodes[i.wrapping_add_signed(moves.offset[k])]);
-            let mut open = 0u32;
-            for (k, nb) in near.iter().enumerate() {
-                open |= u32::from(nb.w < f64::INFINITY) << k;
-            }
-            let allowed = allowed(open);
+            // Few moves, most of them allowed: relax every move without a
+            // branch on the outcome (a blocked end cell has `w = inf`, so its
+            // `gm` never improves; `allowed` adds the crossed-cell rule;
+            // writing back an unchanged `g` is a no-op), gather the improved
+            // ones in move order, then set their parents and push them.
             let mut n_improved = 0;
             for k in 0..N {
                 let Node { g: old, w: wj, x: xj } = near[k];
@@ -265,17 +260,13 @@ pub(super) fn astar<const N: usize, M: StepModel>(
             }
             counters.pushes += n_improved as u64;
         } else {
-            let mut open = 0u32;
-            for k in 0..N {
-                open |= u32::from(nodes[i.wrapping_add_signed(moves.offset[k])].w < f64::INFINITY) << k;
-            }
-            let mut allowed = allowed(open);
-            // The allowed moves only, in the move list's order (set bits ascending).
+            // Many moves, a few improve: the allowed ones only, branching, in
+            // the move list's order (set bits ascending).
             while allowed != 0 {
                 let k = allowed.trailing_zeros() as usize;
                 allowed &= allowed - 1;
                 let j = i.wrapping_add_signed(moves.offset[k]);
-                let Node { g: old, w: wj, x: xj } = nodes[j];
+                let Node { g: old, w: wj, x: xj } = near[k];
                 let gm = gi + model.step(wi, wj, xi, xj, moves.dist[k]);
                 if gm < old.abs() {
                     counters.reopenings += u64::from(old.is_sign_negative());
