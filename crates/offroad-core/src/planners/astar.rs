@@ -2,7 +2,9 @@
 //! Each is A* with `f = g + k·Euclid(n, goal)` over a fixed move set, with a
 //! step cost for which `k·Euclid` is consistent (every move of length `d`
 //! costs at least `k·d`), so the first time the goal is selected its `g` is
-//! the minimum.
+//! the minimum. `astar-2d` and `astar-3d` (paper planners) run on the generic
+//! [`crate::search::best_first`]; `optimal` on the padded engine of
+//! [`super::exact`].
 
 use super::cost::{sec, step_3d};
 use super::exact::{self, MoveTable, Padded, StepModel};

@@ -6,23 +6,28 @@
 //! - the raster gets a border of `pad` blocked cells (2 for the 24 moves of the
 //!   5×5 ring, 1 for 8 moves), so a move is a fixed index offset and needs no
 //!   bounds test;
-//! - per padded cell one 16-byte [`Node`]: the cost-to-come `g` (sign bit set =
-//!   closed, as in [`crate::search::Frontier`]) and the cell's step factor `w`
+//! - per padded cell one [`Node`]: the cost-to-come `g` (sign bit set = closed,
+//!   as in [`crate::search::Frontier`]), the cell's step factor `w`
 //!   (`surface_cost·sec θ + risk_weight·P` for `optimal`, half the cost for the
-//!   costmap; `inf` = blocked), so the passability test of a neighbour reads
-//!   the cache line its `g` update needs anyway;
+//!   costmap; `inf` = blocked) and, only on a terrain that climbs (D4), its
+//!   `(H, k0)`: a neighbour's passability, step and `g` share one cache line;
 //! - per padded cell a `u8` parent *move index* (the path walks back by the
-//!   move's offset): **17 bytes per cell** (plus 16 for `(H, k0)` when the
-//!   terrain climbs, D4).
+//!   move's offset). **17 bytes per cell** (16 + 1; 33 when the terrain
+//!   climbs), against 37 for the generic search (g 8, parent 4, per-metre
+//!   factor 8, mask 1, and the view's `H`, `k0` read per move), plus the open
+//!   list (16 bytes per entry).
 //!
-//! Expansion loads the `w` of the (8 or 24) move end cells into a bitmask of
-//! passable neighbours; move `k` is allowed when every bit of `need[k]` (its
-//! end cell and every cell its segment crosses, D4 / D10 supercover; the end
-//! cell alone with corner cutting) is set. Every crossed cell of a move of the
-//! 5×5 ring is itself the end cell of another move of the set, so one mask
-//! answers every test. Moves are relaxed in the order of the move list, and
-//! priorities are computed with the same floating-point expressions as the
-//! generic search, so counters and tie-breaking match it exactly.
+//! Expansion reads the (8 or 24) neighbours once, into a bitmask of passable
+//! end cells; move `k` is allowed when every bit of `need[k]` (its end cell
+//! and every cell its segment crosses, D4 / D10 supercover; the end cell alone
+//! with corner cutting) is set. Every crossed cell of a move of the 5×5 ring
+//! is itself the end cell of another move of the set, so one mask answers
+//! every test. With 8 moves all are relaxed without a branch on the outcome
+//! (an improvement is unpredictable); with 24 only the allowed ones. Moves are
+//! relaxed and pushed in the order of the move list, and steps and priorities
+//! use the same floating-point expressions as the generic search, so on
+//! inputs without exact priority ties the path, its cost (to the bit) and the
+//! counters are those of the generic search (`tests/planners.rs` checks it).
 
 use super::moves::crossed_cells;
 use super::Searched;
@@ -378,6 +383,8 @@ mod tests {
             assert_eq!(node.g, f64::INFINITY);
         }
         assert!(Padded::new(GridShape::new(70_000, 70_000), 1).is_err());
+        // The bytes per cell of the module notes (plus the u8 parent).
+        assert_eq!((size_of::<Node<()>>(), size_of::<Node<[f64; 2]>>()), (16, 32));
     }
 
     /// On a 1×4 corridor with one blocked cell the search reports no path;

@@ -1,6 +1,7 @@
 //! The planners of the paper and the exact yardstick, selected by name
 //! (DESIGN "The planners"): `astar-2d`, `astar-3d`, `ta-astar`, `ta-bvns`,
-//! `optimal`; and [`plan_on_costmap`] for a user's own cost raster.
+//! `optimal`; and [`plan_on_costmap`] for a user's own cost raster. The two
+//! exact raster searches share the padded engine of `exact`.
 
 mod astar;
 pub mod cost;

@@ -15,7 +15,10 @@
 //! improved node is pushed again and the stale entry is skipped when popped.
 //! Monotone searches (Dijkstra, A* with a consistent heuristic: the popped
 //! priorities never decrease) may use a radix heap instead
-//! ([`SearchConfig::monotone`]), several times faster on large maps.
+//! ([`SearchConfig::monotone`]), several times faster on large maps. The
+//! exact raster planners (`optimal`, `plan_on_costmap`) use their own padded
+//! engine (`planners::exact`) with the crate's bucket queue (`bucket`, exact,
+//! O(1) pushes for bounded step costs).
 //!
 //! ```
 //! use offroad_core::search::{best_first, Limits, SearchConfig};
