@@ -13,9 +13,9 @@
 //!   `(H, k0)`: a neighbour's passability, step and `g` share one cache line;
 //! - per padded cell a `u8` parent *move index* (the path walks back by the
 //!   move's offset). **17 bytes per cell** (16 + 1; 33 when the terrain
-//!   climbs), against 37 for the generic search (g 8, parent 4, per-metre
-//!   factor 8, mask 1, and the view's `H`, `k0` read per move), plus the open
-//!   list (16 bytes per entry).
+//!   climbs), against 37 for `optimal` on the generic search (g 8, parent 4,
+//!   per-metre factor 8, mask 1, and the view's `H`, `k0` read per move),
+//!   plus the open list (16 bytes per entry).
 //!
 //! Expansion reads the (8 or 24) neighbours once, into a bitmask of passable
 //! end cells; move `k` is allowed when every bit of `need[k]` (its end cell
