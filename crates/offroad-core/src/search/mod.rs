@@ -15,7 +15,10 @@
 //! improved node is pushed again and the stale entry is skipped when popped.
 //! Monotone searches (Dijkstra, A* with a consistent heuristic: the popped
 //! priorities never decrease) may use a radix heap instead
-//! ([`SearchConfig::monotone`]), several times faster on large maps.
+//! ([`SearchConfig::monotone`]), several times faster on large maps. The
+//! exact raster planners (`optimal`, `plan_on_costmap`) use their own padded
+//! engine (`planners::exact`) with the crate's bucket queue (`bucket`, exact,
+//! O(1) pushes for bounded step costs).
 //!
 //! ```
 //! use offroad_core::search::{best_first, Limits, SearchConfig};
@@ -39,7 +42,8 @@
 //! ```
 
 mod bidirectional;
-mod radix;
+pub(crate) mod bucket;
+pub(crate) mod radix;
 
 pub use bidirectional::{bidirectional, BiOutcome};
 
@@ -125,6 +129,20 @@ impl Limiter {
             }
         }
         Ok(())
+    }
+
+    /// The next closed count at which [`Limiter::check`] can fail after
+    /// `closed` (a caller may skip the calls in between): the expansion
+    /// limit or the next clock reading, whichever comes first.
+    #[inline]
+    pub fn next_check(&self, closed: u64) -> u64 {
+        let by_count = self.limits.max_expansions.filter(|&m| m > closed).unwrap_or(u64::MAX);
+        let by_clock = if self.limits.max_time_ms.is_some() {
+            (closed / CLOCK_EVERY + 1) * CLOCK_EVERY
+        } else {
+            u64::MAX
+        };
+        by_count.min(by_clock)
     }
 
     fn timeout(&self, expansions: u64, limit: String) -> OffroadError {
