@@ -39,6 +39,12 @@ bench: install ## Run the benchmarks (measure and print; results under benchmark
 	$(PYTHON) benchmarks/bench_layers.py
 	$(PYTHON) benchmarks/bench_planners.py
 
+.PHONY: paper
+paper: install ## Regenerate docs/paper/ (Tables 2-4, Fig. 5-12) and its copy docs/paper-results.md
+	offroad paper --out docs/paper
+	$(PYTHON) -c "import json; from offroad import paper; d = json.load(open('docs/paper/paper-results.json')); \
+	paper.write_results_markdown(d['rows'], d['meta'], 'docs/paper-results.md', figures_dir='docs/paper')"
+
 .PHONY: clean
 clean: ## Remove build artefacts
 	cargo clean
