@@ -6,9 +6,9 @@ sequential answers; and the searches really run in parallel (the GIL is released
 from __future__ import annotations
 
 import hashlib
-import os
 import subprocess
 import sys
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 
@@ -107,30 +107,41 @@ def test_terrain_layers_built_in_threads_are_identical(scenario) -> None:
     assert len(outs) == 1
 
 
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs at least 2 CPUs")
-def test_searches_run_in_parallel_the_gil_is_released() -> None:
-    # A long exact search (~0.5 M expansions, ~0.1 s): long enough that thread
-    # start-up is noise, short enough for the test budget.
+def test_the_gil_is_released_during_a_search() -> None:
+    """Python code runs while a search runs in another thread: the binding releases
+    the GIL around the core. No timing: with a huge switch interval the GIL changes
+    hands only when a thread blocks or releases it, so the main thread can count
+    only if the search released it (with the GIL held the count would be 0)."""
     cost = np.random.default_rng(0).random((800, 800)) + 0.5
+    started, out = threading.Event(), []
+
+    def work() -> None:
+        started.set()
+        out.append(offroad.plan_on_costmap(cost, (0, 0), (799, 799), record_closed=False).cost_J)
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    try:
+        worker = threading.Thread(target=work)
+        worker.start()
+        started.wait()
+        count = 0
+        while worker.is_alive():
+            count += 1
+            time.sleep(0)  # lets the worker take the GIL back when its search ends
+        worker.join()
+    finally:
+        sys.setswitchinterval(old)
+    assert out and np.isfinite(out[0])
+    assert count > 100, count
+
+
+def test_parallel_searches_give_the_sequential_answers() -> None:
+    cost = np.random.default_rng(0).random((300, 300)) + 0.5
 
     def one(_):
-        return offroad.plan_on_costmap(cost, (0, 0), (799, 799), record_closed=False).cost_J
+        return offroad.plan_on_costmap(cost, (0, 0), (299, 299), record_closed=False).cost_J
 
-    one(0)  # warm up
-
-    def timed(f):
-        t0 = time.perf_counter()
-        out = f()
-        return time.perf_counter() - t0, out
-
-    def threaded_run():
-        with ThreadPoolExecutor(max_workers=4) as pool:
-            return set(pool.map(one, range(4)))
-
-    # Best of 3 for both: the machine is shared, the minimum is the least disturbed run.
-    sequential = min(timed(lambda: [one(i) for i in range(4)])[0] for _ in range(3))
-    runs = [timed(threaded_run) for _ in range(3)]
-    threaded = min(t for t, _ in runs)
-    assert all(costs == {one(0)} for _, costs in runs)
-    # Loose bound: with the GIL held the ratio would be >= 1; 2 free cores give ~0.5.
-    assert threaded < 0.9 * sequential, (threaded, sequential)
+    sequential = [one(i) for i in range(4)]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        assert list(pool.map(one, range(4))) == sequential
