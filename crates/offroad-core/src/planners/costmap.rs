@@ -4,6 +4,7 @@
 
 use std::f64::consts::SQRT_2;
 
+use super::bidir;
 use super::exact::{self, MoveTable, Padded, StepModel};
 use super::moves::EIGHT;
 use super::PlanOptions;
@@ -89,25 +90,32 @@ pub(super) fn run(
         corner_cutting,
     );
     // Step factor = half the cost: the move costs `d·(c_a/2 + c_b/2)`.
-    let (nodes, max_w) =
-        grid.nodes((), |i| (if cost[i].is_finite() { 0.5 * cost[i] } else { f64::INFINITY }, ()));
+    let build = || grid.nodes((), |i| (if cost[i].is_finite() { 0.5 * cost[i] } else { f64::INFINITY }, ()));
     let h = if min_cost.is_finite() { min_cost } else { 0.0 };
-    let priority = |g: f64, m: Cell| g + h * octile(m, goal);
     // A diagonal costs at most √2·2·max_w; h changes by at most √2·h along it.
-    let span = SQRT_2 * (2.0 * max_w + h);
+    let span = |max_w: f64| SQRT_2 * (2.0 * max_w + h);
     let limits = opts.limits();
-    let searched = exact::astar(
-        grid,
-        nodes,
-        &moves,
-        &HalfSum,
-        start,
-        goal,
-        priority,
-        span,
-        &limits,
-        opts.record_closed,
-    )?;
+    let searched = if bidir::worth_it(shape, &limits) {
+        // D9-style two-thread exact search on large rasters (see `bidir`).
+        let h_f = |m: Cell| h * octile(m, goal);
+        let h_b = |m: Cell| h * octile(m, start);
+        bidir::astar_bidir(grid, build, &moves, &HalfSum, start, goal, &h_f, &h_b, span, opts.record_closed)
+    } else {
+        let (nodes, max_w) = build();
+        let priority = |g: f64, m: Cell| g + h * octile(m, goal);
+        exact::astar(
+            grid,
+            nodes,
+            &moves,
+            &HalfSum,
+            start,
+            goal,
+            priority,
+            span(max_w),
+            &limits,
+            opts.record_closed,
+        )?
+    };
     let mut res = searched.into_result(shape, start, goal, clock)?;
     let total = res.search_cost;
     res.terrain_cost = total;

@@ -4,6 +4,7 @@
 //! exact raster searches share the padded engine of `exact`.
 
 mod astar;
+mod bidir;
 pub mod cost;
 mod costmap;
 mod exact;

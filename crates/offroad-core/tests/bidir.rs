@@ -1,0 +1,59 @@
+//! `plan_on_costmap` on a raster large enough for the two-thread exact
+//! search (`planners/bidir.rs`) against the unidirectional engine (forced by
+//! a limit that never triggers): the same optimal cost, a valid path.
+
+use offroad_core::planners::{plan_on_costmap, PlanOptions};
+use offroad_core::GridShape;
+
+/// Costs in [1, 10], ~10 % blocked, corners open (the benchmark's raster).
+fn raster(side: usize, seed: u64) -> Vec<f64> {
+    let mut s = seed;
+    let mut next = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut cost: Vec<f64> =
+        (0..side * side).map(|_| if next() < 0.1 { f64::INFINITY } else { 1.0 + 9.0 * next() }).collect();
+    cost[0] = 1.0;
+    let n = cost.len();
+    cost[n - 1] = 1.0;
+    cost
+}
+
+#[test]
+fn two_threads_find_the_unidirectional_cost() {
+    let side = 512;
+    let shape = GridShape::new(side, side);
+    for (seed, corner) in [(0x9E37_79B9_7F4A_7C15, false), (12345, true)] {
+        let cost = raster(side, seed);
+        let opts = PlanOptions { record_closed: true, ..PlanOptions::default() };
+        let (start, goal) = ((3, 5), (side - 1, side - 1));
+        let bi = plan_on_costmap(&cost, shape, start, goal, corner, &opts).unwrap();
+        let uni_opts = PlanOptions { max_expansions: Some(u64::MAX), ..opts.clone() };
+        let uni = plan_on_costmap(&cost, shape, start, goal, corner, &uni_opts).unwrap();
+        assert_eq!(uni.backward_nodes, 0);
+        assert!(bi.backward_nodes > 0 && bi.forward_nodes > 0, "both threads searched");
+        assert!(bi.search_nodes < uni.search_nodes, "{} vs {}", bi.search_nodes, uni.search_nodes);
+        let rel = (bi.search_cost - uni.search_cost).abs() / uni.search_cost;
+        assert!(rel <= 1e-12, "{} vs {}", bi.search_cost, uni.search_cost);
+        assert_eq!(bi.cost_j.to_bits(), bi.search_cost.to_bits());
+        // A chain of 8-moves from start to goal through the meeting cell,
+        // whose MCP_Geometric cost re-sums to the reported one.
+        assert_eq!((bi.cells[0], *bi.cells.last().unwrap()), (start, goal));
+        assert!(bi.cells.contains(&bi.meeting_cell.unwrap()));
+        let mut sum = 0.0;
+        for w in bi.cells.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let (dr, dc) = (a.0.abs_diff(b.0), a.1.abs_diff(b.1));
+            assert!(dr <= 1 && dc <= 1 && dr + dc > 0);
+            let d = if dr + dc == 2 { std::f64::consts::SQRT_2 } else { 1.0 };
+            sum += d * (0.5 * cost[shape.idx(a)] + 0.5 * cost[shape.idx(b)]);
+        }
+        assert!((sum - bi.search_cost).abs() <= 1e-9 * sum);
+        // Closed marks of both sides; the meeting cell is labelled by both.
+        assert_eq!(bi.closed.len(), shape.len());
+        assert!(bi.closed.contains(&1) && bi.closed.contains(&2));
+    }
+}
