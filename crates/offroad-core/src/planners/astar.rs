@@ -6,8 +6,9 @@
 //! [`crate::search::best_first`]; `optimal` on the padded engine of
 //! [`super::exact`].
 
+use super::bidir;
 use super::cost::{sec, step_3d};
-use super::exact::{self, MoveTable, Padded, StepModel};
+use super::exact::{MoveTable, Padded, StepModel};
 use super::moves::{cell_of, compile, is_interior, Move, EIGHT, RING16};
 use super::{PlanOptions, Searched};
 use crate::error::Result;
@@ -178,7 +179,10 @@ fn optimal_n<const N: usize>(
             view.surface_cost[i] * sec_fast(view.theta[i]) + rw * view.potential[i]
         }
     };
-    let priority = |g: f64, m: Cell| g + h_per_m * cell.dist_m(m, goal);
+    // The heuristic to the goal, and to the start for the backward half of
+    // the two-thread search on large rasters (`bidir`).
+    let h_f = |m: Cell| h_per_m * cell.dist_m(m, goal);
+    let h_b = |m: Cell| h_per_m * cell.dist_m(m, start);
     let limits = opts.limits();
     // The queue's window: the longest move's surface step plus its change of
     // h (climbs, rarer and unbounded here, wrap around the queue).
@@ -188,13 +192,13 @@ fn optimal_n<const N: usize>(
     // inconsistent; the engine re-opens, so the result stays exact (it never
     // happens in exact arithmetic and is counted in `reopenings`).
     let record = opts.record_closed;
+    let ends = (start, goal);
     if climbs(view) {
-        let (nodes, max_w) =
-            grid.nodes([0.0; 2], |i| (factor(i), [view.elevation[i], view.slope_penalty[i]]));
-        exact::astar(grid, nodes, &moves, &Climbing, start, goal, priority, span(max_w), &limits, record)
+        let build = || grid.nodes([0.0; 2], |i| (factor(i), [view.elevation[i], view.slope_penalty[i]]));
+        bidir::search(grid, build, &moves, &Climbing, ends, &h_f, &h_b, span, &limits, record)
     } else {
-        let (nodes, max_w) = grid.nodes((), |i| (factor(i), ()));
-        exact::astar(grid, nodes, &moves, &Level, start, goal, priority, span(max_w), &limits, record)
+        let build = || grid.nodes((), |i| (factor(i), ()));
+        bidir::search(grid, build, &moves, &Level, ends, &h_f, &h_b, span, &limits, record)
     }
 }
 

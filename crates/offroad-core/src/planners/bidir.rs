@@ -50,6 +50,50 @@ pub(super) fn worth_it(shape: crate::grid::GridShape, limits: &crate::search::Li
     shape.len() >= MIN_CELLS && limits.max_expansions.is_none() && limits.max_time_ms.is_none()
 }
 
+/// The exact search of `optimal` and [`super::plan_on_costmap`]: the
+/// two-thread [`astar_bidir`] when [`worth_it`], else the unidirectional
+/// [`super::exact::astar`] with priority `g + h_f(cell)`. `build` makes the
+/// padded nodes and their largest factor, `span(max_w)` the queue hint.
+///
+/// # Errors
+/// [`crate::error::OffroadError::Timeout`] when a limit is hit first.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn search<const N: usize, M>(
+    grid: Padded,
+    build: impl FnOnce() -> (Vec<Node<M::X>>, f64),
+    moves: &MoveTable<N>,
+    model: &M,
+    (start, goal): (Cell, Cell),
+    h_f: &(impl Fn(Cell) -> f64 + Sync),
+    h_b: &(impl Fn(Cell) -> f64 + Sync),
+    span: impl Fn(f64) -> f64 + Sync,
+    limits: &crate::search::Limits,
+    record_closed: bool,
+) -> crate::error::Result<Searched>
+where
+    M: StepModel + Sync,
+    M::X: Send + Sync,
+{
+    if worth_it(grid.shape, limits) {
+        Ok(astar_bidir(grid, build, moves, model, start, goal, h_f, h_b, span, record_closed))
+    } else {
+        let (nodes, max_w) = build();
+        let priority = |g: f64, m: Cell| g + h_f(m);
+        super::exact::astar(
+            grid,
+            nodes,
+            moves,
+            model,
+            start,
+            goal,
+            priority,
+            span(max_w),
+            limits,
+            record_closed,
+        )
+    }
+}
+
 /// Pops between two publications of a side's top key and stop tests: the
 /// shared cache lines are touched rarely (a later stop, never an earlier one).
 /// Unit tests check after every pop, so the stopping rule decides on tiny rasters.

@@ -5,7 +5,7 @@
 use std::f64::consts::SQRT_2;
 
 use super::bidir;
-use super::exact::{self, MoveTable, Padded, StepModel};
+use super::exact::{MoveTable, Padded, StepModel};
 use super::moves::EIGHT;
 use super::PlanOptions;
 use super::PlanResult;
@@ -94,28 +94,20 @@ pub(super) fn run(
     let h = if min_cost.is_finite() { min_cost } else { 0.0 };
     // A diagonal costs at most √2·2·max_w; h changes by at most √2·h along it.
     let span = |max_w: f64| SQRT_2 * (2.0 * max_w + h);
-    let limits = opts.limits();
-    let searched = if bidir::worth_it(shape, &limits) {
-        // D9-style two-thread exact search on large rasters (see `bidir`).
-        let h_f = |m: Cell| h * octile(m, goal);
-        let h_b = |m: Cell| h * octile(m, start);
-        bidir::astar_bidir(grid, build, &moves, &HalfSum, start, goal, &h_f, &h_b, span, opts.record_closed)
-    } else {
-        let (nodes, max_w) = build();
-        let priority = |g: f64, m: Cell| g + h * octile(m, goal);
-        exact::astar(
-            grid,
-            nodes,
-            &moves,
-            &HalfSum,
-            start,
-            goal,
-            priority,
-            span(max_w),
-            &limits,
-            opts.record_closed,
-        )?
-    };
+    // Large rasters search from both ends on two threads (`bidir`).
+    let (h_f, h_b) = (|m: Cell| h * octile(m, goal), |m: Cell| h * octile(m, start));
+    let searched = bidir::search(
+        grid,
+        build,
+        &moves,
+        &HalfSum,
+        (start, goal),
+        &h_f,
+        &h_b,
+        span,
+        &opts.limits(),
+        opts.record_closed,
+    )?;
     let mut res = searched.into_result(shape, start, goal, clock)?;
     let total = res.search_cost;
     res.terrain_cost = total;
