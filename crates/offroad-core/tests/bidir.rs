@@ -57,3 +57,20 @@ fn two_threads_find_the_unidirectional_cost() {
         assert!(bi.closed.contains(&1) && bi.closed.contains(&2));
     }
 }
+
+/// The two-thread validation of a large raster reports the first negative
+/// cost, in either half, with its raster index.
+#[test]
+fn large_raster_validation_reports_the_first_negative() {
+    let side = 512;
+    let shape = GridShape::new(side, side);
+    let n = side * side;
+    let opts = PlanOptions::default();
+    let mut cost = vec![1.0; n];
+    cost[n - 5] = -2.0;
+    let e = plan_on_costmap(&cost, shape, (0, 0), (1, 1), false, &opts).unwrap_err().to_string();
+    assert!(e.contains(&format!("negative cost -2 at index {}", n - 5)), "{e}");
+    cost[7] = -1.0;
+    let e = plan_on_costmap(&cost, shape, (0, 0), (1, 1), false, &opts).unwrap_err().to_string();
+    assert!(e.contains("negative cost -1 at index 7"), "{e}");
+}

@@ -32,12 +32,29 @@ impl StepModel for HalfSum {
 }
 
 /// Least finite cost of a cost raster (a NaN or infinite cost blocks its
-/// cell; the search reads blockage straight from the raster, no mask).
+/// cell; the search reads blockage straight from the raster, no mask), on two
+/// threads for a large raster (halves; the first negative cost is reported).
 fn min_cost(cost: &[f64]) -> Result<f64> {
+    if cost.len() < PARALLEL_FROM {
+        return min_cost_of(cost, 0);
+    }
+    let (lo, hi) = cost.split_at(cost.len() / 2);
+    let (a, b) = std::thread::scope(|scope| {
+        let b = scope.spawn(|| min_cost_of(hi, lo.len()));
+        (min_cost_of(lo, 0), b.join().expect("the scan does not panic"))
+    });
+    Ok(a?.min(b?))
+}
+
+/// Rasters from this many cells are scanned on two threads.
+const PARALLEL_FROM: usize = 1 << 18;
+
+/// [`min_cost`] of one slice starting at raster index `base`.
+fn min_cost_of(cost: &[f64], base: usize) -> Result<f64> {
     let mut min = f64::INFINITY;
     for (i, &c) in cost.iter().enumerate() {
         if c < 0.0 {
-            return Err(invalid(format!("cost raster has a negative cost {c} at index {i}")));
+            return Err(invalid(format!("cost raster has a negative cost {c} at index {}", base + i)));
         }
         if c.is_finite() {
             min = min.min(c);
