@@ -1,8 +1,10 @@
 //! The two-thread bidirectional variant of the exact engine of [`super::exact`]
 //! for large rasters: a forward A* from the start and a backward A* from the
 //! goal on the reversed directed moves, each on its own thread with its own
-//! bucket queue, `g` array and parent moves, sharing the read-only step
-//! factors of the padded nodes.
+//! bucket queue and parent moves, sharing the read-only step factors of the
+//! padded nodes and one array of `g` pairs (16 bytes a cell: each side writes
+//! its half; the other half, read by the meeting test, is on the same line).
+//! Memory: 16 (nodes) + 16 (`g` pairs) + 2 (parents) bytes a padded cell.
 //!
 //! Exactness (the standard rule of bidirectional Dijkstra on reduced costs):
 //! both sides use the *average* potentials `p = (h_f − h_b)/2` (forward) and
@@ -177,15 +179,19 @@ where
             g + (d0 - p)
         }
     };
-    let gs: [OnceLock<Vec<AtomicU64>>; 2] = [OnceLock::new(), OnceLock::new()];
-    let fill = || (0..grid.len()).map(|_| AtomicU64::new(f64::INFINITY.to_bits())).collect();
+    // Both sides' `g` of a cell side by side: the meeting test reads the
+    // other's `g` from the line the relaxation just wrote.
+    let gs: OnceLock<Vec<[AtomicU64; 2]>> = OnceLock::new();
+    let inf = f64::INFINITY.to_bits();
+    let fill = || (0..grid.len()).map(|_| [AtomicU64::new(inf), AtomicU64::new(inf)]).collect();
     // The nodes and their largest factor, built by the calling thread while
     // the other one writes both `g` arrays (first touch of 2×8 bytes a cell).
     let built: OnceLock<(Vec<Node<M::X>>, f64)> = OnceLock::new();
     let run = |dir: usize| -> Side {
         let table = if dir == 0 { moves } else { &back };
         let root = if dir == 0 { s } else { t };
-        let (own, other) = (gs[dir].get_or_init(fill), gs[1 - dir].get_or_init(fill));
+        let g = gs.get_or_init(fill);
+        let od = 1 - dir;
         let (nodes, max_w) = loop {
             if let Some((nodes, max_w)) = built.get() {
                 break (nodes.as_slice(), *max_w);
@@ -197,7 +203,7 @@ where
         let mut best = (f64::INFINITY, usize::MAX);
         let mut heap = BucketQueue::new(span(max_w));
         let meet = |j: usize, gm: f64, best: &mut (f64, usize)| {
-            let ob = f64::from_bits(other[j].load(SeqCst)).abs();
+            let ob = f64::from_bits(g[j][od].load(SeqCst)).abs();
             if ob < f64::INFINITY {
                 let cand = gm + ob;
                 if cand.total_cmp(&best.0).then(j.cmp(&best.1)).is_lt() {
@@ -206,7 +212,7 @@ where
                 }
             }
         };
-        own[root].store(0f64.to_bits(), SeqCst);
+        g[root][dir].store(0f64.to_bits(), SeqCst);
         meet(root, 0.0, &mut best);
         heap.push(key(dir, 0.0, grid.cell(root)), root as u32);
         counters.pushes += 1;
@@ -215,7 +221,7 @@ where
             let i = loop {
                 match heap.pop() {
                     None => break None,
-                    Some(p) if f64::from_bits(own[p as usize].load(Relaxed)).is_sign_negative() => {}
+                    Some(p) if f64::from_bits(g[p as usize][dir].load(Relaxed)).is_sign_negative() => {}
                     Some(p) => break Some(p as usize),
                 }
             };
@@ -223,7 +229,7 @@ where
                 shared.stop.store(true, Relaxed);
                 break;
             };
-            let gi = f64::from_bits(own[i].load(Relaxed));
+            let gi = f64::from_bits(g[i][dir].load(Relaxed));
             let (r, c) = grid.cell(i);
             if countdown == 0 {
                 countdown = CHECK_EVERY;
@@ -242,7 +248,7 @@ where
                 }
             }
             countdown -= 1;
-            own[i].store((-gi).to_bits(), Relaxed);
+            g[i][dir].store((-gi).to_bits(), Relaxed);
             counters.closed += 1;
             let (wi, xi) = (nodes[i].w, nodes[i].x);
             let mut open = 0u32;
@@ -264,10 +270,10 @@ where
                     model.step(wj, wi, xj, xi, table.dist[k])
                 };
                 let gm = gi + step;
-                let old = f64::from_bits(own[j].load(Relaxed));
+                let old = f64::from_bits(g[j][dir].load(Relaxed));
                 if gm < old.abs() {
                     counters.reopenings += u64::from(old.is_sign_negative());
-                    own[j].store(gm.to_bits(), SeqCst);
+                    g[j][dir].store(gm.to_bits(), SeqCst);
                     meet(j, gm, &mut best);
                     parent[j] = k as u8;
                     let (dr, dc) = table.steps[k];
@@ -281,8 +287,7 @@ where
     };
     let (fwd, bwd) = std::thread::scope(|scope| {
         let b = scope.spawn(|| {
-            gs[1].get_or_init(fill);
-            gs[0].get_or_init(fill);
+            gs.get_or_init(fill);
             run(1)
         });
         assert!(built.set(build()).is_ok(), "built once");
@@ -290,7 +295,7 @@ where
         (f, b.join().expect("the backward search does not panic"))
     });
     let (nodes, _) = built.into_inner().expect("built");
-    let [gf, gb] = gs.map(|g| g.into_inner().unwrap_or_default());
+    let g = gs.into_inner().unwrap_or_default();
     let (Side { parent: pf, counters: cf, best: bf }, Side { parent: pb, counters: cb, best: bb }) =
         (fwd, bwd);
     let best = if bb.0.total_cmp(&bf.0).then(bb.1.cmp(&bf.1)).is_lt() { bb } else { bf };
@@ -321,11 +326,11 @@ where
     };
     let closed = if record_closed {
         let cols = grid.shape.cols;
-        let neg = |g: &[AtomicU64], p: usize| u8::from(f64::from_bits(g[p].load(Relaxed)).is_sign_negative());
+        let neg = |d: usize, p: usize| u8::from(f64::from_bits(g[p][d].load(Relaxed)).is_sign_negative());
         (0..grid.shape.len())
             .map(|o| {
                 let p = grid.idx((o / cols, o % cols));
-                neg(&gf, p) | neg(&gb, p) << 1
+                neg(0, p) | neg(1, p) << 1
             })
             .collect()
     } else {
