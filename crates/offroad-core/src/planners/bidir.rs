@@ -259,20 +259,29 @@ where
             for k in 0..N {
                 allowed |= u32::from(open & table.need[k] == table.need[k]) << k;
             }
-            while allowed != 0 {
-                let k = allowed.trailing_zeros() as usize;
-                allowed &= allowed - 1;
-                let j = i.wrapping_add_signed(table.offset[k]);
-                let Node { w: wj, x: xj, .. } = nodes[j];
-                let step = if dir == 0 {
-                    model.step(wi, wj, xi, xj, table.dist[k])
-                } else {
-                    model.step(wj, wi, xj, xi, table.dist[k])
-                };
-                let gm = gi + step;
-                let old = f64::from_bits(g[j][dir].load(Relaxed));
-                if gm < old.abs() {
-                    counters.reopenings += u64::from(old.is_sign_negative());
+            if N <= 8 {
+                // Relax the allowed moves without a branch on the outcome (an
+                // improvement is unpredictable): the improved ones as a bit mask.
+                let mut gms = [0.0f64; N];
+                let mut olds = [0.0f64; N];
+                let mut better = 0u32;
+                for k in 0..N {
+                    let j = i.wrapping_add_signed(table.offset[k]);
+                    let Node { w: wj, x: xj, .. } = nodes[j];
+                    let step = if dir == 0 {
+                        model.step(wi, wj, xi, xj, table.dist[k])
+                    } else {
+                        model.step(wj, wi, xj, xi, table.dist[k])
+                    };
+                    gms[k] = gi + step;
+                    olds[k] = f64::from_bits(g[j][dir].load(Relaxed));
+                    better |= u32::from((allowed >> k) & 1 != 0 && gms[k] < olds[k].abs()) << k;
+                }
+                while better != 0 {
+                    let k = better.trailing_zeros() as usize;
+                    better &= better - 1;
+                    let (j, gm) = (i.wrapping_add_signed(table.offset[k]), gms[k]);
+                    counters.reopenings += u64::from(olds[k].is_sign_negative());
                     g[j][dir].store(gm.to_bits(), SeqCst);
                     meet(j, gm, &mut best);
                     parent[j] = k as u8;
@@ -280,6 +289,31 @@ where
                     let cell = ((r as isize + dr) as usize, (c as isize + dc) as usize);
                     heap.push(key(dir, gm, cell), j as u32);
                     counters.pushes += 1;
+                }
+            } else {
+                // Many moves, a few improve: branch on the allowed ones.
+                while allowed != 0 {
+                    let k = allowed.trailing_zeros() as usize;
+                    allowed &= allowed - 1;
+                    let j = i.wrapping_add_signed(table.offset[k]);
+                    let Node { w: wj, x: xj, .. } = nodes[j];
+                    let step = if dir == 0 {
+                        model.step(wi, wj, xi, xj, table.dist[k])
+                    } else {
+                        model.step(wj, wi, xj, xi, table.dist[k])
+                    };
+                    let gm = gi + step;
+                    let old = f64::from_bits(g[j][dir].load(Relaxed));
+                    if gm < old.abs() {
+                        counters.reopenings += u64::from(old.is_sign_negative());
+                        g[j][dir].store(gm.to_bits(), SeqCst);
+                        meet(j, gm, &mut best);
+                        parent[j] = k as u8;
+                        let (dr, dc) = table.steps[k];
+                        let cell = ((r as isize + dr) as usize, (c as isize + dc) as usize);
+                        heap.push(key(dir, gm, cell), j as u32);
+                        counters.pushes += 1;
+                    }
                 }
             }
         }
