@@ -43,13 +43,18 @@ const ROOT: u8 = u8::MAX;
 const MARGIN: f64 = 1e-9;
 
 /// Rasters from this many cells on search on two threads (below, the
-/// thread start and the second `g` array cost more than they save).
+/// thread start and the `g` pairs cost more than they save; the small
+/// rasters of the tests keep the unidirectional engine's exact counters).
 pub(super) const MIN_CELLS: usize = 1 << 18;
 
-/// True when [`astar_bidir`] should run: a large raster and no limits (the
-/// limits count the closed cells of one search, checked in its loop).
+/// True when [`astar_bidir`] should run: a large raster, no limits (the
+/// limits count the closed cells of one search, checked in its loop) and at
+/// least two hardware threads.
 pub(super) fn worth_it(shape: crate::grid::GridShape, limits: &crate::search::Limits) -> bool {
-    shape.len() >= MIN_CELLS && limits.max_expansions.is_none() && limits.max_time_ms.is_none()
+    shape.len() >= MIN_CELLS
+        && limits.max_expansions.is_none()
+        && limits.max_time_ms.is_none()
+        && std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2)
 }
 
 /// The exact search of `optimal` and [`super::plan_on_costmap`]: the

@@ -28,6 +28,10 @@
 //! use the same floating-point expressions as the generic search, so on
 //! inputs without exact priority ties the path, its cost (to the bit) and the
 //! counters are those of the generic search (`tests/planners.rs` checks it).
+//!
+//! On large rasters without limits the planners call the two-thread variant
+//! of `super::bidir` instead (same nodes, moves and step models; same optimal
+//! cost, fewer closed cells, counters split into forward and backward).
 
 use super::moves::crossed_cells;
 use super::Searched;

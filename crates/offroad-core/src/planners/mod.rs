@@ -1,7 +1,8 @@
 //! The planners of the paper and the exact yardstick, selected by name
 //! (DESIGN "The planners"): `astar-2d`, `astar-3d`, `ta-astar`, `ta-bvns`,
 //! `optimal`; and [`plan_on_costmap`] for a user's own cost raster. The two
-//! exact raster searches share the padded engine of `exact`.
+//! exact raster searches share the padded engine of `exact`, run from both
+//! ends on two threads on large rasters without limits (`bidir`).
 
 mod astar;
 mod bidir;
@@ -274,7 +275,8 @@ pub struct PlanResult {
     /// (`g` at the goal; forward `g` + backward `g` at the meeting cell for
     /// D9): metres for `astar-2d`, D4 for `ta-*`, `J` for `optimal`.
     pub search_cost: f64,
-    /// Where the two searches of `ta-bvns` met.
+    /// Where the two searches of `ta-bvns` met (and those of `optimal` and
+    /// [`plan_on_costmap`] on a large raster, searched from both ends).
     pub meeting_cell: Option<Cell>,
     /// Per cell: 0 not closed, 1 closed forward, 2 closed backward, 3 both.
     /// Empty when `record_closed` is off.
