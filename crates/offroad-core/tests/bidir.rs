@@ -74,3 +74,56 @@ fn large_raster_validation_reports_the_first_negative() {
     let e = plan_on_costmap(&cost, shape, (0, 0), (1, 1), false, &opts).unwrap_err().to_string();
     assert!(e.contains("negative cost -1 at index 7"), "{e}");
 }
+
+/// `optimal` (8 and 24 moves) on a hilly raster (the D4 climb term: an
+/// asymmetric step, so the backward half runs on really reversed moves):
+/// the two-thread search finds the unidirectional cost and a valid path.
+#[test]
+fn optimal_on_two_threads_finds_the_unidirectional_cost() {
+    use offroad_core::planners::{plan, PlannerKind};
+    use offroad_core::{CellSize, TerrainView};
+    let (rows, cols) = (512, 520);
+    let shape = GridShape::new(rows, cols);
+    let n = shape.len();
+    let mut s: u64 = 77;
+    let mut next = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (start, goal) = ((rows - 1, 2), (0, cols - 1));
+    let ends = [shape.idx(start), shape.idx(goal)];
+    let blocked: Vec<bool> = (0..n).map(|i| next() < 0.1 && !ends.contains(&i)).collect();
+    let surface: Vec<f64> = (0..n).map(|_| 1.0 + 9.0 * next()).collect();
+    let elevation: Vec<f64> = (0..n).map(|_| 3.0 * next()).collect();
+    let theta: Vec<f64> = (0..n).map(|_| 0.5 * next()).collect();
+    let k0: Vec<f64> = (0..n).map(|_| 20.0 * next()).collect();
+    let potential: Vec<f64> = (0..n).map(|_| next()).collect();
+    let cell = CellSize::square(1.0).unwrap();
+    let view =
+        TerrainView::new(shape, cell, &elevation, &theta, &blocked, &surface, &k0, &potential).unwrap();
+    let (start, goal) = ((rows - 1, 2), (0, cols - 1));
+    for neigh in [8, 24] {
+        let opts = PlanOptions {
+            planner: PlannerKind::Optimal,
+            optimal_neighbourhood: neigh,
+            record_closed: false,
+            ..PlanOptions::default()
+        };
+        let bi = plan(&view, start, goal, &opts).unwrap();
+        let uni = plan(&view, start, goal, &PlanOptions { max_expansions: Some(u64::MAX), ..opts.clone() })
+            .unwrap();
+        assert!(bi.backward_nodes > 0 && uni.backward_nodes == 0, "{neigh} moves");
+        let rel = (bi.search_cost - uni.search_cost).abs() / uni.search_cost;
+        assert!(rel <= 1e-12, "{neigh} moves: {} vs {}", bi.search_cost, uni.search_cost);
+        // J re-evaluated on the path by the planner equals the search's own sum.
+        assert!((bi.cost_j - bi.search_cost).abs() <= 1e-9 * bi.search_cost, "{neigh} moves");
+        assert_eq!((bi.cells[0], *bi.cells.last().unwrap()), (start, goal));
+        for w in bi.cells.windows(2) {
+            let (dr, dc) = (w[0].0.abs_diff(w[1].0), w[0].1.abs_diff(w[1].1));
+            assert!(dr.max(dc) <= if neigh == 8 { 1 } else { 2 } && dr + dc > 0);
+            assert!(!blocked[shape.idx(w[1])]);
+        }
+    }
+}
