@@ -22,7 +22,11 @@
 //! whenever both return the same path). With ties between optimal paths the
 //! meeting cell, hence the path, may differ from run to run (thread timing);
 //! the cost is optimal either way (equal to the unidirectional one to
-//! rounding, `tests/bidir.rs`).
+//! rounding, `tests/bidir.rs`). Each side's own expansion order does not
+//! depend on the other thread, only where both stop: with a unique optimum
+//! the path and its cost are the same every run; the closed-cell counters
+//! vary slightly. The D14 paper scenarios (≤ 200², below [`MIN_CELLS`]) stay
+//! on the one-thread engine, so D15's exact node counts are unchanged.
 
 use std::sync::atomic::{
     AtomicBool, AtomicU64,

@@ -255,7 +255,10 @@ impl Searched {
 pub struct PlanResult {
     /// The path, start first, goal last.
     pub cells: Vec<Cell>,
-    /// Cells closed by all searches together.
+    /// Cells closed by all searches together. On a large raster `optimal`
+    /// and [`plan_on_costmap`] search from both ends on two threads: this
+    /// count and its split vary slightly from run to run (where the threads
+    /// stop), the cost does not; any limit selects the one-thread search.
     pub search_nodes: u64,
     /// Cells closed by the forward search.
     pub forward_nodes: u64,
