@@ -39,6 +39,12 @@ fn two_threads_find_the_unidirectional_cost() {
         let rel = (bi.search_cost - uni.search_cost).abs() / uni.search_cost;
         assert!(rel <= 1e-12, "{} vs {}", bi.search_cost, uni.search_cost);
         assert_eq!(bi.cost_j.to_bits(), bi.search_cost.to_bits());
+        // Random real costs: a unique optimum, so the very same path, its
+        // cost re-summed from the start to the bit, on every run.
+        assert_eq!(bi.cells, uni.cells);
+        assert_eq!(bi.search_cost.to_bits(), uni.search_cost.to_bits());
+        let again = plan_on_costmap(&cost, shape, start, goal, corner, &opts).unwrap();
+        assert_eq!((again.cells, again.search_cost.to_bits()), (bi.cells.clone(), bi.search_cost.to_bits()));
         // A chain of 8-moves from start to goal through the meeting cell,
         // whose MCP_Geometric cost re-sums to the reported one.
         assert_eq!((bi.cells[0], *bi.cells.last().unwrap()), (start, goal));
@@ -117,6 +123,11 @@ fn optimal_on_two_threads_finds_the_unidirectional_cost() {
         assert!(bi.backward_nodes > 0 && uni.backward_nodes == 0, "{neigh} moves");
         let rel = (bi.search_cost - uni.search_cost).abs() / uni.search_cost;
         assert!(rel <= 1e-12, "{neigh} moves: {} vs {}", bi.search_cost, uni.search_cost);
+        assert_eq!(
+            (&bi.cells, bi.search_cost.to_bits()),
+            (&uni.cells, uni.search_cost.to_bits()),
+            "{neigh} moves"
+        );
         // J re-evaluated on the path by the planner equals the search's own sum.
         assert!((bi.cost_j - bi.search_cost).abs() <= 1e-9 * bi.search_cost, "{neigh} moves");
         assert_eq!((bi.cells[0], *bi.cells.last().unwrap()), (start, goal));
