@@ -4,7 +4,8 @@
 
 use std::f64::consts::SQRT_2;
 
-use super::exact::{self, MoveTable, Padded, StepModel};
+use super::bidir;
+use super::exact::{MoveTable, Padded, StepModel};
 use super::moves::EIGHT;
 use super::PlanOptions;
 use super::PlanResult;
@@ -31,12 +32,29 @@ impl StepModel for HalfSum {
 }
 
 /// Least finite cost of a cost raster (a NaN or infinite cost blocks its
-/// cell; the search reads blockage straight from the raster, no mask).
+/// cell; the search reads blockage straight from the raster, no mask), on two
+/// threads for a large raster (halves; the first negative cost is reported).
 fn min_cost(cost: &[f64]) -> Result<f64> {
+    if cost.len() < PARALLEL_FROM {
+        return min_cost_of(cost, 0);
+    }
+    let (lo, hi) = cost.split_at(cost.len() / 2);
+    let (a, b) = std::thread::scope(|scope| {
+        let b = scope.spawn(|| min_cost_of(hi, lo.len()));
+        (min_cost_of(lo, 0), b.join().expect("the scan does not panic"))
+    });
+    Ok(a?.min(b?))
+}
+
+/// Rasters from this many cells are scanned on two threads.
+const PARALLEL_FROM: usize = 1 << 18;
+
+/// [`min_cost`] of one slice starting at raster index `base`.
+fn min_cost_of(cost: &[f64], base: usize) -> Result<f64> {
     let mut min = f64::INFINITY;
     for (i, &c) in cost.iter().enumerate() {
         if c < 0.0 {
-            return Err(invalid(format!("cost raster has a negative cost {c} at index {i}")));
+            return Err(invalid(format!("cost raster has a negative cost {c} at index {}", base + i)));
         }
         if c.is_finite() {
             min = min.min(c);
@@ -89,23 +107,22 @@ pub(super) fn run(
         corner_cutting,
     );
     // Step factor = half the cost: the move costs `d·(c_a/2 + c_b/2)`.
-    let (nodes, max_w) =
-        grid.nodes((), |i| (if cost[i].is_finite() { 0.5 * cost[i] } else { f64::INFINITY }, ()));
+    let build = || grid.nodes((), |i| (if cost[i].is_finite() { 0.5 * cost[i] } else { f64::INFINITY }, ()));
     let h = if min_cost.is_finite() { min_cost } else { 0.0 };
-    let priority = |g: f64, m: Cell| g + h * octile(m, goal);
     // A diagonal costs at most √2·2·max_w; h changes by at most √2·h along it.
-    let span = SQRT_2 * (2.0 * max_w + h);
-    let limits = opts.limits();
-    let searched = exact::astar(
+    let span = |max_w: f64| SQRT_2 * (2.0 * max_w + h);
+    // Large rasters search from both ends on two threads (`bidir`).
+    let (h_f, h_b) = (|m: Cell| h * octile(m, goal), |m: Cell| h * octile(m, start));
+    let searched = bidir::search(
         grid,
-        nodes,
+        build,
         &moves,
         &HalfSum,
-        start,
-        goal,
-        priority,
+        (start, goal),
+        &h_f,
+        &h_b,
         span,
-        &limits,
+        &opts.limits(),
         opts.record_closed,
     )?;
     let mut res = searched.into_result(shape, start, goal, clock)?;
