@@ -12,7 +12,8 @@
     `scipy.sparse.csgraph.dijkstra` on prebuilt CSR graphs of the same directed
     edge costs (the query timed alone), scikit-image `MCP_Geometric`, tcod's
     `AStar` and pyastar2d (see planners_peers.py for whose model each solves).
-    Target: offroad ≥ 2× faster than the fastest exact peer.
+    Target: offroad ≥ 2× faster than the fastest exact peer on the same cost model (scipy on a
+    prebuilt CSR graph of the very same directed edges), one-thread and with parallel=True.
 
     pip install --target benchmarks/.peers scikit-image tcod pyastar2d
     python benchmarks/bench_planners.py            # full
@@ -38,16 +39,24 @@ import planners_peers as peers
 SEED = 20261215
 REL_TOL = 1e-9
 PEER_TOOLS = ("scipy-avg", "scipy-dest", "skimage", "tcod", "pyastar2d")
-OURS = ("offroad-costmap", "offroad-costmap-cc", "offroad-optimal")
+OURS = (
+    "offroad-costmap",
+    "offroad-costmap-par",
+    "offroad-costmap-cc",
+    "offroad-optimal",
+    "offroad-optimal-par",
+)
 
 
-def _offroad_costmap(cost, start, goal, repeats, cc):
+def _offroad_costmap(cost, start, goal, repeats, cc, parallel=False):
     import offroad
 
     times, core = [], []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        r = offroad.plan_on_costmap(cost, start, goal, corner_cutting=cc, record_closed=False)
+        r = offroad.plan_on_costmap(
+            cost, start, goal, corner_cutting=cc, record_closed=False, parallel=parallel
+        )
         times.append((time.perf_counter() - t0) * 1e3)
         core.append(r.search_time_ms)
     return {
@@ -60,7 +69,7 @@ def _offroad_costmap(cost, start, goal, repeats, cc):
     }
 
 
-def _offroad_optimal(cost, start, goal, repeats):
+def _offroad_optimal(cost, start, goal, repeats, parallel=False):
     import offroad
 
     blocked = ~np.isfinite(cost)
@@ -72,7 +81,13 @@ def _offroad_optimal(cost, start, goal, repeats):
     for _ in range(repeats):
         t0 = time.perf_counter()
         r = offroad.plan(
-            terrain, start, goal, planner="optimal", optimal_neighbourhood=8, record_closed=False
+            terrain,
+            start,
+            goal,
+            planner="optimal",
+            optimal_neighbourhood=8,
+            record_closed=False,
+            parallel=parallel,
         )
         times.append((time.perf_counter() - t0) * 1e3)
         core.append(r.search_time_ms)
@@ -126,10 +141,14 @@ def worker(spec: dict) -> dict:
     rss1 = _common.rss_bytes()
     if tool == "offroad-costmap":
         out = _offroad_costmap(cost, start, goal, repeats, cc=False)
+    elif tool == "offroad-costmap-par":
+        out = _offroad_costmap(cost, start, goal, repeats, cc=False, parallel=True)
     elif tool == "offroad-costmap-cc":
         out = _offroad_costmap(cost, start, goal, repeats, cc=True)
     elif tool == "offroad-optimal":
         out = _offroad_optimal(cost, start, goal, repeats)
+    elif tool == "offroad-optimal-par":
+        out = _offroad_optimal(cost, start, goal, repeats, parallel=True)
     elif tool == "scipy-avg":
         out = _scipy(cost, start, goal, "avg")
     elif tool == "scipy-dest":

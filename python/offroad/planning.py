@@ -41,6 +41,11 @@ class PlanOptions:
     three mechanisms of TA-BVNS-A* (D7, D9, D10); `risk_weight` adds
     `risk_weight · Σ P·d` to the objective J; `max_expansions` and `max_time_ms`
     bound the search (hitting one raises `PlannerTimeoutError`).
+    `optimal_neighbourhood` is 24 (every move any planner can make, so no planner
+    beats it on J) or 8. `parallel=True` lets `optimal` and `plan_on_costmap`
+    search from both ends on two threads on rasters of at least 2^18 cells
+    (about 1.6-2x faster on 2 cores): the same exact cost, but node counts and, on
+    exact ties, the path may vary from run to run, so it is off by default.
     """
 
     planner: str = "ta-bvns"
@@ -58,6 +63,7 @@ class PlanOptions:
     max_time_ms: float | None = None
     record_closed: bool = True
     optimal_neighbourhood: int = 24
+    parallel: bool = False
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -218,6 +224,7 @@ def plan_on_costmap(
     max_expansions: int | None = None,
     max_time_ms: float | None = None,
     record_closed: bool = True,
+    parallel: bool = False,
 ) -> PlanResult:
     """Exact least-cost path on your own cost raster.
 
@@ -225,6 +232,8 @@ def plan_on_costmap(
     `MCP_Geometric`'s model); NaN or inf blocks a cell; a negative cost is an
     error. Without `corner_cutting` a diagonal move needs both orthogonal cells
     open. `cost_J` is the path's total cost; `xy` is (col + 0.5, -(row + 0.5)).
+    `parallel=True` searches large rasters from both ends on two threads (see
+    `PlanOptions`).
     """
     a = np.asarray(cost)
     if a.ndim != 2 or a.shape[0] == 0 or a.shape[1] == 0:
@@ -237,6 +246,7 @@ def plan_on_costmap(
         max_expansions=max_expansions,
         max_time_ms=max_time_ms,
         record_closed=record_closed,
+        parallel=bool(parallel),
     )
     raw = _core.plan_on_costmap(
         a, _cell("start", start), _cell("goal", goal), bool(corner_cutting), opts

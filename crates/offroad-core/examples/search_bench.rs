@@ -2,7 +2,7 @@
 //! blocked, corner to corner), the case of `benchmarks/bench_planners.py`:
 //!
 //! ```text
-//! cargo run --release --example search_bench -- costmap|costmap-cc|optimal8|optimal24 [side] [repeats] [hilly]
+//! cargo run --release --example search_bench -- costmap|costmap-cc|optimal8|optimal24 [side] [repeats] [hilly|flat] [serial]
 //! ```
 //!
 //! `optimal*` runs on a flat terrain (the benchmark's), or with `hilly` on
@@ -40,7 +40,9 @@ fn main() {
     let cell = CellSize::square(1.0).expect("unit cells");
     let view =
         TerrainView::new(shape, cell, &elevation, &theta, &blocked, &surface, &k0, &zero).expect("view");
-    let base = PlanOptions { record_closed: false, ..PlanOptions::default() };
+    // `parallel` (two threads) unless the fifth argument is `serial`.
+    let parallel = args.get(5).is_none_or(|a| a != "serial");
+    let base = PlanOptions { record_closed: false, parallel, ..PlanOptions::default() };
     let (start, goal) = ((0, 0), (side - 1, side - 1));
     for _ in 0..repeats {
         let t = std::time::Instant::now();

@@ -28,10 +28,10 @@ fn two_threads_find_the_unidirectional_cost() {
     let shape = GridShape::new(side, side);
     for (seed, corner) in [(0x9E37_79B9_7F4A_7C15, false), (12345, true)] {
         let cost = raster(side, seed);
-        let opts = PlanOptions { record_closed: true, ..PlanOptions::default() };
+        let opts = PlanOptions { record_closed: true, parallel: true, ..PlanOptions::default() };
         let (start, goal) = ((3, 5), (side - 1, side - 1));
         let bi = plan_on_costmap(&cost, shape, start, goal, corner, &opts).unwrap();
-        let uni_opts = PlanOptions { max_expansions: Some(u64::MAX), ..opts.clone() };
+        let uni_opts = PlanOptions { parallel: false, ..opts.clone() };
         let uni = plan_on_costmap(&cost, shape, start, goal, corner, &uni_opts).unwrap();
         assert_eq!(uni.backward_nodes, 0);
         assert!(bi.backward_nodes > 0 && bi.forward_nodes > 0, "both threads searched");
@@ -71,7 +71,7 @@ fn large_raster_validation_reports_the_first_negative() {
     let side = 512;
     let shape = GridShape::new(side, side);
     let n = side * side;
-    let opts = PlanOptions::default();
+    let opts = PlanOptions { parallel: true, ..PlanOptions::default() };
     let mut cost = vec![1.0; n];
     cost[n - 5] = -2.0;
     let e = plan_on_costmap(&cost, shape, (0, 0), (1, 1), false, &opts).unwrap_err().to_string();
@@ -115,11 +115,11 @@ fn optimal_on_two_threads_finds_the_unidirectional_cost() {
             planner: PlannerKind::Optimal,
             optimal_neighbourhood: neigh,
             record_closed: false,
+            parallel: true,
             ..PlanOptions::default()
         };
         let bi = plan(&view, start, goal, &opts).unwrap();
-        let uni = plan(&view, start, goal, &PlanOptions { max_expansions: Some(u64::MAX), ..opts.clone() })
-            .unwrap();
+        let uni = plan(&view, start, goal, &PlanOptions { parallel: false, ..opts.clone() }).unwrap();
         assert!(bi.backward_nodes > 0 && uni.backward_nodes == 0, "{neigh} moves");
         let rel = (bi.search_cost - uni.search_cost).abs() / uni.search_cost;
         assert!(rel <= 1e-12, "{neigh} moves: {} vs {}", bi.search_cost, uni.search_cost);

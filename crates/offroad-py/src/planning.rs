@@ -30,6 +30,7 @@ pub fn plan_options(obj: &Bound<'_, PyAny>) -> PyResult<PlanOptions> {
         max_time_ms: field(obj, "max_time_ms")?,
         record_closed: field(obj, "record_closed")?,
         optimal_neighbourhood: field(obj, "optimal_neighbourhood")?,
+        parallel: field(obj, "parallel")?,
     })
 }
 

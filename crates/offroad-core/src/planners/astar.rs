@@ -195,10 +195,10 @@ fn optimal_n<const N: usize>(
     let ends = (start, goal);
     if climbs(view) {
         let build = || grid.nodes([0.0; 2], |i| (factor(i), [view.elevation[i], view.slope_penalty[i]]));
-        bidir::search(grid, build, &moves, &Climbing, ends, &h_f, &h_b, span, &limits, record)
+        bidir::search(grid, build, &moves, &Climbing, ends, &h_f, &h_b, span, &limits, opts.parallel, record)
     } else {
         let build = || grid.nodes((), |i| (factor(i), ()));
-        bidir::search(grid, build, &moves, &Level, ends, &h_f, &h_b, span, &limits, record)
+        bidir::search(grid, build, &moves, &Level, ends, &h_f, &h_b, span, &limits, opts.parallel, record)
     }
 }
 

@@ -51,11 +51,19 @@ const MARGIN: f64 = 1e-9;
 /// rasters of the tests keep the unidirectional engine's exact counters).
 pub(super) const MIN_CELLS: usize = 1 << 18;
 
-/// True when [`astar_bidir`] should run: a large raster, no limits (the
-/// limits count the closed cells of one search, checked in its loop) and at
-/// least two hardware threads.
-pub(super) fn worth_it(shape: crate::grid::GridShape, limits: &crate::search::Limits) -> bool {
-    shape.len() >= MIN_CELLS
+/// True when [`astar_bidir`] should run: asked for (`PlanOptions::parallel`:
+/// the cost is exact either way, but the closed-cell counts and, on exact
+/// ties, the path depend on the threads' timing, so the deterministic
+/// one-thread search is the default), a large raster, no limits (the limits
+/// count the closed cells of one search, checked in its loop) and at least
+/// two hardware threads.
+pub(super) fn worth_it(
+    shape: crate::grid::GridShape,
+    limits: &crate::search::Limits,
+    parallel: bool,
+) -> bool {
+    parallel
+        && shape.len() >= MIN_CELLS
         && limits.max_expansions.is_none()
         && limits.max_time_ms.is_none()
         && std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2)
@@ -79,13 +87,14 @@ pub(super) fn search<const N: usize, M>(
     h_b: &(impl Fn(Cell) -> f64 + Sync),
     span: impl Fn(f64) -> f64 + Sync,
     limits: &crate::search::Limits,
+    parallel: bool,
     record_closed: bool,
 ) -> crate::error::Result<Searched>
 where
     M: StepModel + Sync,
     M::X: Send + Sync,
 {
-    if worth_it(grid.shape, limits) {
+    if worth_it(grid.shape, limits, parallel) {
         Ok(astar_bidir(grid, build, moves, model, start, goal, h_f, h_b, span, record_closed))
     } else {
         let (nodes, max_w) = build();

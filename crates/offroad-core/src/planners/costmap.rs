@@ -123,6 +123,7 @@ pub(super) fn run(
         &h_b,
         span,
         &opts.limits(),
+        opts.parallel,
         opts.record_closed,
     )?;
     let mut res = searched.into_result(shape, start, goal, clock)?;

@@ -108,6 +108,12 @@ pub struct PlanOptions {
     /// long moves of the 5×5 ring, a superset of every planner's moves (so
     /// no planner can beat `optimal` on `J`); 8 = plain 8-connected.
     pub optimal_neighbourhood: u8,
+    /// `optimal` and [`plan_on_costmap`] on rasters of at least 2^18 cells:
+    /// search from both ends on two threads (about 1.6–2× faster on 2 cores).
+    /// The cost is the same exact optimum, but the closed-cell counts and, on
+    /// exact ties, the path may differ from run to run; off by default, so
+    /// identical inputs give bit-identical results.
+    pub parallel: bool,
 }
 
 impl Default for PlanOptions {
@@ -128,6 +134,7 @@ impl Default for PlanOptions {
             max_time_ms: None,
             record_closed: true,
             optimal_neighbourhood: 24,
+            parallel: false,
         }
     }
 }
