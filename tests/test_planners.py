@@ -188,3 +188,18 @@ def test_threads_give_the_sequential_answers(paper_scenarios):
     for a, b in zip(seq, par, strict=True):
         np.testing.assert_array_equal(a.cells, b.cells)
         assert a.cost_J == b.cost_J and a.search_nodes == b.search_nodes
+
+
+def test_parallel_exact_search_finds_the_same_optimum():
+    rng = np.random.default_rng(7)
+    cost = rng.uniform(1.0, 10.0, (600, 600))
+    cost[rng.random(cost.shape) < 0.1] = np.inf
+    cost[0, 0] = cost[-1, -1] = 1.0
+    one = offroad.plan_on_costmap(cost, (0, 0), (599, 599), record_closed=False)
+    two = offroad.plan_on_costmap(cost, (0, 0), (599, 599), record_closed=False, parallel=True)
+    assert two.cost_J == pytest.approx(one.cost_J, rel=1e-12)
+    assert tuple(two.cells[0]) == (0, 0) and tuple(two.cells[-1]) == (599, 599)
+    assert two.backward_nodes > 0 and one.backward_nodes == 0
+    again = offroad.plan_on_costmap(cost, (0, 0), (599, 599), record_closed=False)
+    np.testing.assert_array_equal(again.cells, one.cells)  # the default is deterministic
+    assert again.search_nodes == one.search_nodes
