@@ -128,3 +128,30 @@ def check_path(terrain, result, long_moves: bool) -> None:
         assert move_allowed(imp, a, b), f"move {a}->{b} crosses an impassable cell or cuts a corner"
     total = sum(d4_cost(terrain, a, b) for a, b in itertools.pairwise(cells))
     assert np.isclose(result.terrain_cost, total, rtol=1e-9, atol=1e-9)
+
+
+def connected(impassable: np.ndarray, a: tuple[int, int], b: tuple[int, int]) -> bool:
+    """Independent reference: 8-connected BFS with D4's corner rule (a diagonal needs both
+    orthogonal cells open)."""
+    from collections import deque
+
+    rows, cols = impassable.shape
+    seen = np.zeros(impassable.shape, dtype=bool)
+    seen[a] = True
+    queue = deque([a])
+    while queue:
+        r, c = queue.popleft()
+        if (r, c) == tuple(b):
+            return True
+        for dr in (-1, 0, 1):
+            for dc in (-1, 0, 1):
+                nr, nc = r + dr, c + dc
+                if (dr, dc) == (0, 0) or not (0 <= nr < rows and 0 <= nc < cols):
+                    continue
+                if impassable[nr, nc] or seen[nr, nc]:
+                    continue
+                if dr and dc and (impassable[r, nc] or impassable[nr, c]):
+                    continue
+                seen[nr, nc] = True
+                queue.append((nr, nc))
+    return False

@@ -21,15 +21,13 @@ Deterministic: `derandomize=True`; the whole file runs in well under a minute.
 
 from __future__ import annotations
 
-from collections import deque
-
 import numpy as np
 import offroad
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from tests.helpers import check_path, dijkstra_reference
+from tests.helpers import check_path, connected, dijkstra_reference
 from tests.test_smoothing import recheck
 
 SETTINGS = settings(
@@ -65,30 +63,6 @@ def endpoints(draw, terrain):
     i = draw(st.integers(0, len(free) - 1))
     j = draw(st.integers(0, len(free) - 1))
     return tuple(map(int, free[i])), tuple(map(int, free[j]))
-
-
-def connected(impassable: np.ndarray, a: tuple[int, int], b: tuple[int, int]) -> bool:
-    """8-connected BFS with the corner rule: a diagonal needs both orthogonal cells open."""
-    rows, cols = impassable.shape
-    seen = np.zeros_like(impassable)
-    seen[a] = True
-    queue = deque([a])
-    while queue:
-        r, c = queue.popleft()
-        if (r, c) == b:
-            return True
-        for dr in (-1, 0, 1):
-            for dc in (-1, 0, 1):
-                nr, nc = r + dr, c + dc
-                if (dr, dc) == (0, 0) or not (0 <= nr < rows and 0 <= nc < cols):
-                    continue
-                if impassable[nr, nc] or seen[nr, nc]:
-                    continue
-                if dr and dc and (impassable[r, nc] or impassable[nr, c]):
-                    continue
-                seen[nr, nc] = True
-                queue.append((nr, nc))
-    return False
 
 
 def test_bfs_reference_refuses_corner_touches() -> None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from collections import deque
 from functools import cache
 
 import numpy as np
@@ -11,33 +10,12 @@ from offroad import InvalidParameterError
 from offroad.config import OBSTACLE_CODE, WATER_CODE
 from offroad.scenarios import Scenario, layer_fractions, paper, paper_inputs
 
+from tests.helpers import connected
+
 
 @cache
 def _paper(size: int, seed: int = 0) -> Scenario:
     return paper(size, seed=seed)
-
-
-def _reachable_8(impassable: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -> bool:
-    """Independent reference: 8-neighbour BFS with D4's corner rule."""
-    rows, cols = impassable.shape
-    seen = {start}
-    queue = deque([start])
-    while queue:
-        r, c = queue.popleft()
-        if (r, c) == goal:
-            return True
-        for dr in (-1, 0, 1):
-            for dc in (-1, 0, 1):
-                nr, nc = r + dr, c + dc
-                if (dr, dc) == (0, 0) or not (0 <= nr < rows and 0 <= nc < cols):
-                    continue
-                if impassable[nr, nc] or (nr, nc) in seen:
-                    continue
-                if dr and dc and (impassable[r, nc] or impassable[nr, c]):
-                    continue
-                seen.add((nr, nc))
-                queue.append((nr, nc))
-    return False
 
 
 @pytest.mark.parametrize("size", [50, 100, 200])
@@ -81,7 +59,7 @@ def test_start_and_goal_are_connected(size: int, seed: int) -> None:
     imp = sc.terrain.impassable
     assert not imp[sc.start] and not imp[sc.goal]
     assert not sc.terrain.undulating[sc.start] and not sc.terrain.undulating[sc.goal]
-    assert _reachable_8(imp, sc.start, sc.goal)
+    assert connected(imp, sc.start, sc.goal)
 
 
 @pytest.mark.parametrize("size", [50, 200])
