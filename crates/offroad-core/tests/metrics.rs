@@ -3,57 +3,16 @@
 // Pinning exact numbers (45°, 90°, start/goal coordinates) is the point here.
 #![allow(clippy::float_cmp)]
 
-use offroad_core::grid::{Cell, CellSize, GridShape};
+use offroad_core::grid::CellSize;
 use offroad_core::metrics::{evaluate, evaluate_cells};
 use offroad_core::params::Vehicle;
 use offroad_core::rng::SplitMix64;
 use offroad_core::smooth::cell_center;
-use offroad_core::{OffroadError, TerrainView};
+mod common;
+
+use common::Map;
+use offroad_core::OffroadError;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_4, SQRT_2};
-
-struct Map {
-    shape: GridShape,
-    cell: CellSize,
-    z: Vec<f64>,
-    theta: Vec<f64>,
-    blocked: Vec<bool>,
-    cost: Vec<f64>,
-    k0: Vec<f64>,
-    pot: Vec<f64>,
-}
-
-impl Map {
-    fn open(rows: usize, cols: usize) -> Self {
-        let n = rows * cols;
-        Self {
-            shape: GridShape::new(rows, cols),
-            cell: CellSize::square(1.0).unwrap(),
-            z: vec![0.0; n],
-            theta: vec![0.0; n],
-            blocked: vec![false; n],
-            cost: vec![1.0; n],
-            k0: vec![0.0; n],
-            pot: vec![0.0; n],
-        }
-    }
-    fn view(&self) -> TerrainView<'_> {
-        TerrainView::new(
-            self.shape,
-            self.cell,
-            &self.z,
-            &self.theta,
-            &self.blocked,
-            &self.cost,
-            &self.k0,
-            &self.pot,
-        )
-        .unwrap()
-    }
-    fn set(&mut self, c: Cell, z: f64, theta: f64, cost: f64, k0: f64, pot: f64) {
-        let i = self.shape.idx(c);
-        (self.z[i], self.theta[i], self.cost[i], self.k0[i], self.pot[i]) = (z, theta, cost, k0, pot);
-    }
-}
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * (1.0 + b.abs())

@@ -3,55 +3,17 @@
 // Pinning exact numbers (45°, 90°, start/goal coordinates) is the point here.
 #![allow(clippy::float_cmp)]
 
-use offroad_core::grid::{Cell, CellSize, GridShape};
+use offroad_core::grid::{Cell, CellSize};
 use offroad_core::params::Vehicle;
 use offroad_core::rng::SplitMix64;
 use offroad_core::smooth::{
     cell_center, filter_nodes, g2_blend, g2_c4, paper_cubic, point_to_cell, smooth_keys, smooth_path,
     CubicBezier, FilterParams, SmoothParams, SmoothResult, Smoother, ViolationKind,
 };
-use offroad_core::{OffroadError, TerrainView};
+mod common;
 
-/// Hand-built layers: flat, surface cost 1, no slope penalty, no potential.
-struct Map {
-    shape: GridShape,
-    cell: CellSize,
-    z: Vec<f64>,
-    zero: Vec<f64>,
-    blocked: Vec<bool>,
-    cost: Vec<f64>,
-}
-
-impl Map {
-    fn open(rows: usize, cols: usize) -> Self {
-        let n = rows * cols;
-        Self {
-            shape: GridShape::new(rows, cols),
-            cell: CellSize::square(1.0).unwrap(),
-            z: vec![0.0; n],
-            zero: vec![0.0; n],
-            blocked: vec![false; n],
-            cost: vec![1.0; n],
-        }
-    }
-    fn block(&mut self, r: usize, c: usize) {
-        let i = self.shape.idx((r, c));
-        self.blocked[i] = true;
-    }
-    fn view(&self) -> TerrainView<'_> {
-        TerrainView::new(
-            self.shape,
-            self.cell,
-            &self.z,
-            &self.zero,
-            &self.blocked,
-            &self.cost,
-            &self.zero,
-            &self.zero,
-        )
-        .unwrap()
-    }
-}
+use common::Map;
+use offroad_core::OffroadError;
 
 /// Cells from `a` to `b` one step at a time (straight or diagonal runs).
 fn run(path: &mut Vec<Cell>, to: Cell) {

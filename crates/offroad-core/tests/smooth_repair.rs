@@ -1,53 +1,26 @@
 //! The kinematic turn test (D11 test 4, our reading) and the corner repair
 //! between filtering and smoothing (docs/smoothing.md).
 
-use offroad_core::grid::{Cell, CellSize, GridShape};
+use offroad_core::grid::Cell;
 use offroad_core::params::Vehicle;
 use offroad_core::rng::SplitMix64;
 use offroad_core::smooth::{
     cell_center, g2_blend, g2_c4, point_to_cell, repair_keys, smooth_keys, smooth_path, turn_fits,
     FilterParams, SmoothParams, Smoother,
 };
-use offroad_core::TerrainView;
+mod common;
 
-/// Flat map, surface cost 1, with blocked cells.
-struct Map {
-    shape: GridShape,
-    z: Vec<f64>,
-    blocked: Vec<bool>,
-    cost: Vec<f64>,
-}
+use common::Map;
 
-impl Map {
-    fn open(rows: usize, cols: usize) -> Self {
-        let n = rows * cols;
-        Self {
-            shape: GridShape::new(rows, cols),
-            z: vec![0.0; n],
-            blocked: vec![false; n],
-            cost: vec![1.0; n],
-        }
-    }
-    fn block(&mut self, r: usize, c: usize) {
-        let i = self.shape.idx((r, c));
-        self.blocked[i] = true;
-    }
-    fn view(&self) -> TerrainView<'_> {
-        let cs = CellSize::square(1.0).unwrap();
-        TerrainView::new(self.shape, cs, &self.z, &self.z, &self.blocked, &self.cost, &self.z, &self.z)
-            .unwrap()
-    }
-    /// Brute force: does the straight segment between two cell centres stay
-    /// on passable cells (dense sampling)?
-    fn segment_free(&self, a: Cell, b: Cell) -> bool {
-        let cs = CellSize::square(1.0).unwrap();
-        let (p, q) = (cell_center(a, cs), cell_center(b, cs));
-        (0..=2000).all(|j| {
-            let t = f64::from(j) / 2000.0;
-            let (x, y) = (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1));
-            point_to_cell(x, y, &self.view()).is_some_and(|c| !self.blocked[self.shape.idx(c)])
-        })
-    }
+/// Brute force: does the straight segment between two cell centres stay
+/// on passable cells (dense sampling)?
+fn segment_free(map: &Map, a: Cell, b: Cell) -> bool {
+    let (p, q) = (cell_center(a, map.cell), cell_center(b, map.cell));
+    (0..=2000).all(|j| {
+        let t = f64::from(j) / 2000.0;
+        let (x, y) = (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1));
+        point_to_cell(x, y, &map.view()).is_some_and(|c| !map.blocked[map.shape.idx(c)])
+    })
 }
 
 /// Grid path through the given corners, one 8-connected step at a time.
@@ -156,12 +129,17 @@ fn the_repair_never_drops_or_moves_a_node_through_a_wall() {
     for sm in [Smoother::Bezier, Smoother::G2] {
         let fixed = repair_keys(&map.view(), &path, &keys, &v, sm, &f, &sp).unwrap();
         for w in fixed.windows(2) {
-            assert!(map.segment_free(path[w[0]], path[w[1]]), "{sm:?}: {:?} -> {:?}", path[w[0]], path[w[1]]);
+            assert!(
+                segment_free(&map, path[w[0]], path[w[1]]),
+                "{sm:?}: {:?} -> {:?}",
+                path[w[0]],
+                path[w[1]]
+            );
         }
         let r = smooth_path(&map.view(), &path, &v, sm, &f, &sp).unwrap();
         assert!(!r.feasible, "{sm:?}: a 180° turn in 10 m is not drivable at κ_max = 0.15");
         for w in r.key_cells.windows(2) {
-            assert!(map.segment_free(w[0], w[1]), "{sm:?}: {:?} -> {:?}", w[0], w[1]);
+            assert!(segment_free(&map, w[0], w[1]), "{sm:?}: {:?} -> {:?}", w[0], w[1]);
         }
     }
 }
@@ -232,7 +210,7 @@ fn on_random_maps_the_repair_keeps_segments_free_and_never_hurts() {
             for w in r_on.key_cells.windows(2) {
                 let (a, b) = (index_of(&path, w[0]), index_of(&path, w[1]));
                 assert!(a < b);
-                assert!(b == a + 1 || map.segment_free(w[0], w[1]), "seed {seed} {sm:?}: {w:?}");
+                assert!(b == a + 1 || segment_free(&map, w[0], w[1]), "seed {seed} {sm:?}: {w:?}");
             }
             let sharp = |r: &offroad_core::smooth::SmoothResult| {
                 r.curvature.iter().filter(|k| k.is_infinite()).count()
