@@ -50,7 +50,7 @@ def test_format_table_exact():
         "search_nodes": 1234,
         "time_ms_mean": 0.5,
         "path_length_m": 61.414,
-        "cost_J": 167.56,
+        "cost_j": 167.56,
         "optimality_gap": 0.0,
         "max_slope_percent": 20.144,
         "max_steering_deg": 45.0,
@@ -69,5 +69,5 @@ def test_format_table_exact():
         "45.0",
         "no",
     ]
-    inf_row = {**row, "cost_J": float("inf"), "feasible": True}
+    inf_row = {**row, "cost_j": float("inf"), "feasible": True}
     assert demo.format_table([inf_row])[2].split()[4:] == ["inf", "+0.0%", "20.14", "45.0", "yes"]

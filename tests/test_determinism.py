@@ -43,7 +43,7 @@ def _plan_bytes(terrain, start, goal, planner) -> bytes:
     parts = [
         planner.encode(),
         r.cells.tobytes(),
-        np.array([r.cost_J, r.terrain_cost, r.risk, r.search_cost]).tobytes(),
+        np.array([r.cost_j, r.terrain_cost, r.risk, r.search_cost]).tobytes(),
         np.array([r.search_nodes, r.forward_nodes, r.backward_nodes, r.pushes]).tobytes(),
         r.closed_by.tobytes(),
     ]
@@ -117,7 +117,7 @@ def test_the_gil_is_released_during_a_search() -> None:
 
     def work() -> None:
         started.set()
-        out.append(offroad.plan_on_costmap(cost, (0, 0), (799, 799), record_closed=False).cost_J)
+        out.append(offroad.plan_on_costmap(cost, (0, 0), (799, 799), record_closed=False).cost_j)
 
     old = sys.getswitchinterval()
     sys.setswitchinterval(1000.0)
@@ -140,7 +140,7 @@ def test_parallel_searches_give_the_sequential_answers() -> None:
     cost = np.random.default_rng(0).random((300, 300)) + 0.5
 
     def one(_):
-        return offroad.plan_on_costmap(cost, (0, 0), (299, 299), record_closed=False).cost_J
+        return offroad.plan_on_costmap(cost, (0, 0), (299, 299), record_closed=False).cost_j
 
     sequential = [one(i) for i in range(4)]
     with ThreadPoolExecutor(max_workers=4) as pool:

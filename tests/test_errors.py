@@ -127,7 +127,7 @@ def test_inf_in_a_cost_raster_blocks_the_cell() -> None:
     c[1, 1] = np.inf
     r = offroad.plan_on_costmap(c, (0, 0), (2, 2))
     assert (1, 1) not in map(tuple, r.cells)
-    assert r.cost_J == pytest.approx(4.0, rel=1e-12)  # 4 orthogonal unit steps, no diagonal past it
+    assert r.cost_j == pytest.approx(4.0, rel=1e-12)  # 4 orthogonal unit steps, no diagonal past it
 
 
 # ------------------------------------------------------------------ start and goal
@@ -157,7 +157,7 @@ def test_border_endpoints_and_start_equal_goal_are_fine(flat, planner) -> None:
     r = offroad.plan(flat, (0, 0), (5, 5), planner=planner)
     assert tuple(r.cells[0]) == (0, 0) and tuple(r.cells[-1]) == (5, 5)
     same = offroad.plan(flat, (0, 5), (0, 5), planner=planner)
-    assert same.cells.tolist() == [[0, 5]] and same.cost_J == 0.0
+    assert same.cells.tolist() == [[0, 5]] and same.cost_j == 0.0
 
 
 # ------------------------------------------------------------------ options and parameters

@@ -55,7 +55,7 @@ def test_plan_on_costmap_reproduces_optimal_lengths(movingai_map):
     cost = np.where(grid, 1.0, np.inf)
     for _, sr, sc, gr, gc, optimal in scen:
         r = offroad.plan_on_costmap(cost, (sr, sc), (gr, gc), record_closed=False)
-        assert abs(r.cost_J - optimal) < 1e-4, (sr, sc, gr, gc)
+        assert abs(r.cost_j - optimal) < 1e-4, (sr, sc, gr, gc)
         assert tuple(r.cells[0]) == (sr, sc) and tuple(r.cells[-1]) == (gr, gc)
 
 

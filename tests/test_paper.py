@@ -21,7 +21,7 @@ ROW_FIELDS = {
     "max_steering_deg",
     "steering_measure",
     "terrain_cost",
-    "cost_J",
+    "cost_j",
     "optimality_gap",
     "min_clearance_m",
     "max_curvature",
@@ -51,7 +51,7 @@ def test_rows_match_a_fresh_plan(results):
         assert r["search_nodes"] == res.search_nodes
         assert r["path_cells"] == len(res.cells)
         assert r["path_length_m"] == pytest.approx(res.length_m, rel=1e-12)
-        assert r["cost_J"] == pytest.approx(m.cost_J, rel=1e-12)
+        assert r["cost_j"] == pytest.approx(m.cost_j, rel=1e-12)
         assert r["max_steering_deg"] == m.max_turn_deg
         assert r["steering_measure"] == paper.STEERING_TURN
 
@@ -81,7 +81,7 @@ def test_optimality_gap(results):
     for p in offroad.PLANNERS:
         assert rows[p]["optimality_gap"] >= -1e-12, p
         assert rows[p]["optimality_gap"] == pytest.approx(
-            rows[p]["cost_J"] / rows["optimal"]["cost_J"] - 1
+            rows[p]["cost_j"] / rows["optimal"]["cost_j"] - 1
         )
 
 
@@ -94,7 +94,7 @@ def test_runs_are_checked_identical(results):
             "search_nodes",
             "path_cells",
             "path_length_m",
-            "cost_J",
+            "cost_j",
             "max_slope_percent",
             "key_nodes",
         ):

@@ -32,12 +32,12 @@ def test_optimal_equals_dijkstra_and_is_never_beaten(seed):
             offroad.plan(t, start, goal, planner="optimal")
         return
     best = offroad.plan(t, start, goal, planner="optimal")
-    assert best.cost_J == pytest.approx(ref, rel=1e-9)
+    assert best.cost_j == pytest.approx(ref, rel=1e-9)
     check_path(t, best, long_moves=True)
     for name in offroad.PLANNERS:
         r = offroad.plan(t, start, goal, planner=name)
         check_path(t, r, long_moves=LONG_MOVES.get(name, False))
-        assert r.cost_J >= best.cost_J * (1 - 1e-12), name
+        assert r.cost_j >= best.cost_j * (1 - 1e-12), name
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -48,12 +48,12 @@ def test_optimal_8_connected_and_with_risk(seed):
     ref8 = dijkstra_reference(t, start, goal, neighbourhood=8)
     if np.isfinite(ref8):
         r8 = offroad.plan(t, start, goal, planner="optimal", optimal_neighbourhood=8)
-        assert r8.cost_J == pytest.approx(ref8, rel=1e-9)
+        assert r8.cost_j == pytest.approx(ref8, rel=1e-9)
         check_path(t, r8, long_moves=False)
     ref_risk = dijkstra_reference(t, start, goal, risk_weight=1e-3)
     if np.isfinite(ref_risk):
         rr = offroad.plan(t, start, goal, planner="optimal", risk_weight=1e-3)
-        assert rr.cost_J == pytest.approx(ref_risk, rel=1e-9)
+        assert rr.cost_j == pytest.approx(ref_risk, rel=1e-9)
 
 
 def test_every_planner_on_the_paper_maps(paper_scenarios, capsys):
@@ -66,10 +66,10 @@ def test_every_planner_on_the_paper_maps(paper_scenarios, capsys):
         for name, r in results.items():
             check_path(sc.terrain, r, long_moves=LONG_MOVES.get(name, False))
             assert tuple(r.cells[0]) == sc.start and tuple(r.cells[-1]) == sc.goal
-            assert r.cost_J >= results["optimal"].cost_J * (1 - 1e-12)
+            assert r.cost_j >= results["optimal"].cost_j * (1 - 1e-12)
             assert r.search_nodes == r.forward_nodes + r.backward_nodes
             assert int(r.closed.sum()) <= r.search_nodes
-            rows.append((size, name, r.search_nodes, r.length_m, r.cost_J))
+            rows.append((size, name, r.search_nodes, r.length_m, r.cost_j))
         if size == 200:
             assert results["ta-bvns"].search_nodes < results["ta-astar"].search_nodes
         assert results["ta-bvns"].meeting_cell is not None
@@ -110,7 +110,7 @@ def test_terrain_cost_is_the_sum_of_d4(paper_scenarios):
     cells = [tuple(map(int, c)) for c in r.cells]
     total = sum(d4_cost(sc.terrain, a, b) for a, b in itertools.pairwise(cells))
     assert r.terrain_cost == pytest.approx(total, rel=1e-12)
-    assert r.cost_J == pytest.approx(total, rel=1e-12)  # risk_weight = 0
+    assert r.cost_j == pytest.approx(total, rel=1e-12)  # risk_weight = 0
 
 
 def _walled():
@@ -138,7 +138,7 @@ def test_planning_errors_are_typed(planner):
     with pytest.raises(offroad.PlannerTimeoutError):
         offroad.plan(t, (0, 0), (11, 11), planner=planner, max_expansions=1)
     same = offroad.plan(t, (2, 3), (2, 3), planner=planner)
-    assert same.cells.tolist() == [[2, 3]] and same.cost_J == 0.0
+    assert same.cells.tolist() == [[2, 3]] and same.cost_j == 0.0
     assert issubclass(offroad.PlannerTimeoutError, offroad.PlanningError)
     assert issubclass(offroad.PlanningError, offroad.OffroadError)
 
@@ -161,16 +161,16 @@ def test_plan_on_costmap_model_and_errors():
     cost = np.array([[1.0, 2.0, 1.0], [1.0, np.inf, 1.0], [1.0, 1.0, 1.0]])
     r = offroad.plan_on_costmap(cost, (0, 0), (2, 2))
     # No corner cutting around the blocked centre: down the left column, then along the bottom.
-    assert r.cost_J == pytest.approx(4.0)
+    assert r.cost_j == pytest.approx(4.0)
     assert r.cells.tolist() == [[0, 0], [1, 0], [2, 0], [2, 1], [2, 2]]
     r2 = offroad.plan_on_costmap(np.ones((3, 3)), (0, 0), (2, 2))
-    assert r2.cost_J == pytest.approx(2 * np.sqrt(2))
+    assert r2.cost_j == pytest.approx(2 * np.sqrt(2))
     cut = np.ones((2, 2))
     cut[0, 1] = np.nan
     assert offroad.plan_on_costmap(
         cut, (0, 0), (1, 1), corner_cutting=True
-    ).cost_J == pytest.approx(np.sqrt(2))
-    assert offroad.plan_on_costmap(cut, (0, 0), (1, 1)).cost_J == pytest.approx(2.0)
+    ).cost_j == pytest.approx(np.sqrt(2))
+    assert offroad.plan_on_costmap(cut, (0, 0), (1, 1)).cost_j == pytest.approx(2.0)
     with pytest.raises(offroad.InvalidInputError, match="negative"):
         offroad.plan_on_costmap(-np.ones((3, 3)), (0, 0), (2, 2))
     with pytest.raises(offroad.StartBlockedError):
@@ -187,7 +187,7 @@ def test_threads_give_the_sequential_answers(paper_scenarios):
         par = list(pool.map(lambda j: offroad.plan(sc.terrain, j[1], j[2], planner=j[0]), jobs))
     for a, b in zip(seq, par, strict=True):
         np.testing.assert_array_equal(a.cells, b.cells)
-        assert a.cost_J == b.cost_J and a.search_nodes == b.search_nodes
+        assert a.cost_j == b.cost_j and a.search_nodes == b.search_nodes
 
 
 def test_parallel_exact_search_finds_the_same_optimum():
@@ -197,7 +197,7 @@ def test_parallel_exact_search_finds_the_same_optimum():
     cost[0, 0] = cost[-1, -1] = 1.0
     one = offroad.plan_on_costmap(cost, (0, 0), (599, 599), record_closed=False)
     two = offroad.plan_on_costmap(cost, (0, 0), (599, 599), record_closed=False, parallel=True)
-    assert two.cost_J == pytest.approx(one.cost_J, rel=1e-12)
+    assert two.cost_j == pytest.approx(one.cost_j, rel=1e-12)
     assert tuple(two.cells[0]) == (0, 0) and tuple(two.cells[-1]) == (599, 599)
     assert two.backward_nodes > 0 and one.backward_nodes == 0
     again = offroad.plan_on_costmap(cost, (0, 0), (599, 599), record_closed=False)

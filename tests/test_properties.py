@@ -90,7 +90,7 @@ def test_every_planner_valid_path_or_no_path_exactly_when_disconnected(data, ter
         assert reachable, f"{planner} found a path between disconnected cells"
         check_path(terrain, r, long_moves=planner in LONG_MOVES)
         assert tuple(r.cells[0]) == start and tuple(r.cells[-1]) == goal
-        costs[planner] = r.cost_J
+        costs[planner] = r.cost_j
     if reachable:
         assert set(costs) == set(offroad.PLANNERS)
         ref = dijkstra_reference(terrain, start, goal)

@@ -106,7 +106,7 @@ def test_metrics_of_a_grid_path_match_the_plan(paper_scenarios):
     on_path = sc.terrain.slope_percent[r.cells[:, 0], r.cells[:, 1]]
     assert m.max_slope_percent == pytest.approx(on_path.max(), rel=1e-9)
     mw = offroad.evaluate(sc.terrain, r, risk_weight=0.5)
-    assert mw.cost_J == pytest.approx(mw.terrain_cost + 0.5 * mw.risk, rel=1e-12)
+    assert mw.cost_j == pytest.approx(mw.terrain_cost + 0.5 * mw.risk, rel=1e-12)
     # World points give the same geometry as the cells they are centres of.
     mp = offroad.evaluate(sc.terrain, r.xy.astype(float))
     assert mp.length_2d_m == pytest.approx(m.length_2d_m, rel=1e-12)

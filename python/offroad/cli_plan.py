@@ -234,7 +234,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         )
         print(
             f"  length {m.length_2d_m:.2f} m (3D {m.length_3d_m:.2f} m), terrain cost {m.terrain_cost:.1f}, "
-            f"J {m.cost_J:.1f}, max slope {m.max_slope_percent:.1f} %"
+            f"J {m.cost_j:.1f}, max slope {m.max_slope_percent:.1f} %"
         )
         if smoothed is not None:
             print(

@@ -31,7 +31,7 @@ COLUMNS: tuple[tuple[str, str, int, Callable[[Any], str]], ...] = (
     ("nodes", "search_nodes", 7, _num(",")),
     ("time ms", "time_ms_mean", 8, _num(".2f")),
     ("length m", "path_length_m", 9, _num(".2f")),
-    ("J", "cost_J", 9, _num(".1f")),
+    ("J", "cost_j", 9, _num(".1f")),
     ("gap", "optimality_gap", 8, _num("+.1%")),
     ("slope %", "max_slope_percent", 8, _num(".2f")),
     ("steer deg", "max_steering_deg", 9, _num(".1f")),
@@ -77,7 +77,7 @@ def run_demo(
     fr = scenarios.layer_fractions(terrain)
     out("  " + ", ".join(f"{k} {v:.1%}" for k, v in fr.items() if v > 0))
     plans = {p: plan(terrain, sc.start, sc.goal, planner=p, vehicle=vehicle) for p in PLANNERS}
-    opt_j = evaluate(terrain, plans["optimal"], vehicle=vehicle).cost_J
+    opt_j = evaluate(terrain, plans["optimal"], vehicle=vehicle).cost_j
     rows, routes = [], []
     for p, res in plans.items():
         rows.append(path_row(size_m, p, sc, res, opt_j, vehicle, times_ms=[res.search_time_ms]))

@@ -11,6 +11,7 @@ True
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -35,11 +36,17 @@ class PathMetrics:
     max_curvature: float
     max_steering_deg: float
     terrain_cost: float
-    cost_J: float
+    cost_j: float
     risk: float
     min_clearance_m: float
     profile_s: np.ndarray
     profile_kappa: np.ndarray
+
+    @property
+    def cost_J(self) -> float:
+        """Deprecated alias of `cost_j` (removed in the next release)."""
+        warnings.warn("cost_J is deprecated; use cost_j", DeprecationWarning, stacklevel=2)
+        return self.cost_j
 
     def as_dict(self, profile: bool = False) -> dict[str, Any]:
         """The scalar metrics as plain floats (and the κ(s) profile when asked)."""

@@ -213,8 +213,8 @@ def path_row(
         "front_wheel_steering_deg": float(m.max_steering_deg),
         "max_curvature": float(m.max_curvature),
         "terrain_cost": float(m.terrain_cost),
-        "cost_J": float(m.cost_J),
-        "optimality_gap": float(m.cost_J / optimal_J - 1.0),
+        "cost_j": float(m.cost_j),
+        "optimality_gap": float(m.cost_j / optimal_J - 1.0),
         "risk": float(m.risk),
         "min_clearance_m": float(m.min_clearance_m),
         "feasible": feasible,
@@ -226,7 +226,7 @@ def _same_plan(ref: PlanResult, r: PlanResult) -> None:
     if (
         r.search_nodes != ref.search_nodes
         or not np.array_equal(r.cells, ref.cells)
-        or r.cost_J != ref.cost_J
+        or r.cost_j != ref.cost_j
     ):
         raise InternalError(
             f"{ref.planner} is not deterministic: {ref.search_nodes} vs {r.search_nodes} nodes"
@@ -268,7 +268,7 @@ def _measure_map(
             tick(f"{size_m} m {planner}")
     from offroad.metrics import evaluate
 
-    opt_j = evaluate(t, plans["optimal"], vehicle=vehicle).cost_J
+    opt_j = evaluate(t, plans["optimal"], vehicle=vehicle).cost_j
     rows = [
         path_row(
             size_m,
@@ -457,7 +457,7 @@ def _full_table(rows: Sequence[dict[str, Any]]) -> list[str]:
             f"| {_f(r['search_nodes'])} | {_f(r['path_length_m'])} / {_f(r['path_length_3d_m'])} "
             f"| {_f(r['max_slope_percent'])} | {_f(r['max_turn_deg'], 1)} "
             f"| {_f(r['front_wheel_steering_deg'], 1)} "
-            f"| {_f(r['max_curvature'], 3)} | {_f(r['cost_J'], 1)} | {r['optimality_gap']:+.1%} "
+            f"| {_f(r['max_curvature'], 3)} | {_f(r['cost_j'], 1)} | {r['optimality_gap']:+.1%} "
             f"| {_f(r['min_clearance_m'])} | {_f(r['feasible'])} |"
         )
     return out

@@ -12,6 +12,7 @@ True
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -82,7 +83,7 @@ class PlanResult:
     """A found path and how the search got there.
 
     `cells` is n×2 (row, col), start first; `xy` the cell centres in the DEM's
-    world coordinates. `cost_J` is the objective J (Σ D4 step cost +
+    world coordinates. `cost_j` is the objective J (Σ D4 step cost +
     risk_weight·Σ P·d), `terrain_cost` Σ D4, `search_nodes` the cells closed by
     all searches (`forward_nodes` + `backward_nodes`). `closed` is the boolean
     mask of closed cells (`closed_by`: 1 forward, 2 backward, 3 both).
@@ -99,7 +100,7 @@ class PlanResult:
     pushes: int
     reopenings: int
     search_time_ms: float
-    cost_J: float
+    cost_j: float
     terrain_cost: float
     risk: float
     search_cost: float
@@ -110,6 +111,12 @@ class PlanResult:
     key_cells: np.ndarray | None = None
     smoothed: Any = None
     times_ms: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def cost_J(self) -> float:
+        """Deprecated alias of `cost_j` (removed in the next release)."""
+        warnings.warn("cost_J is deprecated; use cost_j", DeprecationWarning, stacklevel=2)
+        return self.cost_j
 
     @property
     def closed(self) -> np.ndarray | None:
@@ -125,7 +132,7 @@ class PlanResult:
     def __repr__(self) -> str:
         return (
             f"PlanResult({self.planner}: {len(self.cells)} cells, {self.length_m:.2f} m, "
-            f"J={self.cost_J:.2f}, {self.search_nodes} search nodes, {self.search_time_ms:.3f} ms)"
+            f"J={self.cost_j:.2f}, {self.search_nodes} search nodes, {self.search_time_ms:.3f} ms)"
         )
 
 
@@ -205,7 +212,7 @@ def _result(raw: dict[str, Any], opts: PlanOptions, xy: np.ndarray) -> PlanResul
         pushes=raw["pushes"],
         reopenings=raw["reopenings"],
         search_time_ms=raw["search_time_ms"],
-        cost_J=raw["cost_J"],
+        cost_j=raw["cost_j"],
         terrain_cost=raw["terrain_cost"],
         risk=raw["risk"],
         search_cost=raw["search_cost"],
@@ -231,7 +238,7 @@ def plan_on_costmap(
     Edge cost `d · (c_a + c_b) / 2` with d = 1 or √2 cells (scikit-image
     `MCP_Geometric`'s model); NaN or inf blocks a cell; a negative cost is an
     error. Without `corner_cutting` a diagonal move needs both orthogonal cells
-    open. `cost_J` is the path's total cost; `xy` is (col + 0.5, -(row + 0.5)).
+    open. `cost_j` is the path's total cost; `xy` is (col + 0.5, -(row + 0.5)).
     `parallel=True` searches large rasters from both ends on two threads (see
     `PlanOptions`).
     """

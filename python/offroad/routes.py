@@ -20,7 +20,7 @@ if TYPE_CHECKING:
 
 #: Version of the JSON documents (`plan` and `paper --json`); bumped on any change
 #: that could break a reader.
-SCHEMA_VERSION = "1.0"
+SCHEMA_VERSION = "2.0"
 
 
 def schema(name: str) -> dict[str, Any]:

@@ -64,7 +64,7 @@ fn result_dict(py: Python<'_>, r: PlanResult, shape: GridShape) -> PyResult<Boun
     d.set_item("backward_nodes", r.backward_nodes)?;
     d.set_item("pushes", r.pushes)?;
     d.set_item("reopenings", r.reopenings)?;
-    d.set_item("cost_J", r.cost_j)?;
+    d.set_item("cost_j", r.cost_j)?;
     d.set_item("terrain_cost", r.terrain_cost)?;
     d.set_item("risk", r.risk)?;
     d.set_item("search_cost", r.search_cost)?;

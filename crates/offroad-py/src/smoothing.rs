@@ -115,7 +115,7 @@ fn metrics_dict(py: Python<'_>, m: PathMetrics) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("max_curvature", m.max_curvature)?;
     d.set_item("max_steering_deg", m.max_steering_deg)?;
     d.set_item("terrain_cost", m.terrain_cost)?;
-    d.set_item("cost_J", m.cost_j)?;
+    d.set_item("cost_j", m.cost_j)?;
     d.set_item("risk", m.risk)?;
     d.set_item("min_clearance_m", m.min_clearance_m)?;
     d.set_item("profile_s", array1(py, m.profile_s))?;
