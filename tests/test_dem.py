@@ -1,4 +1,5 @@
-"""Dem: D1 geometry (cell centres, origin, non-square cells) and input validation."""
+"""Dem: D1 geometry (cell centres, origin, non-square cells), the four frames
+(cells, CRS, the core's local metres, the plot frame) and input validation."""
 
 from __future__ import annotations
 
@@ -163,3 +164,82 @@ def test_coordinate_arguments_are_checked(arg: object, match: str) -> None:
         dem.xy_to_cell(arg)  # type: ignore[arg-type]
     with pytest.raises(InvalidInputError, match=match):
         dem.cell_to_xy(arg)  # type: ignore[arg-type]
+    for convert in (dem.xy_to_local, dem.local_to_xy, dem.cell_to_plot, dem.xy_to_plot):
+        with pytest.raises(InvalidInputError, match=match):
+            convert(arg)  # type: ignore[arg-type]
+
+
+def _geographic() -> Dem:
+    """3 × 4 cells of 1/1000° (74.4 m east, 92.6 m north) with the top-left corner at
+    (-84°, 36°)."""
+    return Dem(
+        np.zeros((3, 4)),
+        cell_size_m=(74.4, 92.6),
+        origin=(-84.0, 36.0),
+        crs="EPSG:4326",
+        crs_cell_size=0.001,
+    )
+
+
+def test_local_frame_is_metres_from_the_top_left_corner() -> None:
+    dem = Dem(np.zeros((3, 4)), cell_size_m=(2.0, 0.5), origin=(100.0, 50.0))
+    # Cell centres: u = (c + 0.5)·dx, v = −(r + 0.5)·dy, whatever the origin.
+    local = dem.xy_to_local(dem.cell_to_xy([[0, 0], [2, 3]]))
+    np.testing.assert_array_equal(local, [[1.0, -0.25], [7.0, -1.25]])
+    assert local.dtype == np.float64 and local.flags.c_contiguous
+    np.testing.assert_array_equal(
+        dem.local_to_xy([[0.0, 0.0], [8.0, -1.5]]), [[100, 50], [108, 48.5]]
+    )
+    np.testing.assert_array_equal(dem.xy_to_local((108.0, 48.5)), [8.0, -1.5])
+
+
+def test_local_frame_is_metres_on_a_geographic_dem() -> None:
+    dem = _geographic()
+    # The bottom-right corner is 4 × 74.4 m east and 3 × 92.6 m south of the origin.
+    # Degrees near 84° carry ~1e-14° of rounding, ~1e-9 m: compare to a micrometre.
+    um, nano_deg = {"rtol": 0, "atol": 1e-6}, {"rtol": 0, "atol": 1e-9}
+    np.testing.assert_allclose(dem.xy_to_local([[-83.996, 35.997]]), [[297.6, -277.8]], **um)
+    np.testing.assert_allclose(
+        dem.local_to_xy([[74.4 * 1.5, -92.6 * 0.5]]), [[-83.9985, 35.9995]], **nano_deg
+    )
+
+
+def test_plot_frame_is_metres_from_the_bottom_left_corner() -> None:
+    dem = Dem(np.zeros((3, 4)), cell_size_m=(2.0, 0.5), origin=(100.0, 50.0))
+    assert dem.plot_extent == (0.0, 8.0, 0.0, 1.5)
+    cells = np.array([[0, 0], [2, 3], [1, 2]])
+    plot = dem.cell_to_plot(cells)
+    np.testing.assert_array_equal(plot, [[1.0, 1.25], [7.0, 0.25], [5.0, 0.75]])
+    np.testing.assert_array_equal(dem.xy_to_plot(dem.cell_to_xy(cells)), plot)
+    np.testing.assert_array_equal(dem.cell_to_plot((2, 3)), [7.0, 0.25])
+    np.testing.assert_array_equal(dem.xy_to_plot([[100.0, 48.5]]), [[0.0, 0.0]])
+
+
+def test_plot_frame_is_metres_on_a_geographic_dem() -> None:
+    dem = _geographic()
+    assert dem.plot_extent == pytest.approx((0.0, 297.6, 0.0, 277.8))
+    cells = np.array([[0, 0], [2, 3]])
+    plot = dem.cell_to_plot(cells)
+    np.testing.assert_allclose(plot, [[37.2, 231.5], [260.4, 46.3]], rtol=0, atol=1e-9)
+    # Through degrees and back: ~1e-9 m of rounding (see above).
+    np.testing.assert_allclose(dem.xy_to_plot(dem.cell_to_xy(cells)), plot, rtol=0, atol=1e-6)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    dx=st.floats(0.01, 500.0),
+    dy=st.floats(0.01, 500.0),
+    sx=st.floats(1e-5, 500.0),
+    sy=st.floats(1e-5, 500.0),
+    x0=st.floats(-1e6, 1e6),
+    y0=st.floats(-1e6, 1e6),
+    u=st.floats(-1e4, 1e4),
+    v=st.floats(-1e4, 1e4),
+)
+def test_local_xy_round_trip(
+    dx: float, dy: float, sx: float, sy: float, x0: float, y0: float, u: float, v: float
+) -> None:
+    dem = Dem(np.zeros((2, 2)), cell_size_m=(dx, dy), origin=(x0, y0), crs_cell_size=(sx, sy))
+    back = dem.xy_to_local(dem.local_to_xy([[u, v]]))
+    scale = max(abs(u), abs(v), 1.0) + max(abs(x0) * dx / sx, abs(y0) * dy / sy)
+    np.testing.assert_allclose(back, [[u, v]], rtol=0, atol=1e-9 * scale)

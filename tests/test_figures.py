@@ -72,7 +72,7 @@ def test_plot_route_draws_on_the_given_ax(route):
     # The grid path line goes through every cell centre in the plots' frame.
     (line,) = [ln for ln in ax.get_lines() if ln.get_label() == "ta-bvns grid path"]
     xy = np.column_stack(line.get_data())
-    assert np.allclose(xy, offroad.plot.cells_to_plot_xy(sc.terrain, r.cells))
+    assert np.allclose(xy, sc.terrain.dem.cell_to_plot(r.cells))
     # Searched cells: an RGBA overlay with exactly the closed cells coloured.
     overlay = ax.get_images()[-1].get_array()
     assert overlay.shape == (*sc.terrain.shape, 4)

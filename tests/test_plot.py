@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 
 from matplotlib.colors import LogNorm, to_rgb
 from matplotlib.figure import Figure
-from offroad import InvalidInputError, Terrain
+from offroad import InvalidInputError, Terrain, figures
 from offroad import plot as P
 from offroad.scenarios import paper
 
@@ -26,13 +26,6 @@ def terrain() -> Terrain:
 
 def _axes() -> object:
     return Figure().add_subplot()
-
-
-def test_cells_to_plot_xy_pins_the_frame() -> None:
-    t = Terrain(np.zeros((4, 3)))
-    np.testing.assert_array_equal(P.cells_to_plot_xy(t, [[0, 0], [3, 2]]), [[0.5, 3.5], [2.5, 0.5]])
-    with pytest.raises(InvalidInputError):
-        P.cells_to_plot_xy(t, [1, 2, 3])
 
 
 def test_map_colours_follow_the_paper(terrain: Terrain) -> None:
@@ -118,14 +111,42 @@ def test_write_layer_figures_writes_valid_pngs(terrain: Terrain, tmp_path: Path)
     assert plt.get_fignums() == []  # no pyplot figures left open
 
 
-def test_world_to_plot_xy_inverts_the_dem_georeferencing() -> None:
-    from offroad import Dem
+def _line(ax: object, label: str) -> np.ndarray:
+    (line,) = [ln for ln in ax.get_lines() if ln.get_label() == label]  # type: ignore[attr-defined]
+    return np.column_stack(line.get_data())
 
-    dem = Dem(np.zeros((4, 3)), cell_size_m=(2.0, 3.0), origin=(100.0, 50.0))
-    t = Terrain(dem)
-    cells = np.array([[0, 0], [3, 2], [1, 1]])
-    np.testing.assert_allclose(
-        P.world_to_plot_xy(t, dem.cell_to_xy(cells)), P.cells_to_plot_xy(t, cells)
+
+def test_route_on_a_geographic_dem_is_drawn_in_metres() -> None:
+    """On an EPSG:4326 DEM the smoothed route (CRS degrees) and the grid path (cells)
+    land on the same metres of the map: the route is not collapsed into a corner."""
+    from offroad import Dem, plan
+
+    rng = np.random.default_rng(3)
+    dem = Dem(
+        rng.normal(0.0, 0.05, (30, 40)),
+        cell_size_m=(9.3, 11.1),
+        origin=(-97.5, 33.2),
+        crs="EPSG:4326",
+        crs_cell_size=1e-4,
     )
-    with pytest.raises(InvalidInputError):
-        P.world_to_plot_xy(t, [1.0, 2.0])
+    t = Terrain(dem)
+    r = plan(t, (3, 3), (26, 36), smooth=True)
+    assert r.smoothed is not None
+    ax = _axes()
+    assert figures.plot_route(t, r, r.smoothed, ax) is ax
+    grid = _line(ax, "ta-bvns grid path")
+    smoothed = _line(ax, "smoothed (bezier)")
+    # The grid path goes through the cell centres: (c + 0.5)·9.3 m, (30 − r − 0.5)·11.1 m.
+    np.testing.assert_allclose(grid[0], [3.5 * 9.3, 26.5 * 11.1], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(grid[-1], [36.5 * 9.3, 3.5 * 11.1], rtol=0, atol=1e-9)
+    # The smoothed route starts and ends on the same centres and spans the same extent.
+    np.testing.assert_allclose(smoothed[[0, -1]], grid[[0, -1]], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(
+        [smoothed.min(axis=0), smoothed.max(axis=0)],
+        [grid.min(axis=0), grid.max(axis=0)],
+        rtol=0,
+        atol=1e-6,
+    )
+    left, right, bottom, top = dem.plot_extent
+    assert (left, bottom) == (0.0, 0.0) and ax.get_xlim() == pytest.approx((0.0, right))
+    assert right == pytest.approx(40 * 9.3) and top == pytest.approx(30 * 11.1)

@@ -3,14 +3,37 @@
 ``H[row, col]`` in metres, row 0 at the top (north), column 0 at the left (west),
 as in GeoTIFF. A cell is ``dx`` metres wide and ``dy`` metres tall (not necessarily
 equal). ``origin = (x0, y0)`` is the world position of the top-left *corner* of
-the grid, and cell ``(r, c)`` has its centre at::
-
-    x = x0 + (c + 0.5) * dx        y = y0 - (r + 0.5) * dy
+the grid.
 
 For a DEM in a geographic CRS (degrees), ``cell_size_m`` holds the metric cell
 size used for slopes and distances while ``crs_cell_size`` keeps the cell size
 in degrees, so that world coordinates, :attr:`Dem.transform` and GeoTIFF output
 stay in the CRS's own units (see :func:`offroad.io.load_dem`).
+
+Frames
+------
+Every conversion between the four frames below is a :class:`Dem` method, and no
+other module converts on its own. With ``(dx, dy) = cell_size_m`` (metres),
+``(sx, sy) = crs_cell_size`` (CRS units) and ``rows`` the number of rows:
+
+- **cells** ``(row, col)``: grid indices, the centre of cell ``(r, c)`` at
+  ``(r, c)`` (fractional indices interpolate linearly).
+- **CRS** ``(x, y)``: the DEM's own coordinates (metres, feet or degrees), the
+  frame of :class:`~offroad.planning.PlanResult` ``xy`` and of every file
+  written; cell ``(r, c)`` has its centre at
+  ``x = x0 + (c + 0.5)·sx``, ``y = y0 − (r + 0.5)·sy``
+  (:meth:`Dem.cell_to_xy`, :meth:`Dem.xy_to_cell`).
+- **local** ``(u, v)``: the core's metric frame, metres from the top-left
+  corner, ``u`` east and ``v`` north (so ``v ≤ 0`` on the grid); cell ``(r, c)``
+  has its centre at ``u = (c + 0.5)·dx``, ``v = −(r + 0.5)·dy``
+  (:meth:`Dem.xy_to_local`, :meth:`Dem.local_to_xy`).
+- **plot** ``(p, q)``: the figures' frame, metres from the bottom-left corner,
+  ``p`` east and ``q`` north, so a 50 m map spans 0…50 m on both axes; cell
+  ``(r, c)`` has its centre at ``p = (c + 0.5)·dx``, ``q = (rows − r − 0.5)·dy``
+  (:meth:`Dem.cell_to_plot`, :meth:`Dem.xy_to_plot`, :attr:`Dem.plot_extent`).
+
+The local and plot frames are in metres even when the CRS is in degrees: one
+cell is ``dx`` by ``dy`` metres in both.
 
 >>> import numpy as np
 >>> dem = Dem(np.zeros((3, 4)), cell_size_m=(2.0, 1.0), origin=(100.0, 50.0))
@@ -20,6 +43,10 @@ stay in the CRS's own units (see :func:`offroad.io.load_dem`).
 [[101.0, 49.5], [107.0, 47.5]]
 >>> dem.xy_to_cell([[101.0, 49.5], [107.9, 47.1]]).tolist()
 [[0, 0], [2, 3]]
+>>> dem.xy_to_local([[101.0, 49.5], [108.0, 47.0]]).tolist()
+[[1.0, -0.5], [8.0, -3.0]]
+>>> dem.cell_to_plot([[0, 0], [2, 3]]).tolist()
+[[1.0, 2.5], [7.0, 0.5]]
 """
 
 from __future__ import annotations
@@ -230,6 +257,124 @@ class Dem:
                     f"first ({first[0]}, {first[1]}); pass clip=True to snap them"
                 )
         return np.stack([row, col], axis=-1).astype(np.int64)
+
+    @property
+    def plot_extent(self) -> tuple[float, float, float, float]:
+        """``(left, right, bottom, top)`` of the grid in the plot frame, metres:
+        ``(0, cols·dx, 0, rows·dy)``, matplotlib's ``imshow`` extent order.
+
+        >>> import numpy as np
+        >>> Dem(np.zeros((3, 4)), cell_size_m=(2.0, 1.0)).plot_extent
+        (0.0, 8.0, 0.0, 3.0)
+        """
+        rows, cols = self.shape
+        dx, dy = self._cell_size_m
+        return (0.0, cols * dx, 0.0, rows * dy)
+
+    def xy_to_local(self, xy: npt.ArrayLike) -> np.ndarray:
+        """CRS ``(x, y)`` → the core's local metric frame (metres from the top-left
+        corner, ``y`` up; see the module docstring). Points outside the grid map
+        linearly.
+
+        >>> import numpy as np
+        >>> geo = Dem(np.zeros((2, 2)), cell_size_m=(90.0, 110.0), origin=(10.0, 45.0),
+        ...           crs="EPSG:4326", crs_cell_size=0.001)
+        >>> geo.xy_to_local([[10.0015, 44.9995]]).round(9).tolist()
+        [[135.0, -55.0]]
+
+        Args:
+            xy: ``(x, y)`` pairs in CRS units, shape ``(n, 2)`` or ``(2,)``.
+
+        Returns:
+            float64 ``(u, v)`` metres with the input's shape, C-contiguous.
+
+        Raises:
+            InvalidInputError: the shape is not ``(n, 2)``/``(2,)`` or a
+                coordinate is not finite.
+        """
+        pts = _as_pairs("xy", xy)
+        (dx, dy), (sx, sy) = self._cell_size_m, self._crs_cell_size
+        x0, y0 = self._origin
+        out = np.empty_like(pts)
+        out[..., 0] = (pts[..., 0] - x0) * (dx / sx)
+        out[..., 1] = (pts[..., 1] - y0) * (dy / sy)
+        return out
+
+    def local_to_xy(self, local: npt.ArrayLike) -> np.ndarray:
+        """The core's local metric frame → CRS ``(x, y)``; the inverse of
+        :meth:`xy_to_local`.
+
+        >>> import numpy as np
+        >>> Dem(np.zeros((3, 4)), cell_size_m=2.0, origin=(100.0, 50.0)).local_to_xy(
+        ...     [[1.0, -1.0], [8.0, -6.0]]).tolist()
+        [[101.0, 49.0], [108.0, 44.0]]
+
+        Args:
+            local: ``(u, v)`` metres, shape ``(n, 2)`` or ``(2,)``.
+
+        Returns:
+            float64 ``(x, y)`` pairs in CRS units with the input's shape.
+
+        Raises:
+            InvalidInputError: the shape is not ``(n, 2)``/``(2,)`` or a
+                coordinate is not finite.
+        """
+        uv = _as_pairs("local", local)
+        (dx, dy), (sx, sy) = self._cell_size_m, self._crs_cell_size
+        x0, y0 = self._origin
+        out = np.empty_like(uv)
+        out[..., 0] = x0 + uv[..., 0] * (sx / dx)
+        out[..., 1] = y0 + uv[..., 1] * (sy / dy)
+        return out
+
+    def cell_to_plot(self, cells: npt.ArrayLike) -> np.ndarray:
+        """Cell centres ``(row, col)`` → the plot frame (metres from the bottom-left
+        corner, see the module docstring); fractional indices map linearly.
+
+        >>> import numpy as np
+        >>> Dem(np.zeros((4, 3))).cell_to_plot([[0, 0], [3, 2]]).tolist()
+        [[0.5, 3.5], [2.5, 0.5]]
+
+        Args:
+            cells: ``(row, col)`` pairs, shape ``(n, 2)`` or ``(2,)``.
+
+        Returns:
+            float64 ``(p, q)`` metres with the input's shape.
+
+        Raises:
+            InvalidInputError: the shape is not ``(n, 2)``/``(2,)`` or an index
+                is not finite.
+        """
+        rc = _as_pairs("cells", cells)
+        dx, dy = self._cell_size_m
+        rows = self.shape[0]
+        out = np.empty_like(rc)
+        out[..., 0] = (rc[..., 1] + 0.5) * dx
+        out[..., 1] = (rows - rc[..., 0] - 0.5) * dy
+        return out
+
+    def xy_to_plot(self, xy: npt.ArrayLike) -> np.ndarray:
+        """CRS ``(x, y)`` (a smoothed path, a route) → the plot frame, metres from
+        the bottom-left corner; on a geographic DEM degrees become metres.
+
+        >>> import numpy as np
+        >>> dem = Dem(np.zeros((4, 3)), cell_size_m=2.0, origin=(100.0, 50.0))
+        >>> dem.xy_to_plot([[101.0, 49.0], [105.0, 43.0]]).tolist()
+        [[1.0, 7.0], [5.0, 1.0]]
+
+        Args:
+            xy: ``(x, y)`` pairs in CRS units, shape ``(n, 2)`` or ``(2,)``.
+
+        Returns:
+            float64 ``(p, q)`` metres with the input's shape.
+
+        Raises:
+            InvalidInputError: the shape is not ``(n, 2)``/``(2,)`` or a
+                coordinate is not finite.
+        """
+        out = self.xy_to_local(xy)
+        out[..., 1] += self.shape[0] * self._cell_size_m[1]
+        return out
 
     def __repr__(self) -> str:
         rows, cols = self.shape

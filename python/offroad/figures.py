@@ -81,14 +81,6 @@ def _new_axes(ax: Axes | None) -> Axes:
     return new
 
 
-def _plot_xy(terrain: Terrain, xy: np.ndarray) -> np.ndarray:
-    """World (x, y) → the plots' frame (metres from the map's west and south edges)."""
-    x0, y0 = terrain.dem.origin
-    rows = terrain.shape[0]
-    dy = terrain.cell_size_m[1]
-    return np.column_stack([xy[:, 0] - x0, xy[:, 1] - (y0 - rows * dy)])
-
-
 def plot_route(
     terrain: Terrain,
     result: PlanResult,
@@ -101,24 +93,21 @@ def plot_route(
     """The route over the hillshaded map: searched cells (cyan forward, light blue
     backward), the grid path in red, the smoothed path in blue with its key nodes,
     start and goal markers."""
-    from offroad.plot import cells_to_plot_xy, plot_map
+    from offroad.plot import plot_map
 
     ax = _new_axes(ax)
     plot_map(terrain, ax, legend=False)
-    rows, cols = terrain.shape
-    dx, dy = terrain.cell_size_m
+    dem = terrain.dem
     if result.closed_by is not None and result.closed_by.any():
-        overlay = np.zeros((rows, cols, 4))
+        overlay = np.zeros((*terrain.shape, 4))
         overlay[(result.closed_by & 1) > 0] = _FORWARD
         overlay[result.closed_by == 2] = _BACKWARD
-        ax.imshow(
-            overlay, extent=(0, cols * dx, 0, rows * dy), origin="upper", interpolation="nearest"
-        )
+        ax.imshow(overlay, extent=dem.plot_extent, origin="upper", interpolation="nearest")
         ax.plot([], [], "s", color=_FORWARD[:3], label="searched cells")
-    path = cells_to_plot_xy(terrain, result.cells)
+    path = dem.cell_to_plot(result.cells)
     ax.plot(path[:, 0], path[:, 1], "-", color="red", lw=1.6, label=f"{result.planner} grid path")
     if smoothed is not None:
-        sxy = _plot_xy(terrain, smoothed.xy)
+        sxy = dem.xy_to_plot(smoothed.xy)
         ax.plot(
             sxy[:, 0],
             sxy[:, 1],
@@ -127,7 +116,7 @@ def plot_route(
             lw=2.0,
             label=f"smoothed ({smoothed.smoother})",
         )
-        key = cells_to_plot_xy(terrain, smoothed.key_cells)
+        key = dem.cell_to_plot(smoothed.key_cells)
         ax.plot(
             key[:, 0],
             key[:, 1],
@@ -140,7 +129,7 @@ def plot_route(
             label="filtered (key nodes)",
         )
     for cell, marker, name in ((result.cells[0], "o", "start"), (result.cells[-1], "*", "goal")):
-        ((x, y),) = cells_to_plot_xy(terrain, [cell])
+        x, y = dem.cell_to_plot(cell)
         ax.plot(x, y, marker, color="yellow", markersize=12, markeredgecolor="k", label=name)
     if title:
         ax.set_title(title)

@@ -6,9 +6,11 @@ function takes an optional ``ax`` and returns the axes it drew on; with
 :func:`write_layer_figures` never touches pyplot: it draws on standalone
 ``Figure`` objects rendered by Agg and writes each PNG atomically.
 
-Axes are in metres from the map's west and south edges (``x`` east, ``y``
-north), so a 50 m map spans 0…50 m; :func:`cells_to_plot_xy` maps ``(row, col)``
-cells (a path, a start) into that frame (D1: row 0 is the north edge).
+Axes are the plot frame of :mod:`offroad.dem`: metres from the map's west and
+south edges (``x`` east, ``y`` north), so a 50 m map spans 0…50 m;
+:meth:`Dem.cell_to_plot <offroad.dem.Dem.cell_to_plot>` and
+:meth:`Dem.xy_to_plot <offroad.dem.Dem.xy_to_plot>` map cells and CRS points
+into it.
 """
 
 from __future__ import annotations
@@ -18,7 +20,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import numpy.typing as npt
 
 from offroad._atomic import atomic_path
 from offroad.config import OBSTACLE_CODE, WATER_CODE
@@ -32,11 +33,9 @@ if TYPE_CHECKING:
 
 __all__ = [
     "SURFACE_COLOURS",
-    "cells_to_plot_xy",
     "plot_layer",
     "plot_map",
     "plot_surface_3d",
-    "world_to_plot_xy",
     "write_layer_figures",
 ]
 
@@ -70,48 +69,15 @@ _LAYER_STYLE: dict[str, tuple[str, str, str]] = {
 }
 
 
-def cells_to_plot_xy(terrain: Terrain, cells: npt.ArrayLike) -> np.ndarray:
-    """``(row, col)`` cells → ``(x, y)`` metres in the plots' frame (cell centres).
-
-    >>> import numpy as np
-    >>> from offroad import Terrain
-    >>> cells_to_plot_xy(Terrain(np.zeros((4, 3))), [[0, 0], [3, 2]]).tolist()
-    [[0.5, 3.5], [2.5, 0.5]]
-    """
-    rc = np.asarray(cells, dtype=np.float64)
-    if rc.ndim != 2 or rc.shape[1] != 2:
-        raise InvalidInputError(f"cells must have shape (n, 2), got {rc.shape}")
-    rows = terrain.shape[0]
-    dx, dy = terrain.cell_size_m
-    return np.stack([(rc[:, 1] + 0.5) * dx, (rows - rc[:, 0] - 0.5) * dy], axis=1)
-
-
-def world_to_plot_xy(terrain: Terrain, xy: npt.ArrayLike) -> np.ndarray:
-    """World ``(x, y)`` in the DEM's CRS (e.g. a smoothed path) → the plots' frame.
-
-    >>> import numpy as np
-    >>> from offroad import Dem, Terrain
-    >>> t = Terrain(Dem(np.zeros((4, 3)), cell_size_m=2.0, origin=(100.0, 50.0)))
-    >>> world_to_plot_xy(t, [[101.0, 49.0], [105.0, 43.0]]).tolist()
-    [[1.0, 7.0], [5.0, 1.0]]
-    """
-    pts = np.asarray(xy, dtype=np.float64)
-    if pts.ndim != 2 or pts.shape[1] != 2:
-        raise InvalidInputError(f"xy must have shape (n, 2), got {pts.shape}")
-    dem = terrain.dem
-    sx, sy = dem.crs_cell_size
-    x0, y0 = dem.origin
-    dx, dy = terrain.cell_size_m
-    rows = terrain.shape[0]
-    col = (pts[:, 0] - x0) / sx
-    row = (y0 - pts[:, 1]) / sy
-    return np.stack([col * dx, (rows - row) * dy], axis=1)
-
-
-def _extent(terrain: Terrain) -> tuple[float, float, float, float]:
+def _centre_axes(terrain: Terrain, step: int) -> tuple[np.ndarray, np.ndarray]:
+    """Plot-frame ``x`` of every ``step``-th column centre and ``y`` of every
+    ``step``-th row centre (a contour or surface grid)."""
     rows, cols = terrain.shape
-    dx, dy = terrain.cell_size_m
-    return (0.0, cols * dx, 0.0, rows * dy)
+    cs = np.arange(0, cols, step)
+    rs = np.arange(0, rows, step)
+    x = terrain.dem.cell_to_plot(np.column_stack([np.zeros_like(cs), cs]))[:, 0]
+    y = terrain.dem.cell_to_plot(np.column_stack([rs, np.zeros_like(rs)]))[:, 1]
+    return x, y
 
 
 def _new_axes(ax: Axes | None, **subplot_kw: Any) -> Axes:
@@ -175,12 +141,9 @@ def plot_map(
     cells dark and hatched, undulating cells dotted; optional start/goal markers."""
 
     ax = _new_axes(ax)
-    extent = _extent(terrain)
+    extent = terrain.dem.plot_extent
     ax.imshow(map_rgb(terrain), extent=extent, origin="upper", interpolation="nearest")
-    rows, cols = terrain.shape
-    dx, dy = terrain.cell_size_m
-    xs = (np.arange(cols) + 0.5) * dx
-    ys = (rows - np.arange(rows) - 0.5) * dy
+    xs, ys = _centre_axes(terrain, 1)
     hatched = _hatched(terrain)
     for mask, hatch, _ in hatched:
         if mask.any():
@@ -189,7 +152,7 @@ def plot_map(
             )
     for cell, marker, label in ((start, "o", "start"), (goal, "*", "goal")):
         if cell is not None:
-            ((x, y),) = cells_to_plot_xy(terrain, [cell])
+            x, y = terrain.dem.cell_to_plot(cell)
             ax.plot(x, y, marker, color="red", markersize=11, markeredgecolor="k", label=label)
     ax.set_xlim(extent[0], extent[1])
     ax.set_ylim(extent[2], extent[3])
@@ -244,7 +207,12 @@ def plot_layer(terrain: Terrain, name: str, ax: Axes | None = None) -> Axes:
         data = np.where(data > 0, data, vmin)
     ax = _new_axes(ax)
     img = ax.imshow(
-        data, extent=_extent(terrain), origin="upper", cmap=cmap, norm=norm, interpolation="nearest"
+        data,
+        extent=terrain.dem.plot_extent,
+        origin="upper",
+        cmap=cmap,
+        norm=norm,
+        interpolation="nearest",
     )
     bar = ax.figure.colorbar(img, ax=ax, shrink=0.85)
     label = title if unit in ("bool", "-") else f"{title} ({unit})"
@@ -267,9 +235,7 @@ def plot_surface_3d(terrain: Terrain, ax: Axes | None = None, *, max_cells: int 
         raise InvalidInputError("plot_surface_3d needs a 3-D axes (projection='3d')")
     rows, cols = terrain.shape
     step = max(1, int(np.ceil(max(rows, cols) / max_cells)))
-    dx, dy = terrain.cell_size_m
-    x = (np.arange(0, cols, step) + 0.5) * dx
-    y = (rows - np.arange(0, rows, step) - 0.5) * dy
+    x, y = _centre_axes(terrain, step)
     xx, yy = np.meshgrid(x, y)
     z = np.array(terrain.elevation[::step, ::step], dtype=np.float64)
     z[np.isnan(z)] = np.nanmin(z)
