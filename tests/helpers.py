@@ -8,7 +8,12 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
-#: The shared public benchmark data, beside the repository (read at test time, never copied).
+#: Test data kept in the repository; a test that needs them fails when they are missing.
+DATA = REPO / "tests" / "data"
+#: One MovingAI map with its scenarios, vendored (see its README for source and licence).
+MOVINGAI_VENDORED = DATA / "movingai"
+#: The shared public benchmark data beside the repository: an extra, read at test time when
+#: present and never copied; tests that use it skip when it is absent.
 SHARED = REPO.parent / "shared"
 MOVINGAI = SHARED / "benchmarks" / "movingai"
 
@@ -35,7 +40,7 @@ def random_terrain(
     )
 
 
-# --- An independent reference for the grid search (DESIGN D4, D10) -------------------------
+# --- An independent reference for the grid search (D4, D10 of docs/design.md) -------------
 
 EIGHT = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 LONG = [(dr, dc) for dr in range(-2, 3) for dc in range(-2, 3) if max(abs(dr), abs(dc)) == 2]
@@ -117,7 +122,8 @@ def dijkstra_reference(
 
 
 def check_path(terrain, result, long_moves: bool) -> None:
-    """Invariants of every found path (issue 3, item 7)."""
+    """Invariants of every found path: allowed moves only (one cell, or two with long
+    moves), no impassable or corner-cut cell crossed, and `terrain_cost` = Σ D4."""
     cells = [tuple(map(int, c)) for c in result.cells]
     imp = terrain.impassable
     for a, b in itertools.pairwise(cells):
