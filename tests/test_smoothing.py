@@ -88,11 +88,11 @@ def test_corner_in_a_one_cell_corridor_reports_a_violation():
 def test_staircase_turn_angles():
     t = offroad.Terrain(offroad.Dem(np.zeros((8, 8))))
     diag_then_straight = np.array([[0, 0], [1, 1], [2, 2], [2, 3], [2, 4]])
-    assert offroad.evaluate(t, diag_then_straight).max_turn_deg == pytest.approx(45.0, abs=1e-12)
+    assert offroad.evaluate_cells(t, diag_then_straight).max_turn_deg == pytest.approx(45.0, abs=1e-12)
     right_angle = np.array([[0, 0], [0, 1], [1, 1], [1, 2], [2, 2]])
-    assert offroad.evaluate(t, right_angle).max_turn_deg == pytest.approx(90.0, abs=1e-12)
+    assert offroad.evaluate_cells(t, right_angle).max_turn_deg == pytest.approx(90.0, abs=1e-12)
     straight = np.array([[3, 0], [3, 1], [3, 2]])
-    m = offroad.evaluate(t, straight)
+    m = offroad.evaluate_cells(t, straight)
     assert m.max_turn_deg == 0.0 and m.length_2d_m == pytest.approx(2.0)
 
 
@@ -108,7 +108,7 @@ def test_metrics_of_a_grid_path_match_the_plan(paper_scenarios):
     mw = offroad.evaluate(sc.terrain, r, risk_weight=0.5)
     assert mw.cost_j == pytest.approx(mw.terrain_cost + 0.5 * mw.risk, rel=1e-12)
     # World points give the same geometry as the cells they are centres of.
-    mp = offroad.evaluate(sc.terrain, r.xy.astype(float))
+    mp = offroad.evaluate_xy(sc.terrain, r.xy)
     assert mp.length_2d_m == pytest.approx(m.length_2d_m, rel=1e-12)
 
 
@@ -122,3 +122,24 @@ def test_smoothing_bad_input():
         offroad.smooth(t, np.array([[0, 0], [0, 4]]))
     with pytest.raises(offroad.UnknownNameError):
         offroad.smooth(t, np.array([[0, 0], [0, 1]]), smoother="spline")
+
+
+def test_evaluate_takes_results_and_says_what_arrays_hold():
+    t = offroad.Terrain(offroad.Dem(np.zeros((6, 6)), cell_size_m=(2.0, 3.0), origin=(100.0, 50.0)))
+    cells = np.array([[0, 0], [1, 1], [1, 2]])
+    by_cells = offroad.evaluate_cells(t, cells)
+    # (1,1) from (0,0) is hypot(2, 3) m, then one column: 2 m.
+    assert by_cells.length_2d_m == pytest.approx(np.hypot(2.0, 3.0) + 2.0, rel=1e-12)
+    by_xy = offroad.evaluate_xy(t, t.dem.cell_to_xy(cells))
+    assert by_xy.length_2d_m == pytest.approx(by_cells.length_2d_m, rel=1e-12)
+    # A bare array still works for one release, with a DeprecationWarning naming the call.
+    with pytest.warns(DeprecationWarning, match="evaluate_cells"):
+        assert offroad.evaluate(t, cells).length_2d_m == by_cells.length_2d_m
+    with pytest.warns(DeprecationWarning, match="evaluate_xy"):
+        offroad.evaluate(t, t.dem.cell_to_xy(cells))
+    with pytest.raises(offroad.InvalidInputError, match="PlanResult or a SmoothedPath"):
+        offroad.evaluate(t, "not a path")
+    with pytest.raises(offroad.InvalidInputError, match="n x 2"):
+        offroad.evaluate_xy(t, np.zeros((3, 3)))
+    with pytest.raises(offroad.InvalidInputError, match="finite"):
+        offroad.evaluate_xy(t, np.array([[0.0, np.nan]]))

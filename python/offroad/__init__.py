@@ -30,7 +30,7 @@ from offroad.errors import (
     UnknownNameError,
 )
 from offroad.io import load_dem, write_geotiff
-from offroad.metrics import PathMetrics, evaluate
+from offroad.metrics import PathMetrics, evaluate, evaluate_cells, evaluate_xy
 from offroad.planning import PLANNERS, PlanOptions, PlanResult, plan, plan_on_costmap
 from offroad.smoothing import SMOOTHERS, FilterParams, SmoothedPath, SmoothParams, Violation, smooth
 from offroad.terrain import LAYER_NAMES, Terrain
@@ -66,6 +66,8 @@ __all__ = [
     "Violation",
     "__version__",
     "evaluate",
+    "evaluate_cells",
+    "evaluate_xy",
     "load_dem",
     "plan",
     "plan_on_costmap",

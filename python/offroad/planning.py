@@ -13,18 +13,21 @@ from __future__ import annotations
 
 import dataclasses
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from offroad import _core
-from offroad.errors import InvalidInputError, InvalidParameterError
+from offroad.config import Vehicle
+from offroad.errors import InvalidInputError, InvalidParameterError, UnknownNameError
+from offroad.smoothing import SmoothedPath
+from offroad.smoothing import smooth as smooth_path
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
-    from offroad.config import Vehicle
     from offroad.terrain import Terrain
 
 #: The planner names, in the order of the paper's tables.
@@ -69,8 +72,6 @@ class PlanOptions:
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
             # The core raises the same error; checking here names it before any work.
-            from offroad.errors import UnknownNameError
-
             raise UnknownNameError(
                 f"unknown planner '{self.planner}'; choose one of: {', '.join(PLANNERS)}"
             )
@@ -83,17 +84,21 @@ class PlanResult:
     """A found path and how the search got there.
 
     `cells` is n×2 (row, col), start first; `xy` the cell centres in the DEM's
-    world coordinates. `cost_j` is the objective J (Σ D4 step cost +
-    risk_weight·Σ P·d), `terrain_cost` Σ D4, `search_nodes` the cells closed by
-    all searches (`forward_nodes` + `backward_nodes`). `closed` is the boolean
-    mask of closed cells (`closed_by`: 1 forward, 2 backward, 3 both).
-    `search_cost` is the cost the planner's own search accumulated (Euclidean
-    metres for astar-2d, the 3D cost for astar-3d, D4 for the TA planners).
+    CRS (metres from the raster's top-left corner, y up, for `plan_on_costmap`);
+    `length_m` the path's 2D length in metres on every DEM, geographic ones
+    included (it is measured with the cells' metre size, not from `xy`).
+    `cost_j` is the objective J (Σ D4 step cost + risk_weight·Σ P·d),
+    `terrain_cost` Σ D4, `search_nodes` the cells closed by all searches
+    (`forward_nodes` + `backward_nodes`). `closed` is the boolean mask of closed
+    cells (`closed_by`: 1 forward, 2 backward, 3 both). `search_cost` is the cost
+    the planner's own search accumulated (Euclidean metres for astar-2d, the 3D
+    cost for astar-3d, D4 for the TA planners).
     """
 
     planner: str
     cells: np.ndarray
     xy: np.ndarray
+    length_m: float
     search_nodes: int
     forward_nodes: int
     backward_nodes: int
@@ -107,9 +112,8 @@ class PlanResult:
     meeting_cell: tuple[int, int] | None
     closed_by: np.ndarray | None
     options: PlanOptions | None = None
-    found: bool = True
     key_cells: np.ndarray | None = None
-    smoothed: Any = None
+    smoothed: SmoothedPath | None = None
     times_ms: dict[str, float] = field(default_factory=dict)
 
     @property
@@ -123,17 +127,23 @@ class PlanResult:
         """Boolean mask of the cells closed by any search."""
         return None if self.closed_by is None else self.closed_by > 0
 
-    @property
-    def length_m(self) -> float:
-        """2D length of the grid path in metres."""
-        d = np.diff(self.xy, axis=0)
-        return float(np.hypot(d[:, 0], d[:, 1]).sum())
-
     def __repr__(self) -> str:
         return (
             f"PlanResult({self.planner}: {len(self.cells)} cells, {self.length_m:.2f} m, "
             f"J={self.cost_j:.2f}, {self.search_nodes} search nodes, {self.search_time_ms:.3f} ms)"
         )
+
+
+def path_length_m(cells: np.ndarray, cell_size_m: tuple[float, float]) -> float:
+    """2D length in metres of the polyline through the centres of `cells` (n×2 row, col)
+    on cells of `cell_size_m = (dx, dy)` metres.
+
+    >>> path_length_m(np.array([[0, 0], [1, 1], [1, 2]]), (3.0, 4.0))
+    8.0
+    """
+    dx, dy = cell_size_m
+    d = np.diff(np.asarray(cells, dtype=np.float64), axis=0)
+    return float(np.hypot(d[:, 1] * dx, d[:, 0] * dy).sum())
 
 
 def _cell(name: str, value: Any) -> tuple[int, int]:
@@ -149,50 +159,65 @@ def _cell(name: str, value: Any) -> tuple[int, int]:
         ) from None
 
 
-def options_from(planner: str, vehicle: Vehicle | None, options: dict[str, Any]) -> PlanOptions:
-    """A PlanOptions from keyword options; unknown names are a clear error."""
+def options_from(
+    planner: str | None,
+    vehicle: Vehicle | None,
+    options: dict[str, Any],
+    base: PlanOptions | None = None,
+) -> PlanOptions:
+    """The PlanOptions of a call: `base` (or the defaults) with `options` (keyword
+    overrides, `PlanOptions` field names) and `planner` replaced. Unknown names are
+    a clear error. Without an explicit `safety_distance_m` (in `options` or a given
+    `base`) the vehicle's half width is the D8 safety distance.
+    """
     names = {f.name for f in dataclasses.fields(PlanOptions)}
     unknown = sorted(set(options) - names)
     if unknown:
         raise InvalidParameterError(
             f"unknown plan option(s) {', '.join(unknown)}; known: {', '.join(sorted(names - {'planner'}))}"
         )
-    if vehicle is not None and "safety_distance_m" not in options:
-        options = {**options, "safety_distance_m": vehicle.width_m / 2.0}
-    return PlanOptions(planner=planner, **options)
+    if base is not None and not isinstance(base, PlanOptions):
+        raise InvalidParameterError(
+            f"options must be an offroad.PlanOptions, got {type(base).__name__}"
+        )
+    changes = dict(options)
+    if planner is not None:
+        changes["planner"] = planner
+    if vehicle is not None and base is None and "safety_distance_m" not in changes:
+        changes["safety_distance_m"] = vehicle.width_m / 2.0
+    return dataclasses.replace(base if base is not None else PlanOptions(), **changes)
 
 
 def plan(
     terrain: Terrain,
     start: tuple[int, int],
     goal: tuple[int, int],
-    planner: str = "ta-bvns",
+    planner: str | None = None,
     *,
+    options: PlanOptions | None = None,
     vehicle: Vehicle | None = None,
     smooth: bool = False,
     smoother: str = "bezier",
-    **options: Any,
+    **overrides: Any,
 ) -> PlanResult:
     """Plans a path from `start` to `goal` ((row, col) cells) on `terrain`.
 
-    `planner` is one of `PLANNERS`; `options` are `PlanOptions` fields. With
-    `smooth=True` the result also holds the filtered key cells and the smoothed
-    path (`result.smoothed`, see `offroad.smooth`), and `times_ms` the time of
-    each stage.
+    `planner` is one of `PLANNERS` (default: `options.planner`, else "ta-bvns");
+    `options` a `PlanOptions`, and `overrides` replace its fields by name
+    (`plan(t, a, b, "optimal", max_time_ms=50)`). With `smooth=True` the result
+    also holds the filtered key cells and the smoothed path (`result.smoothed`,
+    see `offroad.smooth`), and `times_ms` the time of each stage.
     """
-    from offroad.config import Vehicle as _Vehicle
-
-    vehicle = _Vehicle() if vehicle is None else vehicle
-    opts = options_from(planner, vehicle, options)
+    vehicle = Vehicle() if vehicle is None else vehicle
+    opts = options_from(planner, vehicle, overrides, base=options)
     t = terrain
     raw = _core.plan(t, _cell("start", start), _cell("goal", goal), opts)
-    result = _result(raw, opts, t.dem.cell_to_xy(raw["cells"]))
+    cells = raw["cells"]
+    result = _result(raw, opts, t.dem.cell_to_xy(cells), path_length_m(cells, t.cell_size_m))
     result.times_ms["search"] = result.search_time_ms
     result.times_ms["layers"] = t.build_time_ms
     if smooth:
-        from offroad.smoothing import smooth as _smooth
-
-        sp = _smooth(t, result, vehicle=vehicle, smoother=smoother)
+        sp = smooth_path(t, result, vehicle=vehicle, smoother=smoother)
         result.smoothed = sp
         result.key_cells = sp.key_cells
         result.times_ms["filter"] = sp.filter_time_ms
@@ -200,12 +225,15 @@ def plan(
     return result
 
 
-def _result(raw: dict[str, Any], opts: PlanOptions, xy: np.ndarray) -> PlanResult:
+def _result(
+    raw: Mapping[str, Any], opts: PlanOptions, xy: np.ndarray, length_m: float
+) -> PlanResult:
     mc = raw["meeting_cell"]
     return PlanResult(
         planner=opts.planner,
         cells=raw["cells"],
         xy=xy,
+        length_m=length_m,
         search_nodes=raw["search_nodes"],
         forward_nodes=raw["forward_nodes"],
         backward_nodes=raw["backward_nodes"],
@@ -222,25 +250,45 @@ def _result(raw: dict[str, Any], opts: PlanOptions, xy: np.ndarray) -> PlanResul
     )
 
 
+def _cell_size_pair(value: float | tuple[float, float]) -> tuple[float, float]:
+    try:
+        pair = (float(value), float(value)) if np.ndim(value) == 0 else tuple(map(float, value))  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        pair = ()
+    if len(pair) != 2 or not all(np.isfinite(v) and v > 0 for v in pair):
+        raise InvalidParameterError(
+            f"cell_size_m must be a finite number > 0 or a (dx, dy) pair of them, got {value!r}"
+        )
+    return pair[0], pair[1]
+
+
 def plan_on_costmap(
     cost: ArrayLike,
     start: tuple[int, int],
     goal: tuple[int, int],
     corner_cutting: bool = False,
     *,
+    cell_size_m: float | tuple[float, float] = 1.0,
     max_expansions: int | None = None,
     max_time_ms: float | None = None,
     record_closed: bool = True,
     parallel: bool = False,
 ) -> PlanResult:
-    """Exact least-cost path on your own cost raster.
+    """Exact least-cost path on your own cost raster (cost per metre of each cell).
 
-    Edge cost `d · (c_a + c_b) / 2` with d = 1 or √2 cells (scikit-image
-    `MCP_Geometric`'s model); NaN or inf blocks a cell; a negative cost is an
-    error. Without `corner_cutting` a diagonal move needs both orthogonal cells
-    open. `cost_j` is the path's total cost; `xy` is (col + 0.5, -(row + 0.5)).
+    Edge cost `d · (c_a + c_b) / 2` with d the move's length in metres
+    (`cell_size_m`, a number or `(dx, dy)`, as scikit-image's `sampling`; 1 m
+    cells by default, so d = 1 or √2: `MCP_Geometric`'s model); NaN or inf blocks
+    a cell; a negative cost is an error. Without `corner_cutting` a diagonal move
+    needs both orthogonal cells open. `cost_j` is the path's total cost,
+    `length_m` its length in metres; `xy` is the cell centres in metres from the
+    raster's top-left corner, y up: `((col + 0.5)·dx, -(row + 0.5)·dy)`.
     `parallel=True` searches large rasters from both ends on two threads (see
     `PlanOptions`).
+
+    >>> r = plan_on_costmap(np.ones((5, 5)), (0, 0), (4, 4), cell_size_m=2.0)
+    >>> round(r.length_m, 4), round(r.cost_j, 4)
+    (11.3137, 11.3137)
     """
     a = np.asarray(cost)
     if a.ndim != 2 or a.shape[0] == 0 or a.shape[1] == 0:
@@ -248,6 +296,7 @@ def plan_on_costmap(
     if not np.issubdtype(a.dtype, np.number) or np.iscomplexobj(a):
         raise InvalidInputError(f"cost must be a real numeric array, got dtype {a.dtype}")
     a = np.ascontiguousarray(a, dtype=np.float64)
+    dx, dy = _cell_size_pair(cell_size_m)
     opts = PlanOptions(
         planner="optimal",
         max_expansions=max_expansions,
@@ -255,11 +304,13 @@ def plan_on_costmap(
         record_closed=record_closed,
         parallel=bool(parallel),
     )
+    # TRANSITION: the binding's cell_size_m argument lands with the Rust restructuring.
+    extra = () if (dx, dy) == (1.0, 1.0) else ((dx, dy),)
     raw = _core.plan_on_costmap(
-        a, _cell("start", start), _cell("goal", goal), bool(corner_cutting), opts
+        a, _cell("start", start), _cell("goal", goal), bool(corner_cutting), opts, *extra
     )
     cells = raw["cells"]
-    xy = np.column_stack([cells[:, 1] + 0.5, -(cells[:, 0] + 0.5)]).astype(np.float64)
-    result = _result(raw, opts, xy)
+    xy = np.column_stack([(cells[:, 1] + 0.5) * dx, -(cells[:, 0] + 0.5) * dy]).astype(np.float64)
+    result = _result(raw, opts, xy, path_length_m(cells, (dx, dy)))
     result.planner = "costmap"
     return result

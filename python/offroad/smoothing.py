@@ -17,10 +17,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from offroad import _core
+from offroad.config import Vehicle
 from offroad.errors import InvalidInputError
 
 if TYPE_CHECKING:
-    from offroad.config import Vehicle
     from offroad.terrain import Terrain
 
 #: The smoother names.
@@ -100,24 +100,6 @@ class SmoothedPath:
         )
 
 
-def local_to_world(dem: Any, local: np.ndarray) -> np.ndarray:
-    """Core-frame metres (origin at the top-left corner, y up) → the DEM's world coordinates.
-
-    The core works in metres; a DEM whose CRS is in other units (degrees, feet) scales back."""
-    (dx, dy), (cx, cy) = dem.cell_size_m, dem.crs_cell_size
-    x0, y0 = dem.origin
-    return np.column_stack([x0 + local[:, 0] * (cx / dx), y0 + local[:, 1] * (cy / dy)])
-
-
-def world_to_local(dem: Any, xy: np.ndarray) -> np.ndarray:
-    """The inverse of `local_to_world`."""
-    (dx, dy), (cx, cy) = dem.cell_size_m, dem.crs_cell_size
-    x0, y0 = dem.origin
-    return np.ascontiguousarray(
-        np.column_stack([(xy[:, 0] - x0) * (dx / cx), (xy[:, 1] - y0) * (dy / cy)])
-    )
-
-
 def path_cells(path: Any) -> np.ndarray:
     """The n×2 int64 cells of a PlanResult or an array of (row, col)."""
     cells = getattr(path, "cells", path)
@@ -141,15 +123,13 @@ def smooth(
     smooth_params: SmoothParams | None = None,
 ) -> SmoothedPath:
     """Filters and smooths a grid path (a `PlanResult` or n×2 cells) on `terrain`."""
-    from offroad.config import Vehicle as _Vehicle
-
-    vehicle = _Vehicle() if vehicle is None else vehicle
+    vehicle = Vehicle() if vehicle is None else vehicle
     filter_params = FilterParams() if filter_params is None else filter_params
     smooth_params = SmoothParams() if smooth_params is None else smooth_params
     cells = path_cells(result)
     t = terrain
     raw = _core.smooth_path(t, cells, vehicle, smoother, filter_params, smooth_params)
-    xy = local_to_world(t.dem, np.column_stack([raw["x"], raw["y"]]))
+    xy = t.dem.local_to_xy(np.column_stack([raw["x"], raw["y"]]))
     return SmoothedPath(
         smoother=smoother,
         xy=xy,
