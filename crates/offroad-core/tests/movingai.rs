@@ -1,13 +1,19 @@
 //! `MovingAI` grid benchmarks (Sturtevant 2012): `astar-2d` on a unit-cost flat
 //! view and `plan_on_costmap` on a unit-cost raster must find the published
 //! `optimal_length` (8-connected, √2 diagonals, no corner cutting) within 1e-4.
-//! The maps live in `shared/benchmarks/movingai/` next to the repository; the
-//! test prints a note and passes when they are absent.
+//!
+//! The map `arena2` is vendored in `tests/data/movingai/` of the repository and
+//! always checked: missing files fail the test. The three 512 × 512 maps of
+//! `../shared/benchmarks/movingai/` beside the repository are an extra; their
+//! test prints why it checked nothing when that folder is absent.
+
+mod common;
 
 use std::path::{Path, PathBuf};
 
+use common::Map;
 use offroad_core::planners::{plan, plan_on_costmap, PlanOptions, PlannerKind};
-use offroad_core::{CellSize, GridShape, TerrainView};
+use offroad_core::GridShape;
 
 /// A parsed `.map`: row-major blocked mask.
 struct GridMap {
@@ -23,12 +29,23 @@ struct Scenario {
     optimal: f64,
 }
 
-fn root() -> PathBuf {
+/// The vendored data, inside the repository.
+fn vendored() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/movingai")
+}
+
+/// The larger shared set, beside the repository.
+fn shared() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/benchmarks/movingai")
 }
 
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("MovingAI data missing or unreadable: {}: {e}", path.display()))
+}
+
 fn read_map(path: &Path) -> GridMap {
-    let text = std::fs::read_to_string(path).unwrap();
+    let text = read(path);
     let mut lines = text.lines().map(|l| l.trim_end_matches('\r'));
     let mut height = 0;
     let mut width = 0;
@@ -46,13 +63,13 @@ fn read_map(path: &Path) -> GridMap {
         assert_eq!(line.len(), width, "{}", path.display());
         blocked.extend(line.bytes().map(|b| !matches!(b, b'.' | b'G' | b'S')));
     }
-    assert_eq!(blocked.len(), height * width);
+    assert_eq!(blocked.len(), height * width, "{}", path.display());
     GridMap { shape: GridShape::new(height, width), blocked }
 }
 
 fn read_scenarios(path: &Path) -> Vec<Scenario> {
-    let text = std::fs::read_to_string(path).unwrap();
-    text.lines()
+    read(path)
+        .lines()
         .skip(1)
         .map(|l| l.trim_end_matches('\r'))
         .filter(|l| !l.is_empty())
@@ -84,43 +101,61 @@ fn spread(scen: &[Scenario], per_map: usize) -> Vec<&Scenario> {
     picked
 }
 
-#[test]
-fn movingai_optimal_lengths() {
-    let dir = root();
-    if !dir.is_dir() {
-        println!("note: {} not found; MovingAI check skipped", dir.display());
-        return;
-    }
-    let maps = ["dao/arena2", "maze/maze512-1-0", "random/random512-10-0", "room/8room_000"];
+/// Checks about `per_map` scenarios of the map `dir/name.map` with both
+/// searches; returns how many.
+fn check_map(dir: &Path, name: &str, per_map: usize) -> usize {
+    let map = read_map(&dir.join(format!("{name}.map")));
+    let scen = read_scenarios(&dir.join(format!("{name}.map.scen")));
+    let mut open = Map::open(map.shape.rows, map.shape.cols);
+    open.blocked.clone_from(&map.blocked);
+    let view = open.view();
+    let cost: Vec<f64> = map.blocked.iter().map(|&b| if b { f64::INFINITY } else { 1.0 }).collect();
     let opts = PlanOptions { planner: PlannerKind::Astar2d, record_closed: false, ..PlanOptions::default() };
     let mut checked = 0;
-    for name in maps {
-        let map = read_map(&dir.join(format!("{name}.map")));
-        let scen = read_scenarios(&dir.join(format!("{name}.map.scen")));
-        let n = map.shape.len();
-        let (zero, one) = (vec![0.0; n], vec![1.0; n]);
-        let cell = CellSize::square(1.0).unwrap();
-        let view = TerrainView::new(map.shape, cell, &zero, &zero, &map.blocked, &one, &zero, &zero).unwrap();
-        let cost: Vec<f64> = map.blocked.iter().map(|&b| if b { f64::INFINITY } else { 1.0 }).collect();
-        // Long maze and room paths close most of the map: fewer of them, so the
-        // debug-mode test stays within seconds.
-        let per_map = if name.starts_with("maze") || name.starts_with("room") { 16 } else { 36 };
-        for s in spread(&scen, per_map) {
-            let a = plan(&view, s.start, s.goal, &opts).unwrap();
-            let len: f64 = a.cells.windows(2).map(|w| cell.dist_m(w[0], w[1])).sum();
-            assert!(
-                (len - s.optimal).abs() < 1e-4,
-                "{name} {:?}->{:?}: astar-2d {len} vs {}",
-                s.start,
-                s.goal,
-                s.optimal
-            );
-            assert!((a.terrain_cost - s.optimal).abs() < 1e-4);
-            let c = plan_on_costmap(&cost, map.shape, s.start, s.goal, false, &opts).unwrap();
-            assert!((c.cost_j - s.optimal).abs() < 1e-4, "{name}: costmap {} vs {}", c.cost_j, s.optimal);
-            checked += 1;
-        }
+    for s in spread(&scen, per_map) {
+        let a = plan(&view, s.start, s.goal, &opts).unwrap();
+        let len: f64 = a.cells.windows(2).map(|w| view.cell.dist_m(w[0], w[1])).sum();
+        assert!(
+            (len - s.optimal).abs() < 1e-4,
+            "{name} {:?}->{:?}: astar-2d {len} vs {}",
+            s.start,
+            s.goal,
+            s.optimal
+        );
+        assert!((a.terrain_cost - s.optimal).abs() < 1e-4);
+        let c = plan_on_costmap(&cost, map.shape, s.start, s.goal, false, &opts).unwrap();
+        assert!((c.cost_j - s.optimal).abs() < 1e-4, "{name}: costmap {} vs {}", c.cost_j, s.optimal);
+        checked += 1;
     }
-    println!("MovingAI: {checked} scenarios matched their optimal length");
-    assert!(checked >= 100);
+    checked
+}
+
+#[test]
+fn vendored_arena2_optimal_lengths() {
+    let checked = check_map(&vendored(), "arena2", 36);
+    println!("MovingAI arena2 (vendored): {checked} scenarios matched their optimal length");
+    assert!(checked >= 50, "only {checked} scenarios checked");
+}
+
+#[test]
+#[should_panic(expected = "MovingAI data missing")]
+fn missing_data_fail_the_check() {
+    check_map(&vendored(), "no-such-map", 1);
+}
+
+#[test]
+fn shared_maps_optimal_lengths() {
+    let dir = shared();
+    if !dir.is_dir() {
+        println!("note: {} not found: the extra MovingAI maps are not checked", dir.display());
+        return;
+    }
+    // Long maze and room paths close most of the map: fewer of them, so the
+    // debug-mode test stays within seconds.
+    let checked: usize = ["maze/maze512-1-0", "random/random512-10-0", "room/8room_000"]
+        .into_iter()
+        .map(|name| check_map(&dir, name, if name.starts_with("random") { 36 } else { 16 }))
+        .sum();
+    println!("MovingAI shared maps: {checked} scenarios matched their optimal length");
+    assert!(checked >= 100, "only {checked} scenarios checked");
 }
