@@ -1,13 +1,11 @@
-"""The bad-input matrix of docs/errors.md: one test per row (API, file loaders, CLI).
+"""The bad-input matrix of docs/errors.md: one test per row (API, ESRI ASCII files, CLI);
+the GeoTIFF, .npy/.npz and missing-file rows are tested in tests/test_io.py.
 
 Every bad input raises one `offroad.OffroadError` subclass with a message naming the
 problem; the CLI prints one line on stderr and exits 2 (bad input) or 1 (no path).
 """
 
 from __future__ import annotations
-
-import warnings
-from pathlib import Path
 
 import numpy as np
 import offroad
@@ -254,30 +252,9 @@ def test_a_panic_in_the_core_becomes_internal_error() -> None:
 
 
 # ------------------------------------------------------------------ files
-
-
-def _tif(path: Path, data: np.ndarray, transform, crs, **kw) -> Path:
-    import rasterio
-    from rasterio.errors import NotGeoreferencedWarning
-
-    count = 1 if data.ndim == 2 else data.shape[0]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", NotGeoreferencedWarning)
-        with rasterio.open(
-            path,
-            "w",
-            driver="GTiff",
-            height=data.shape[-2],
-            width=data.shape[-1],
-            count=count,
-            dtype=data.dtype.name,
-            crs=crs,
-            transform=transform,
-            **kw,
-        ) as dst:
-            dst.write(data if data.ndim == 3 else data[None])
-    return path
-
+# The GeoTIFF rows (corrupt, truncated, rotated or sheared, multi-band, integer with nodata,
+# near a pole), the missing file and the corrupt .npy/.npz are tested with the other loader
+# tests in tests/test_io.py; the ESRI ASCII rows of the matrix are here.
 
 ASC = "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n"
 
@@ -298,9 +275,6 @@ FILE_ROWS = [
         b"ncols 60000 nrows 60000 xllcorner 0 yllcorner 0 cellsize 1 1 2",
         "expected 60000 × 60000 = 3600000000 values, found 2",
     ),
-    ("npy corrupt", "a.npy", b"\x93NUMPY garbage", "not a readable .npy"),
-    ("npz corrupt", "a.npz", b"PK\x03\x04 broken", "not a readable .npz"),
-    ("tif corrupt", "a.tif", b"II*\x00 not a tiff", "not a readable raster"),
 ]
 
 
@@ -313,73 +287,6 @@ def test_bad_files(tmp_path, row, name, content, match) -> None:
     with pytest.raises(offroad.InvalidInputError, match=match) as info:
         offroad.load_dem(p)
     assert str(info.value).startswith(str(p))
-
-
-def test_missing_file(tmp_path) -> None:
-    with pytest.raises(offroad.InvalidInputError, match="no such file"):
-        offroad.load_dem(tmp_path / "nope.tif")
-
-
-def test_truncated_geotiff(tmp_path) -> None:
-    from rasterio.transform import Affine
-
-    _tif(
-        tmp_path / "f.tif", np.random.default_rng(0).normal(size=(64, 64)), Affine.identity(), None
-    )
-    raw = (tmp_path / "f.tif").read_bytes()
-    (tmp_path / "t.tif").write_bytes(raw[: len(raw) // 3])
-    with pytest.raises(offroad.InvalidInputError, match=r"t\.tif"):
-        offroad.load_dem(tmp_path / "t.tif")
-
-
-@pytest.mark.parametrize(
-    ("kind", "match"),
-    [("rotated", "rotated or sheared"), ("sheared", "rotated or sheared")],
-)
-def test_rotated_or_sheared_geotiff(tmp_path, kind, match) -> None:
-    from rasterio.transform import Affine
-
-    t = Affine.rotation(10.0) if kind == "rotated" else Affine.shear(5.0, 0.0)
-    _tif(tmp_path / "r.tif", Z, t @ Affine.scale(1.0, -1.0), "EPSG:32614")
-    with pytest.raises(offroad.InvalidInputError, match=match):
-        offroad.load_dem(tmp_path / "r.tif")
-
-
-def test_multiband_raster_reads_band_one(tmp_path) -> None:
-    from rasterio.transform import Affine
-
-    data = np.stack([Z + 1.0, Z + 2.0, Z + 3.0])
-    _tif(tmp_path / "m.tif", data, Affine(1, 0, 0, 0, -1, 6), None)
-    np.testing.assert_array_equal(offroad.load_dem(tmp_path / "m.tif").elevation, Z + 1.0)
-
-
-def test_integer_raster_with_nodata(tmp_path) -> None:
-    from rasterio.transform import Affine
-
-    data = np.arange(36, dtype=np.int16).reshape(6, 6)
-    _tif(tmp_path / "i.tif", data, Affine(2, 0, 0, 0, -2, 12), "EPSG:32633", nodata=7)
-    dem = offroad.load_dem(tmp_path / "i.tif")
-    assert np.isnan(dem.elevation[1, 1]) and np.isnan(dem.elevation).sum() == 1
-    assert Terrain(dem).impassable[1, 1]
-
-
-def test_geographic_crs_near_a_pole(tmp_path) -> None:
-    from offroad.io import metres_per_degree
-    from rasterio.transform import Affine
-
-    deg = 1.0 / 1200.0  # 3 arc-seconds; rows centred on 89.9° N
-    t = Affine(deg, 0.0, 0.0, 0.0, -deg, 89.9 + 3 * deg)
-    _tif(tmp_path / "pole.tif", Z, t, "EPSG:4326")
-    dem = offroad.load_dem(tmp_path / "pole.tif")
-    lon_m, lat_m = metres_per_degree(89.9)
-    assert dem.cell_size_m == pytest.approx((deg * lon_m, deg * lat_m), rel=1e-9)
-    assert dem.cell_size_m[0] == pytest.approx(0.162, abs=1e-3)  # cos φ shrinks dx
-    assert Terrain(dem).shape == (6, 6)
-    # At 89.9999° N a degree of longitude is 0.19 m: dx = 0.16 mm, far below ρ = 20 m.
-    t = Affine(deg, 0.0, 0.0, 0.0, -deg, 89.9999 + 3 * deg)
-    _tif(tmp_path / "pole2.tif", Z, t, "EPSG:4326")
-    with pytest.raises(offroad.TooLargeError, match="potential radius"):
-        Terrain(offroad.load_dem(tmp_path / "pole2.tif"))
 
 
 # ------------------------------------------------------------------ CLI

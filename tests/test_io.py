@@ -1,4 +1,7 @@
-"""DEM I/O: .npy/.npz/.asc/GeoTIFF round trips, nodata, CRS handling, atomic writes, errors."""
+"""DEM I/O: .npy/.npz/.asc/GeoTIFF round trips, nodata, CRS handling, atomic writes, errors.
+
+The GeoTIFF and .npy/.npz rows of the bad-input matrix (docs/errors.md) are tested here.
+"""
 
 from __future__ import annotations
 
@@ -9,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import rasterio
-from offroad import Dem, InvalidInputError, load_dem, write_geotiff
+from offroad import Dem, InvalidInputError, Terrain, TooLargeError, load_dem, write_geotiff
 from offroad.io import metres_per_degree, read_asc, write_asc
 from rasterio.errors import NotGeoreferencedWarning
 from rasterio.transform import Affine
@@ -186,6 +189,9 @@ def test_integer_raster_with_nodata(tmp_path: Path) -> None:
     assert dem.elevation.dtype == np.float64
     np.testing.assert_array_equal(dem.elevation, [[1, 2, 3], [4, np.nan, 6]])
     assert dem.cell_size_m == (10.0, 10.0)
+    # nodata → NaN → impassable, and only there.
+    impassable = Terrain(dem).impassable
+    assert impassable[1, 1] and impassable.sum() == 1
 
 
 def test_multiband_uses_band_one(tmp_path: Path) -> None:
@@ -218,6 +224,23 @@ def test_geographic_crs_gets_metre_cells_and_keeps_degrees(tmp_path: Path) -> No
     with rasterio.open(tmp_path / "out.tif") as src:
         assert src.crs.is_geographic
         assert tuple(src.transform)[:6] == pytest.approx(tuple(t)[:6], rel=1e-15)
+
+
+def test_geographic_crs_near_a_pole(tmp_path: Path) -> None:
+    z = np.zeros((6, 6))
+    deg = 1.0 / 1200.0  # 3 arc-seconds; rows centred on 89.9° N
+    t = Affine(deg, 0.0, 0.0, 0.0, -deg, 89.9 + 3 * deg)
+    _tif(tmp_path / "pole.tif", z, t, "EPSG:4326")
+    dem = load_dem(tmp_path / "pole.tif")
+    lon_m, lat_m = metres_per_degree(89.9)
+    assert dem.cell_size_m == pytest.approx((deg * lon_m, deg * lat_m), rel=1e-9)
+    assert dem.cell_size_m[0] == pytest.approx(0.162, abs=1e-3)  # cos φ shrinks dx
+    assert Terrain(dem).shape == (6, 6)
+    # At 89.9999° N a degree of longitude is 0.19 m: dx = 0.16 mm, far below ρ = 20 m.
+    t = Affine(deg, 0.0, 0.0, 0.0, -deg, 89.9999 + 3 * deg)
+    _tif(tmp_path / "pole2.tif", z, t, "EPSG:4326")
+    with pytest.raises(TooLargeError, match="potential radius"):
+        Terrain(load_dem(tmp_path / "pole2.tif"))
 
 
 def test_projected_feet_are_converted_to_metres(tmp_path: Path) -> None:
@@ -259,17 +282,19 @@ def test_missing_file_names_the_path(tmp_path: Path, name: str) -> None:
     ("name", "content", "match"),
     [
         ("x.tif", b"this is not a tiff", "not a readable raster"),
+        ("x.tif", b"II*\x00 not a tiff", "not a readable raster"),  # a TIFF header, then junk
         ("x.txt", b"hello", "not a readable raster"),
         ("x.npy", b"\x93NUMPY garbage", "not a readable .npy"),
         ("x.npz", b"PK\x03\x04 broken zip", "not a readable .npz"),
     ],
+    ids=["tif", "tif header only", "txt", "npy", "npz"],
 )
 def test_corrupt_files_raise(tmp_path: Path, name: str, content: bytes, match: str) -> None:
     p = tmp_path / name
     p.write_bytes(content)
     with pytest.raises(InvalidInputError, match=match) as info:
         load_dem(p)
-    assert str(p) in str(info.value)
+    assert str(info.value).startswith(str(p))
 
 
 def test_truncated_geotiff_raises(tmp_path: Path) -> None:
@@ -328,7 +353,7 @@ def _paper_slope_percent(z: np.ndarray, dx: float, dy: float) -> np.ndarray:
 
 def test_jacksboro_dem_loads_with_metre_cells_and_builds_layers(tmp_path: Path) -> None:
     from matplotlib import cbook
-    from offroad import LAYER_NAMES, Terrain
+    from offroad import LAYER_NAMES
 
     src = cbook.get_sample_data("jacksboro_fault_dem.npz")
     elevation = np.asarray(src["elevation"])  # int16 metres, row 0 north
@@ -362,7 +387,7 @@ def test_jacksboro_dem_loads_with_metre_cells_and_builds_layers(tmp_path: Path) 
 
 
 def test_write_layers_writes_every_layer_georeferenced(tmp_path: Path) -> None:
-    from offroad import LAYER_NAMES, Terrain
+    from offroad import LAYER_NAMES
     from offroad.io import write_layers
 
     z = RNG.normal(10.0, 1.0, size=(6, 7))
