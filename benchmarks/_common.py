@@ -1,10 +1,12 @@
 """Shared helpers of the benchmark scripts: run metadata, memory, workers, JSON.
 
-STYLE habit 10: every raw result records the seed, the git commit, the host and
-the CPU; measuring (the bench_*.py scripts) is separate from building tables
-(`tables.py`). Peak memory is measured in a fresh subprocess per case with
-`resource.getrusage(RUSAGE_SELF).ru_maxrss`, after the inputs are loaded from a
-.npy file so that generating them leaves no high-water mark behind.
+Every raw result records the seed, the git commit, the host and the CPU, so each
+number can be traced to the run and the machine that produced it; measuring (the
+bench_*.py scripts) is separate from building tables (`tables.py`), so a table can
+be rebuilt or changed without measuring again. Peak memory is measured in a fresh
+subprocess per case with `resource.getrusage(RUSAGE_SELF).ru_maxrss`, after the
+inputs are loaded from a .npy file so that generating them leaves no high-water
+mark behind.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Benchmark: build every terrain layer of 1024², 2048², 4096² DEMs (issue "Foundation").
+"""Benchmark: time and peak memory of building every terrain layer of 1024², 2048², 4096² DEMs.
 
 Targets: 4096² in ≤ 3 s, 4096²/1024² time ≤ 20×, peak memory ≤ 96 B/cell for
 4096², and ≥ 3× faster than the same layers in numpy/scipy — which are computed

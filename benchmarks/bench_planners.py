@@ -1,4 +1,4 @@
-"""Benchmark: the planners on the paper maps, and exact search against peers (issue "Planners").
+"""Benchmark: search time, nodes and memory of the planners, and of exact search against peers.
 
 (a) Every planner on the three paper maps (50, 100, 200 m): search time (the
     core's, median and mean ± std of 30 runs, D15), search nodes, cost. Checked

@@ -1,4 +1,4 @@
-"""Paper check (issue "Smoothing", item 8): steering angle before and after smoothing.
+"""Paper check: the steering angle before and after node filtering and smoothing.
 
 On the three paper scenarios (50, 100, 200 m), the raw `ta-bvns` path's max
 steering angle in the paper's reading (D13: the max turn angle at a grid
