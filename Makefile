@@ -28,11 +28,12 @@ test: install ## Install, then run the whole test suite (cargo test, pytest, a s
 	$(MAKE) --no-print-directory fuzz-smoke
 
 .PHONY: lint
-lint: ## cargo fmt --check, clippy -D warnings, ruff
+lint: ## cargo fmt --check, clippy -D warnings, ruff, mypy
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets --quiet -- -D warnings
 	$(PYTHON) -m ruff check python tests benchmarks
 	$(PYTHON) -m ruff format --check python tests benchmarks
+	$(PYTHON) -m mypy
 
 .PHONY: bench
 bench: install ## Run the benchmarks (measure and print; results under benchmarks/results/)
@@ -40,10 +41,8 @@ bench: install ## Run the benchmarks (measure and print; results under benchmark
 	$(PYTHON) benchmarks/bench_planners.py
 
 .PHONY: paper
-paper: install ## Regenerate docs/paper/ (Tables 2-4, Fig. 5-12) and its copy docs/paper-results.md
+paper: install ## Regenerate docs/paper/ (Tables 2-4, Fig. 5-12; docs/paper-results.md links to it)
 	offroad paper --out docs/paper
-	$(PYTHON) -c "import json; from offroad import paper; d = json.load(open('docs/paper/paper-results.json')); \
-	paper.write_results_markdown(d['rows'], d['meta'], 'docs/paper-results.md', figures_dir='docs/paper')"
 
 .PHONY: clean
 clean: ## Remove build artefacts

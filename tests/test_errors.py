@@ -214,22 +214,22 @@ def test_bad_path_to_smooth(flat, cells, match) -> None:
 # ------------------------------------------------------------------ memory and internal errors
 
 
-def test_a_dem_too_large_for_memory_is_refused_before_allocating(monkeypatch) -> None:
+def test_a_dem_over_the_memory_budget_is_refused_before_allocating(monkeypatch) -> None:
     from offroad import terrain as terrain_mod
 
-    monkeypatch.setattr(terrain_mod, "_available_memory_bytes", lambda: 1 << 30)
     monkeypatch.setattr(terrain_mod._core, "terrain_bytes_estimate", lambda r, c: 5 << 30)
-    with pytest.raises(offroad.TooLargeError, match=r"needs about 5\.0 GiB .* only 1\.0 GiB"):
-        Terrain(Dem(Z))
+    with pytest.raises(offroad.TooLargeError, match=r"needs about 5\.0 GiB .* budget of 1\.0 GiB"):
+        Terrain(Dem(Z), memory_budget_gb=1.0)
+    Terrain(Dem(Z))  # no budget, no check: the machine's memory is not read
+    with pytest.raises(offroad.InvalidParameterError, match="memory_budget_gb"):
+        Terrain(Dem(Z), memory_budget_gb=0)
 
 
-def test_the_real_estimate_refuses_a_huge_shape_without_allocating(monkeypatch) -> None:
+def test_the_real_estimate_refuses_a_huge_shape_without_allocating() -> None:
     from offroad import _core
-    from offroad import terrain as terrain_mod
 
     # 10^6 x 10^6 cells: the estimate alone (75 B per cell) is 75 TB.
     assert _core.terrain_bytes_estimate(10**6, 10**6) > 7 * 10**13
-    monkeypatch.setattr(terrain_mod, "_available_memory_bytes", lambda: 8 << 30)
 
     class Huge(Dem):  # a DEM that claims a huge shape without holding it
         __slots__ = ()
@@ -239,7 +239,7 @@ def test_the_real_estimate_refuses_a_huge_shape_without_allocating(monkeypatch) 
             return (10**6, 10**6)
 
     with pytest.raises(offroad.TooLargeError, match="1000000 x 1000000 DEM"):
-        Terrain(Huge(Z))
+        Terrain(Huge(Z), memory_budget_gb=8.0)
 
 
 def test_a_panic_in_the_core_becomes_internal_error() -> None:

@@ -1,8 +1,81 @@
 # Type stubs of the native module offroad._core (crates/offroad-py).
-from typing import Any
+# The dicts the functions return are TypedDicts named after what they hold;
+# `tests/test_stubs.py` runs mypy.stubtest against the built module (the
+# TypedDicts and private aliases exist for the type checker only).
+from typing import Any, Literal, TypedDict, type_check_only
 
 import numpy as np
 import numpy.typing as npt
+
+_SmootherName = Literal["bezier", "g2"]
+_ViolationKind = Literal["curvature", "clearance", "cost", "collision"]
+
+@type_check_only
+class TerrainLayers(TypedDict):
+    slope_percent: npt.NDArray[np.float64]
+    theta: npt.NDArray[np.float64]
+    impassable: npt.NDArray[np.bool_]
+    surface: npt.NDArray[np.uint8]
+    rolling_resistance: npt.NDArray[np.float64]
+    surface_cost: npt.NDArray[np.float64]
+    slope_penalty: npt.NDArray[np.float64]
+    sigma: npt.NDArray[np.float64]
+    roughness: npt.NDArray[np.float64]
+    undulating: npt.NDArray[np.bool_]
+    potential: npt.NDArray[np.float64]
+
+@type_check_only
+class RawPlan(TypedDict):
+    cells: npt.NDArray[np.int64]
+    search_nodes: int
+    forward_nodes: int
+    backward_nodes: int
+    pushes: int
+    reopenings: int
+    cost_j: float
+    terrain_cost: float
+    risk: float
+    search_cost: float
+    meeting_cell: tuple[int, int] | None
+    search_time_ms: float
+    closed_by: npt.NDArray[np.uint8] | None
+
+@type_check_only
+class RawSmoothed(TypedDict):
+    key_cells: npt.NDArray[np.int64]
+    x: npt.NDArray[np.float64]
+    y: npt.NDArray[np.float64]
+    z: npt.NDArray[np.float64]
+    heading: npt.NDArray[np.float64]
+    curvature: npt.NDArray[np.float64]
+    s: npt.NDArray[np.float64]
+    feasible: bool
+    violations: list[tuple[int, _ViolationKind, float, float]]
+    filter_time_ms: float
+    smooth_time_ms: float
+
+@type_check_only
+class RawMetrics(TypedDict):
+    length_2d_m: float
+    length_3d_m: float
+    max_slope_percent: float
+    max_turn_deg: float
+    max_curvature: float
+    max_steering_deg: float
+    terrain_cost: float
+    cost_j: float
+    risk: float
+    min_clearance_m: float
+    profile_s: npt.NDArray[np.float64]
+    profile_kappa: npt.NDArray[np.float64]
+
+@type_check_only
+class RawAsc(TypedDict):
+    cell_size: tuple[float, float]
+    lower_left: tuple[float, float]
+    origin: tuple[float, float]
+    nodata: float | None
+    values: npt.NDArray[np.float64]
 
 __version__: str
 __all__ = [
@@ -48,6 +121,8 @@ class GoalBlockedError(PlanningError): ...
 class NoPathError(PlanningError): ...
 class PlannerTimeoutError(PlanningError): ...
 
+# Config objects are read by field name (`offroad.config`, `offroad.planning`,
+# `offroad.smoothing` dataclasses, or any object with the same attributes).
 def validate_cost_params(obj: Any) -> None: ...
 def validate_vehicle(obj: Any) -> None: ...
 def core_defaults_debug() -> list[tuple[str, str]]: ...
@@ -60,40 +135,40 @@ def build_terrain(
     surface: npt.NDArray[np.uint8] | None = None,
     rolling_resistance: npt.NDArray[np.float64] | None = None,
     obstacles: npt.NDArray[np.bool_] | None = None,
-) -> dict[str, npt.NDArray[Any]]: ...
+) -> TerrainLayers: ...
 def terrain_bytes_estimate(rows: int, cols: int) -> int: ...
 def plan(
     terrain: Any,
     start: tuple[int, int],
     goal: tuple[int, int],
     options: Any,
-) -> dict[str, Any]: ...
+) -> RawPlan: ...
 def plan_on_costmap(
     cost: npt.NDArray[np.float64],
     start: tuple[int, int],
     goal: tuple[int, int],
     corner_cutting: bool,
     options: Any,
-) -> dict[str, Any]: ...
+) -> RawPlan: ...
 def smooth_path(
     terrain: Any,
     cells: npt.NDArray[np.int64],
     vehicle: Any,
-    smoother: str,
+    smoother: _SmootherName,
     filter_params: Any,
     smooth_params: Any,
-) -> dict[str, Any]: ...
+) -> RawSmoothed: ...
 def evaluate_cells(
     terrain: Any,
     cells: npt.NDArray[np.int64],
     vehicle: Any,
     risk_weight: float,
-) -> dict[str, Any]: ...
+) -> RawMetrics: ...
 def evaluate_points(
     terrain: Any,
     points: npt.NDArray[np.float64],
     vehicle: Any,
     risk_weight: float,
-) -> dict[str, Any]: ...
-def parse_asc(data: bytes) -> dict[str, Any]: ...
+) -> RawMetrics: ...
+def parse_asc(data: bytes) -> RawAsc: ...
 def _panic_for_tests() -> None: ...

@@ -15,14 +15,14 @@ import dataclasses
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal, get_args
 
 import numpy as np
 
 from offroad import _core
 from offroad.config import Vehicle
 from offroad.errors import InvalidInputError, InvalidParameterError, UnknownNameError
-from offroad.smoothing import SmoothedPath
+from offroad.smoothing import SmoothedPath, SmootherName
 from offroad.smoothing import smooth as smooth_path
 
 if TYPE_CHECKING:
@@ -30,8 +30,10 @@ if TYPE_CHECKING:
 
     from offroad.terrain import Terrain
 
+#: A planner name (for type checkers).
+PlannerName = Literal["astar-2d", "astar-3d", "ta-astar", "ta-bvns", "optimal"]
 #: The planner names, in the order of the paper's tables.
-PLANNERS: tuple[str, ...] = ("astar-2d", "astar-3d", "ta-astar", "ta-bvns", "optimal")
+PLANNERS: tuple[PlannerName, ...] = get_args(PlannerName)
 
 
 @dataclass(frozen=True)
@@ -52,7 +54,7 @@ class PlanOptions:
     exact ties, the path may vary from run to run, so it is off by default.
     """
 
-    planner: str = "ta-bvns"
+    planner: PlannerName = "ta-bvns"
     alpha: float = 0.1
     beta: float = 0.75
     gamma: float = 0.15
@@ -192,12 +194,12 @@ def plan(
     terrain: Terrain,
     start: tuple[int, int],
     goal: tuple[int, int],
-    planner: str | None = None,
+    planner: PlannerName | None = None,
     *,
     options: PlanOptions | None = None,
     vehicle: Vehicle | None = None,
     smooth: bool = False,
-    smoother: str = "bezier",
+    smoother: SmootherName = "bezier",
     **overrides: Any,
 ) -> PlanResult:
     """Plans a path from `start` to `goal` ((row, col) cells) on `terrain`.

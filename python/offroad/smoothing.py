@@ -12,7 +12,7 @@ True
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal, get_args
 
 import numpy as np
 
@@ -23,8 +23,10 @@ from offroad.errors import InvalidInputError
 if TYPE_CHECKING:
     from offroad.terrain import Terrain
 
+#: A smoother name (for type checkers).
+SmootherName = Literal["bezier", "g2"]
 #: The smoother names.
-SMOOTHERS: tuple[str, ...] = ("bezier", "g2")
+SMOOTHERS: tuple[SmootherName, ...] = get_args(SmootherName)
 
 
 @dataclass(frozen=True)
@@ -75,7 +77,7 @@ class SmoothedPath:
     every check; otherwise `violations` lists them.
     """
 
-    smoother: str
+    smoother: SmootherName
     xy: np.ndarray
     z: np.ndarray
     heading: np.ndarray
@@ -118,7 +120,7 @@ def smooth(
     terrain: Terrain,
     result: Any,
     vehicle: Vehicle | None = None,
-    smoother: str = "bezier",
+    smoother: SmootherName = "bezier",
     filter_params: FilterParams | None = None,
     smooth_params: SmoothParams | None = None,
 ) -> SmoothedPath:

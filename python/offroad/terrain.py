@@ -19,12 +19,11 @@ import numpy as np
 
 from offroad import _core
 from offroad.config import CostParams
-from offroad.errors import InvalidInputError, TooLargeError
+from offroad.dem import Dem
+from offroad.errors import InvalidInputError, InvalidParameterError, TooLargeError
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
-
-    from offroad.dem import Dem
 
 #: The layers a Terrain holds, in the order of the paper (all of `dem.shape`).
 LAYER_NAMES: tuple[str, ...] = (
@@ -41,17 +40,6 @@ LAYER_NAMES: tuple[str, ...] = (
     "undulating",
     "potential",
 )
-
-
-def _available_memory_bytes() -> int | None:
-    try:
-        with open("/proc/meminfo", encoding="ascii") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        return None
-    return None
 
 
 def _as_grid(
@@ -92,6 +80,9 @@ class Terrain:
         The cost model's parameters.
     seed:
         Seed of the sampled `f_r`.
+    memory_budget_gb:
+        Refuse (`TooLargeError`, before allocating) a DEM whose layers the core
+        estimates to need more than this many GiB; `None` = no budget.
 
     Every layer is a read-only numpy array of `dem.shape`: see `LAYER_NAMES`.
     """
@@ -104,9 +95,9 @@ class Terrain:
         obstacles: ArrayLike | None = None,
         params: CostParams | None = None,
         seed: int = 0,
+        *,
+        memory_budget_gb: float | None = None,
     ) -> None:
-        from offroad.dem import Dem
-
         if not isinstance(dem, Dem):
             dem = Dem(np.asarray(dem, dtype=np.float64))
         params = CostParams() if params is None else params
@@ -117,13 +108,17 @@ class Terrain:
         if not isinstance(seed, int | np.integer) or not 0 <= int(seed) < 2**64:
             raise InvalidInputError(f"seed must be an integer in [0, 2**64), got {seed!r}")
         rows, cols = dem.shape
-        need = _core.terrain_bytes_estimate(rows, cols)
-        avail = _available_memory_bytes()
-        if avail is not None and need > avail:
-            raise TooLargeError(
-                f"a {rows} x {cols} DEM needs about {need / 2**30:.1f} GiB to build its layers, "
-                f"but only {avail / 2**30:.1f} GiB of memory is available"
-            )
+        if memory_budget_gb is not None:
+            if not (isinstance(memory_budget_gb, int | float) and memory_budget_gb > 0):
+                raise InvalidParameterError(
+                    f"memory_budget_gb must be a number > 0, got {memory_budget_gb!r}"
+                )
+            need = _core.terrain_bytes_estimate(rows, cols)
+            if need > memory_budget_gb * 2**30:
+                raise TooLargeError(
+                    f"a {rows} x {cols} DEM needs about {need / 2**30:.1f} GiB to build its "
+                    f"layers, over the memory budget of {memory_budget_gb:.1f} GiB"
+                )
         shape = (rows, cols)
         t0 = time.perf_counter()
         layers = _core.build_terrain(
@@ -143,9 +138,11 @@ class Terrain:
         self.dem = dem
         self.params = params
         self.seed = int(seed)
-        for a in layers.values():
+        self._layers: dict[str, np.ndarray] = {"elevation": dem.elevation}
+        for name, a in layers.items():
+            assert isinstance(a, np.ndarray)
             a.setflags(write=False)
-        self._layers: dict[str, np.ndarray] = {"elevation": dem.elevation, **layers}
+            self._layers[name] = a
 
     # The layers, as properties so they are documented and read-only.
     @property
