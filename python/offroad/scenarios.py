@@ -259,14 +259,11 @@ def _generate(
 
 
 def _rough_impassable(inputs: dict[str, np.ndarray]) -> np.ndarray:
-    """A conservative impassability estimate before the core builds the layers.
-
-    Paper slope (D2, 1 m cells, replicated edges) above 40 %, water or trees.
-    """
-    z = np.pad(inputs["elevation"], 1, mode="edge")
-    fx = (z[:-2, 2:] + z[1:-1, 2:] + z[2:, 2:] - z[:-2, :-2] - z[1:-1, :-2] - z[2:, :-2]) / 6
-    fy = (z[:-2, :-2] + z[:-2, 1:-1] + z[:-2, 2:] - z[2:, :-2] - z[2:, 1:-1] - z[2:, 2:]) / 6
-    steep = 100 * np.hypot(fx, fy) > CostParams().max_gradeability_percent - 1.0
+    """A conservative impassability estimate before the scenario's own layers are
+    built: the core's paper slope (D2, 1 m cells) within 1 % of the gradeability
+    limit, water or trees."""
+    slope = Terrain(inputs["elevation"]).slope_percent
+    steep = slope > CostParams().max_gradeability_percent - 1.0
     return steep | (inputs["surface"] == WATER_CODE) | inputs["obstacles"]
 
 
