@@ -5,7 +5,7 @@ from __future__ import annotations
 import offroad
 from offroad import demo
 
-from .test_figures import png_size
+from .test_plot import png_size
 
 
 def test_demo_writes_files_and_prints_table(tmp_path):

@@ -9,6 +9,7 @@ import jsonschema
 import offroad
 import pytest
 from offroad import paper, routes
+from offroad.paper import measure
 
 ROW_FIELDS = {
     "map_size_m",
@@ -105,7 +106,7 @@ def test_nondeterminism_is_caught(results):
     m = results.maps[50]
     other = m.plans["astar-3d"]
     with pytest.raises(offroad.InternalError):
-        paper._same_plan(m.plans["ta-bvns"], other)
+        measure._same_plan(m.plans["ta-bvns"], other)
 
 
 def test_progress_counts_every_run():

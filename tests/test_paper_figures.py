@@ -1,38 +1,26 @@
-"""offroad.figures: panels take and return an ax, every figure is a valid non-empty PNG."""
+"""offroad.paper.figures: panels take and return an ax, every figure is a valid
+non-empty PNG; the deprecated offroad.figures forwards to the new homes."""
 
 from __future__ import annotations
 
-import struct
+from pathlib import Path
 
 import numpy as np
-import offroad
 import pytest
-from offroad import figures, paper
+from matplotlib.figure import Figure
+from offroad import InvalidInputError, paper, plot
+from offroad.paper import figures
+from offroad.paper.measure import PaperResults
 
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-
-
-def png_size(path) -> tuple[int, int]:
-    """(width, height) from the IHDR chunk, after checking the signature."""
-    data = path.read_bytes()
-    assert data[:8] == PNG_SIGNATURE, path
-    assert data[12:16] == b"IHDR"
-    return struct.unpack(">II", data[16:24])
+from .test_plot import png_size
 
 
 @pytest.fixture(scope="module")
-def results():
+def results() -> PaperResults:
     return paper.measure_paper(runs=1, sizes=(50,))
 
 
-@pytest.fixture(scope="module")
-def route():
-    sc = offroad.scenarios.paper(50)
-    r = offroad.plan(sc.terrain, sc.start, sc.goal, planner="ta-bvns", smooth=True)
-    return sc, r
-
-
-def test_write_figures_all_pngs(results, tmp_path):
+def test_write_figures_all_pngs(results: PaperResults, tmp_path: Path) -> None:
     import matplotlib.pyplot as plt
 
     before = len(plt.get_fignums())
@@ -45,65 +33,50 @@ def test_write_figures_all_pngs(results, tmp_path):
     assert not list(tmp_path.glob(".*.tmp"))  # atomic writes leave no temp file
 
 
-def test_write_route_figure(route, tmp_path):
-    sc, r = route
-    p = figures.write_route_figure(tmp_path / "sub" / "route.png", sc.terrain, r, r.smoothed)
-    w, h = png_size(p)
-    assert w > 400 and h > 400
-
-
-def test_plot_route_draws_on_the_given_ax(route):
-    from matplotlib.figure import Figure
-
-    sc, r = route
-    fig = Figure()
-    ax = fig.add_subplot()
-    assert figures.plot_route(sc.terrain, r, r.smoothed, ax=ax) is ax
-    labels = ax.get_legend_handles_labels()[1]
-    for lab in (
-        "searched cells",
-        "ta-bvns grid path",
-        "smoothed (bezier)",
-        "filtered (key nodes)",
-        "start",
-        "goal",
-    ):
-        assert lab in labels
-    # The grid path line goes through every cell centre in the plots' frame.
-    (line,) = [ln for ln in ax.get_lines() if ln.get_label() == "ta-bvns grid path"]
-    xy = np.column_stack(line.get_data())
-    assert np.allclose(xy, sc.terrain.dem.cell_to_plot(r.cells))
-    # Searched cells: an RGBA overlay with exactly the closed cells coloured.
-    overlay = ax.get_images()[-1].get_array()
-    assert overlay.shape == (*sc.terrain.shape, 4)
-    assert int((np.asarray(overlay)[..., 3] > 0).sum()) == int(r.closed.sum())
-
-
-def test_plot_route_without_closed_cells(route):
-    from matplotlib.figure import Figure
-
-    sc, _ = route
-    r = offroad.plan(sc.terrain, sc.start, sc.goal, planner="ta-astar", record_closed=False)
-    ax = Figure().add_subplot()
-    figures.plot_route(sc.terrain, r, ax=ax)
-    assert "searched cells" not in ax.get_legend_handles_labels()[1]
-
-
-def test_plot_efficiency_and_curvature_return_ax(results):
-    from matplotlib.figure import Figure
-
+def test_plot_efficiency_returns_ax(results: PaperResults) -> None:
     ax = Figure().add_subplot()
     assert figures.plot_efficiency(results.rows, ax) is ax
     assert len(ax.patches) == len(results.rows)  # one bar per row
-    assert [round(p.get_height(), 12) for p in ax.patches] == [
+    assert [round(p.get_height(), 12) for p in ax.patches] == [  # type: ignore[attr-defined]
         round(r["time_ms_mean"], 12) for r in results.rows
     ]
+
+
+def test_planner_panels_show_each_map(results: PaperResults) -> None:
     ax = Figure().add_subplot()
-    s = np.array([0.0, 1.0, 2.0, 3.0])
-    k = np.array([0.0, -0.3, np.inf, 0.1])
-    assert figures.plot_curvature([("raw", s, k, False)], ax, limit=0.15) is ax
-    limit = [ln for ln in ax.get_lines() if ln.get_label().startswith("limit")]
-    assert limit and limit[0].get_ydata()[0] == 0.15
-    (raw,) = [ln for ln in ax.get_lines() if ln.get_label() == "raw"]
-    y = raw.get_ydata()
-    assert y[1] == 0.3 and y[2] == pytest.approx(ax.get_ylim()[1] / 1.02)  # |κ|; ∞ drawn at the top
+    figures.plot_planner_panels(results, "optimal", [ax])
+    r = results.maps[50].plans["optimal"]
+    assert ax.get_title() == f"(a) 50 m × 50 m map: {r.search_nodes:,} nodes, {r.length_m:.1f} m"
+    with pytest.raises(InvalidInputError, match="1 maps need 1 axes, got 2"):
+        figures.plot_planner_panels(results, "optimal", [ax, Figure().add_subplot()])
+
+
+def test_curvature_panels_draw_three_raw_paths_and_the_smoothed_one(
+    results: PaperResults,
+) -> None:
+    ax = Figure().add_subplot()
+    figures.plot_curvature_panels(results, [ax])
+    labels = [ln.get_label() for ln in ax.get_lines()]
+    for lab in ("astar-3d (raw)", "ta-astar (raw)", "ta-bvns (raw)", "ta-bvns smoothed"):
+        assert lab in labels
+    (smoothed,) = [ln for ln in ax.get_lines() if ln.get_label() == "ta-bvns smoothed"]
+    np.testing.assert_array_equal(
+        np.asarray(smoothed.get_ydata()), np.abs(results.maps[50].smoothed.curvature)
+    )
+
+
+def test_offroad_figures_is_a_deprecated_forward() -> None:
+    from offroad import figures as old
+
+    for name, home in (
+        ("plot_route", plot),
+        ("write_route_figure", plot),
+        ("plot_curvature", plot),
+        ("FIGURES", figures),
+        ("plot_efficiency", figures),
+        ("write_figures", figures),
+    ):
+        with pytest.warns(DeprecationWarning, match=f"use {home.__name__}.{name}"):
+            assert getattr(old, name) is getattr(home, name)
+    with pytest.raises(AttributeError, match="no attribute 'nope'"):
+        _ = old.nope

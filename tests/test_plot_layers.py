@@ -1,4 +1,4 @@
-"""Layer plots: every function takes and returns an axes; figures are valid PNGs."""
+"""offroad.plot_layers: every function takes and returns an axes; figures are valid PNGs."""
 
 from __future__ import annotations
 
@@ -12,8 +12,8 @@ matplotlib.use("Agg")
 
 from matplotlib.colors import LogNorm, to_rgb
 from matplotlib.figure import Figure
-from offroad import InvalidInputError, Terrain, figures
-from offroad import plot as P
+from offroad import InvalidInputError, Terrain
+from offroad import plot_layers as P
 from offroad.scenarios import paper
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -111,42 +111,8 @@ def test_write_layer_figures_writes_valid_pngs(terrain: Terrain, tmp_path: Path)
     assert plt.get_fignums() == []  # no pyplot figures left open
 
 
-def _line(ax: object, label: str) -> np.ndarray:
-    (line,) = [ln for ln in ax.get_lines() if ln.get_label() == label]  # type: ignore[attr-defined]
-    return np.column_stack(line.get_data())
+def test_offroad_plot_re_exports_the_layer_maps() -> None:
+    from offroad import plot
 
-
-def test_route_on_a_geographic_dem_is_drawn_in_metres() -> None:
-    """On an EPSG:4326 DEM the smoothed route (CRS degrees) and the grid path (cells)
-    land on the same metres of the map: the route is not collapsed into a corner."""
-    from offroad import Dem, plan
-
-    rng = np.random.default_rng(3)
-    dem = Dem(
-        rng.normal(0.0, 0.05, (30, 40)),
-        cell_size_m=(9.3, 11.1),
-        origin=(-97.5, 33.2),
-        crs="EPSG:4326",
-        crs_cell_size=1e-4,
-    )
-    t = Terrain(dem)
-    r = plan(t, (3, 3), (26, 36), smooth=True)
-    assert r.smoothed is not None
-    ax = _axes()
-    assert figures.plot_route(t, r, r.smoothed, ax) is ax
-    grid = _line(ax, "ta-bvns grid path")
-    smoothed = _line(ax, "smoothed (bezier)")
-    # The grid path goes through the cell centres: (c + 0.5)·9.3 m, (30 − r − 0.5)·11.1 m.
-    np.testing.assert_allclose(grid[0], [3.5 * 9.3, 26.5 * 11.1], rtol=0, atol=1e-9)
-    np.testing.assert_allclose(grid[-1], [36.5 * 9.3, 3.5 * 11.1], rtol=0, atol=1e-9)
-    # The smoothed route starts and ends on the same centres and spans the same extent.
-    np.testing.assert_allclose(smoothed[[0, -1]], grid[[0, -1]], rtol=0, atol=1e-6)
-    np.testing.assert_allclose(
-        [smoothed.min(axis=0), smoothed.max(axis=0)],
-        [grid.min(axis=0), grid.max(axis=0)],
-        rtol=0,
-        atol=1e-6,
-    )
-    left, right, bottom, top = dem.plot_extent
-    assert (left, bottom) == (0.0, 0.0) and ax.get_xlim() == pytest.approx((0.0, right))
-    assert right == pytest.approx(40 * 9.3) and top == pytest.approx(30 * 11.1)
+    for name in P.__all__:
+        assert getattr(plot, name) is getattr(P, name), name

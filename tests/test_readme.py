@@ -1,4 +1,4 @@
-"""The README's examples run as written (STYLE habit 8)."""
+"""The README's examples run as written, so the first thing a reader tries works."""
 
 import re
 import subprocess

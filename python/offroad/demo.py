@@ -3,15 +3,24 @@
 Every planner on the same map, TA-BVNS-A* and the exact optimum filtered and
 smoothed with both smoothers, a table of the honest metrics (D13) and the figures: the terrain
 layers (`offroad.plot.write_layer_figures`) and one route figure per row
-(`offroad.figures.write_route_figure`).
+(`offroad.plot.write_route_figure`). The command line is `offroad.cli.demo`.
 """
 
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
+
+from offroad import scenarios
+from offroad.config import Vehicle
+from offroad.metrics import evaluate
+from offroad.paper.measure import path_row
+from offroad.planning import PLANNERS, PlanResult, plan
+from offroad.plot import write_layer_figures, write_route_figure
+from offroad.smoothing import SMOOTHERS, SmoothedPath, smooth
 
 
 def _num(fmt: str) -> Callable[[Any], str]:
@@ -54,23 +63,19 @@ def format_table(rows: Sequence[dict[str, Any]]) -> list[str]:
 
 
 def run_demo(
-    out_dir: Path, size_m: int = 200, seed: int = 0, out: Callable[[str], None] = print
+    out_dir: str | os.PathLike[str],
+    size_m: int = 200,
+    seed: int = 0,
+    out: Callable[[str], None] = print,
 ) -> int:
     """Plans the paper scenario of `size_m` with every planner, smooths TA-BVNS-A*
     with both smoothers, prints the table through `out` and writes the layer and
     route figures to `out_dir`. Returns the exit status (0)."""
-    from offroad import figures, plot, scenarios
-    from offroad.config import Vehicle
-    from offroad.metrics import evaluate
-    from offroad.paper import path_row
-    from offroad.planning import PLANNERS, plan
-    from offroad.smoothing import SMOOTHERS, smooth
-
-    out_dir = Path(out_dir)
+    target = Path(out_dir)
     sc = scenarios.paper(size_m, seed=seed)
     terrain = sc.terrain
     vehicle = Vehicle()
-    out_dir.mkdir(parents=True, exist_ok=True)
+    target.mkdir(parents=True, exist_ok=True)
     r, c = terrain.shape
     out(f"scenario {sc.name}: {r} x {c} cells, start {sc.start}, goal {sc.goal}")
     out(f"layers built in {terrain.build_time_ms:.1f} ms")
@@ -78,7 +83,8 @@ def run_demo(
     out("  " + ", ".join(f"{k} {v:.1%}" for k, v in fr.items() if v > 0))
     plans = {p: plan(terrain, sc.start, sc.goal, planner=p, vehicle=vehicle) for p in PLANNERS}
     opt_j = evaluate(terrain, plans["optimal"], vehicle=vehicle).cost_j
-    rows, routes = [], []
+    rows: list[dict[str, Any]] = []
+    routes: list[tuple[str, PlanResult, SmoothedPath | None]] = []
     for p, res in plans.items():
         rows.append(path_row(size_m, p, sc, res, opt_j, vehicle, times_ms=[res.search_time_ms]))
         routes.append((f"route_{p}.png", res, None))
@@ -99,9 +105,9 @@ def run_demo(
         "for raw paths, atan(L*kappa_max) for smoothed ones"
     )
     out("")
-    written = plot.write_layer_figures(terrain, out_dir)
-    for name, res, sp in routes:
-        written.append(figures.write_route_figure(out_dir / name, terrain, res, sp))
-    for p in written:
-        out(f"wrote {p}")
+    written = write_layer_figures(terrain, target)
+    for name, res, route_sp in routes:
+        written.append(write_route_figure(target / name, terrain, res, route_sp))
+    for path in written:
+        out(f"wrote {path}")
     return 0

@@ -1,10 +1,10 @@
 """DEM input and layer output: ``.npy``, ``.npz``, ESRI ASCII grid and GeoTIFF (D1).
 
-The only module that imports rasterio (STYLE habit 7), and only inside the
-functions that need it. Every failure to read raises
-:class:`~offroad.errors.InvalidInputError` naming the path; every write is atomic
-(a temporary file in the target directory, then ``os.replace``), so a failed
-write never leaves a half-written file behind.
+The only module that imports rasterio, and only inside the functions that need
+it, so that ``import offroad`` stays light and works without GDAL. Every failure
+to read raises :class:`~offroad.errors.InvalidInputError` naming the path; every
+write is atomic (a temporary file in the target directory, then ``os.replace``),
+so a failed write never leaves a half-written file behind.
 
 Formats read by :func:`load_dem`, chosen by the file suffix:
 
@@ -32,7 +32,6 @@ import warnings
 import zipfile
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
@@ -41,9 +40,7 @@ from offroad import _core
 from offroad._atomic import atomic_path
 from offroad.dem import Dem
 from offroad.errors import InvalidInputError
-
-if TYPE_CHECKING:
-    from offroad.terrain import Terrain
+from offroad.terrain import LAYER_NAMES, Terrain
 
 __all__ = [
     "load_dem",
@@ -327,8 +324,6 @@ def write_layers(terrain: Terrain, out_dir: str | os.PathLike[str]) -> list[Path
     Float layers that hold NaN (nodata elevation, ``f_r`` on water/obstacles) get
     NaN as their nodata value; ``out_dir`` is created if needed.
     """
-    from offroad.terrain import LAYER_NAMES
-
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []

@@ -1,10 +1,11 @@
 """Figures of the terrain layers, drawn as the paper draws its maps (Fig. 5-8).
 
-The only module that imports matplotlib (STYLE habit 7), lazily. Every plotting
-function takes an optional ``ax`` and returns the axes it drew on; with
-``ax=None`` it makes a new figure through pyplot (for interactive use).
-:func:`write_layer_figures` never touches pyplot: it draws on standalone
-``Figure`` objects rendered by Agg and writes each PNG atomically.
+matplotlib is imported inside the functions only, so that ``import offroad``
+stays light. Every plotting function takes an optional ``ax`` and returns the
+axes it drew on; with ``ax=None`` it makes a new figure through pyplot (for
+interactive use). :func:`write_layer_figures` never touches pyplot: it draws on
+standalone ``Figure`` objects rendered by Agg and writes each PNG atomically.
+Routes and curves drawn over these maps are in :mod:`offroad.plot`.
 
 Axes are the plot frame of :mod:`offroad.dem`: metres from the map's west and
 south edges (``x`` east, ``y`` north), so a 50 m map spans 0…50 m;
@@ -16,23 +17,24 @@ into it.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from offroad._atomic import atomic_path
+from offroad._figure import new_axes, new_figure, save_png
 from offroad.config import OBSTACLE_CODE, WATER_CODE
 from offroad.errors import InvalidInputError
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
-    from matplotlib.figure import Figure
 
     from offroad.terrain import Terrain
 
 __all__ = [
     "SURFACE_COLOURS",
+    "map_rgb",
     "plot_layer",
     "plot_map",
     "plot_surface_3d",
@@ -52,6 +54,8 @@ SURFACE_COLOURS: dict[int, str] = {
     OBSTACLE_CODE: "#1f4a1c",
 }
 _UNKNOWN_COLOUR = "#d98cd9"
+#: Size in inches of a figure made for ``ax=None``.
+_FIGSIZE = (7.0, 6.0)
 
 #: Label, unit and colour map of each layer :func:`plot_layer` draws.
 _LAYER_STYLE: dict[str, tuple[str, str, str]] = {
@@ -78,15 +82,6 @@ def _centre_axes(terrain: Terrain, step: int) -> tuple[np.ndarray, np.ndarray]:
     x = terrain.dem.cell_to_plot(np.column_stack([np.zeros_like(cs), cs]))[:, 0]
     y = terrain.dem.cell_to_plot(np.column_stack([rs, np.zeros_like(rs)]))[:, 1]
     return x, y
-
-
-def _new_axes(ax: Axes | None, **subplot_kw: Any) -> Axes:
-    if ax is not None:
-        return ax
-    import matplotlib.pyplot as plt
-
-    _, new = plt.subplots(figsize=(7, 6), subplot_kw=subplot_kw or None)
-    return new
 
 
 def _hillshade(terrain: Terrain) -> np.ndarray:
@@ -140,7 +135,7 @@ def plot_map(
     (dirt green, gravel grey, sand yellow), water blue, trees dark green, too-steep
     cells dark and hatched, undulating cells dotted; optional start/goal markers."""
 
-    ax = _new_axes(ax)
+    ax = new_axes(ax, _FIGSIZE)
     extent = terrain.dem.plot_extent
     ax.imshow(map_rgb(terrain), extent=extent, origin="upper", interpolation="nearest")
     xs, ys = _centre_axes(terrain, 1)
@@ -205,7 +200,7 @@ def plot_layer(terrain: Terrain, name: str, ax: Axes | None = None) -> Axes:
         vmin = max(float(positive.min()) if positive.size else 1.0, vmax * 1e-9)
         norm = LogNorm(vmin=vmin, vmax=vmax, clip=True)
         data = np.where(data > 0, data, vmin)
-    ax = _new_axes(ax)
+    ax = new_axes(ax, _FIGSIZE)
     img = ax.imshow(
         data,
         extent=terrain.dem.plot_extent,
@@ -230,9 +225,10 @@ def plot_surface_3d(terrain: Terrain, ax: Axes | None = None, *, max_cells: int 
     ``ax`` must be a 3-D axes (``projection="3d"``); grids larger than
     ``max_cells`` per side are subsampled for drawing speed.
     """
-    ax = _new_axes(ax, projection="3d")
-    if not hasattr(ax, "plot_surface"):
+    got = new_axes(ax, _FIGSIZE, projection="3d")
+    if not hasattr(got, "plot_surface"):
         raise InvalidInputError("plot_surface_3d needs a 3-D axes (projection='3d')")
+    ax3: Any = got  # an Axes3D; mpl_toolkits ships no type information
     rows, cols = terrain.shape
     step = max(1, int(np.ceil(max(rows, cols) / max_cells)))
     x, y = _centre_axes(terrain, step)
@@ -240,39 +236,31 @@ def plot_surface_3d(terrain: Terrain, ax: Axes | None = None, *, max_cells: int 
     z = np.array(terrain.elevation[::step, ::step], dtype=np.float64)
     z[np.isnan(z)] = np.nanmin(z)
     colours = map_rgb(terrain)[::step, ::step]
-    ax.plot_surface(xx, yy, z, facecolors=colours, rstride=1, cstride=1, linewidth=0, shade=False)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_zlabel("elevation (m)")
-    ax.view_init(elev=45, azim=-60)
-    return ax
-
-
-def _save(fig: Figure, path: Path) -> Path:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=110, bbox_inches="tight")
-    return path
+    ax3.plot_surface(xx, yy, z, facecolors=colours, rstride=1, cstride=1, linewidth=0, shade=False)
+    ax3.set_xlabel("x (m)")
+    ax3.set_ylabel("y (m)")
+    ax3.set_zlabel("elevation (m)")
+    ax3.view_init(elev=45, azim=-60)
+    return got
 
 
 def write_layer_figures(terrain: Terrain, out_dir: str | os.PathLike[str]) -> list[Path]:
     """Writes ``map.png``, ``slope.png``, ``roughness.png``, ``potential.png`` and
     ``surface3d.png`` into ``out_dir`` (created if needed); returns their paths."""
-    from matplotlib.figure import Figure
-
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
-    jobs: list[tuple[str, Any]] = [
+    jobs: list[tuple[str, Callable[[Axes], Axes]]] = [
         ("map.png", lambda ax: plot_map(terrain, ax)),
         ("slope.png", lambda ax: plot_layer(terrain, "slope_percent", ax)),
         ("roughness.png", lambda ax: plot_layer(terrain, "roughness", ax)),
         ("potential.png", lambda ax: plot_layer(terrain, "potential", ax)),
     ]
     for name, draw in jobs:
-        fig = Figure(figsize=(7.5, 6))
+        fig = new_figure((7.5, 6))
         draw(fig.add_subplot())
-        paths.append(_save(fig, out / name))
-    fig = Figure(figsize=(8, 6.5))
+        paths.append(save_png(fig, out / name))
+    fig = new_figure((8, 6.5))
     plot_surface_3d(terrain, fig.add_subplot(projection="3d"))
-    paths.append(_save(fig, out / "surface3d.png"))
+    paths.append(save_png(fig, out / "surface3d.png"))
     return paths

@@ -5,20 +5,41 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TypeVar
 
+from offroad import _atomic, io, routes
+from offroad.cli._common import (
+    EXIT_NO_PATH,
+    EXIT_OK,
+    UsageError,
+    add_dem_arguments,
+    add_terrain_options,
+    terrain_from_args,
+)
+from offroad.config import Vehicle
+from offroad.dem import Dem
 from offroad.errors import (
     GoalBlockedError,
     GoalOutsideMapError,
     NoPathError,
+    OffroadError,
     PlannerTimeoutError,
     PlanningError,
     StartBlockedError,
     StartOutsideMapError,
 )
+from offroad.metrics import evaluate
+from offroad.planning import options_from, plan
+from offroad.plot import write_route_figure
 
-REASONS = {
+__all__ = ["REASONS", "PointError", "add_parser", "cmd_plan", "resolve_cell"]
+
+_Number = TypeVar("_Number", int, float)
+
+#: The `reason` of the failure document for each planning error.
+REASONS: dict[type[OffroadError], str] = {
     StartOutsideMapError: "start_outside",
     GoalOutsideMapError: "goal_outside",
     StartBlockedError: "start_blocked",
@@ -32,7 +53,7 @@ class PointError(ValueError):
     """A start/goal option that does not parse."""
 
 
-def _pair(text: str, what: str, kind: type) -> tuple[Any, Any]:
+def _pair(text: str, what: str, kind: Callable[[str], _Number]) -> tuple[_Number, _Number]:
     parts = text.replace(" ", "").split(",")
     if len(parts) != 2:
         raise PointError(f"{what} must be two numbers separated by a comma, got '{text}'")
@@ -44,12 +65,8 @@ def _pair(text: str, what: str, kind: type) -> tuple[Any, Any]:
         ) from None
 
 
-def resolve_cell(args: argparse.Namespace, which: str, dem) -> tuple[int, int]:
+def resolve_cell(args: argparse.Namespace, which: str, dem: Dem) -> tuple[int, int]:
     """The (row, col) of --start / --start-xy / --start-lonlat (likewise goal)."""
-    import numpy as np
-
-    from offroad.cli import UsageError
-
     given = [
         (k, getattr(args, f"{which}{k}"))
         for k in ("", "_xy", "_lonlat")
@@ -64,17 +81,16 @@ def resolve_cell(args: argparse.Namespace, which: str, dem) -> tuple[int, int]:
         if kind == "_xy":
             x, y = _pair(text, f"--{which}-xy", float)
         else:
-            from offroad import io
-
             lon, lat = _pair(text, f"--{which}-lonlat", float)
             x, y = io.lonlat_to_xy(dem, lon, lat)
     except PointError as e:
         raise UsageError(str(e)) from None
-    cell = dem.xy_to_cell(np.array([[x, y]]), clip=False)[0]
+    cell = dem.xy_to_cell([[x, y]], clip=False)[0]
     return int(cell[0]), int(cell[1])
 
 
-def add_parser(sub: argparse._SubParsersAction, add_terrain_options) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Registers `offroad plan` (func=cmd_plan) on the subcommand parsers `sub`."""
     p = sub.add_parser(
         "plan",
         help="plan a route on a DEM (or a built-in scenario) and write GeoJSON / CSV / PNG / JSON",
@@ -84,10 +100,7 @@ def add_parser(sub: argparse._SubParsersAction, add_terrain_options) -> None:
         "  offroad plan dem.tif --start-lonlat -97.51,33.21 --goal-lonlat -97.49,33.19 --csv route.csv\n"
         "  offroad plan --scenario paper-200 --start 5,5 --goal 195,195 --planner optimal --json",
     )
-    p.add_argument("dem", nargs="?", type=Path, help="DEM file (.tif, .asc, .npy, .npz)")
-    p.add_argument(
-        "--scenario", help="a built-in scenario instead of a DEM: paper-50, paper-100, paper-200"
-    )
+    add_dem_arguments(p)
     pts = p.add_argument_group("start and goal (one form each)")
     for which in ("start", "goal"):
         pts.add_argument(f"--{which}", help=f"{which} cell as row,col")
@@ -152,9 +165,7 @@ def add_parser(sub: argparse._SubParsersAction, add_terrain_options) -> None:
     p.set_defaults(func=cmd_plan)
 
 
-def _vehicle(args: argparse.Namespace):
-    from offroad.config import Vehicle
-
+def _vehicle(args: argparse.Namespace) -> Vehicle:
     kw = {
         "width_m": args.vehicle_width_m,
         "wheelbase_m": args.wheelbase_m,
@@ -166,11 +177,6 @@ def _vehicle(args: argparse.Namespace):
 
 def cmd_plan(args: argparse.Namespace) -> int:
     """Runs `offroad plan`."""
-    from offroad import _atomic, routes
-    from offroad.cli import EXIT_NO_PATH, EXIT_OK, terrain_from_args
-    from offroad.metrics import evaluate
-    from offroad.planning import options_from, plan
-
     vehicle = _vehicle(args)
     terrain, scenario = terrain_from_args(args)
     if scenario is not None:
@@ -221,9 +227,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         )
         _atomic.write_text(args.csv, text)
     if args.plot:
-        from offroad import figures
-
-        figures.write_route_figure(args.plot, terrain, result, smoothed)
+        write_route_figure(args.plot, terrain, result, smoothed)
     if args.json:
         print(json.dumps(routes.plan_document(terrain, result, metrics, smoothed)))
     else:

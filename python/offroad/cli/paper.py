@@ -13,6 +13,14 @@ import sys
 from pathlib import Path
 from typing import TextIO
 
+from offroad import _atomic
+from offroad.cli._common import EXIT_OK
+from offroad.paper.figures import write_figures
+from offroad.paper.measure import measure_paper
+from offroad.paper.report import paper_document, write_results_markdown
+
+__all__ = ["ProgressBar", "add_parser", "cmd_paper"]
+
 
 def _sizes(text: str) -> tuple[int, ...]:
     try:
@@ -38,7 +46,7 @@ def _runs(text: str) -> int:
     return n
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Registers `offroad paper` (func=cmd_paper) on the subcommand parsers `sub`."""
     p = sub.add_parser(
         "paper",
@@ -93,24 +101,20 @@ class ProgressBar:
 
 def cmd_paper(args: argparse.Namespace) -> int:
     """Runs `offroad paper`: measure, write the results and figures, report."""
-    from offroad import _atomic, figures, paper
-
-    results = paper.measure_paper(
+    results = measure_paper(
         runs=args.runs, sizes=args.sizes, seed=args.seed, progress=ProgressBar(sys.stderr)
     )
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    doc = paper.paper_document(results.rows, results.meta)
+    doc = paper_document(results.rows, results.meta)
     text = json.dumps(doc, indent=1, allow_nan=False)
     written = [_atomic.write_text(out / "paper-results.json", text + "\n")]
-    written.append(
-        paper.write_results_markdown(results.rows, results.meta, out / "paper-results.md")
-    )
+    written.append(write_results_markdown(results.rows, results.meta, out / "paper-results.md"))
     print("writing figures ...", file=sys.stderr)
-    written += figures.write_figures(results, out)
+    written += write_figures(results, out)
     if args.json:
         print(text)
     else:
         for path in written:
             print(f"wrote {path}")
-    return 0
+    return EXIT_OK
