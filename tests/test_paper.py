@@ -160,3 +160,48 @@ def test_markdown_has_published_and_our_numbers(results, tmp_path):
     assert f"| 739 | {rows['ta-astar']['search_nodes']:,} |" in text  # Table 3, TA-A*: paper | ours
     assert "(f/fig10_smoothing.png)" in text
     assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_metadata_records_the_load_before_and_after(results):
+    meta = results.meta
+    for key in ("load_avg_1m_start", "load_avg_1m_end"):
+        assert meta[key] is None or (isinstance(meta[key], float) and meta[key] >= 0.0)
+    assert meta["cpu_count"] is None or meta["cpu_count"] >= 1
+
+
+@pytest.mark.parametrize(
+    ("load", "needle"),
+    [
+        (
+            (0.2, 1.3),
+            "was 0.20 before measuring and 1.30 after (this run included): the machine "
+            "was otherwise idle.",
+        ),
+        (
+            (2.5, 3.4),
+            "was 2.50 before measuring and 3.40 after (this run included): other work "
+            "kept about 2.5 of its 2 cores busy, which inflates the std of the slower searches.",
+        ),
+        ((0.7, None), "was 0.70 before measuring: other work kept about 0.7 of its 2 cores busy"),
+        (
+            (None, None),
+            "the run recorded no load average, so whether other work shared the "
+            "machine is not known.",
+        ),
+    ],
+)
+def test_machine_remark_is_written_from_the_metadata(load, needle):
+    meta = {"host": "bench-1", "cpu": "Some CPU", "cpu_count": 2}
+    meta["load_avg_1m_start"], meta["load_avg_1m_end"] = load
+    text = paper.machine_remark(meta)
+    assert text.startswith("Measured on host `bench-1` (Some CPU, 2 cores); ")
+    assert needle in text
+
+
+def test_markdown_carries_the_machine_remark_of_its_run(results):
+    busy = {**results.meta, "host": "busy-box", "load_avg_1m_start": 7.0}
+    text = paper.results_markdown(results.rows, busy)
+    assert paper.machine_remark(busy) in text
+    assert "other work kept about 7.0" in text and "shared with other work" not in text
+    old = {k: v for k, v in results.meta.items() if not k.startswith("load_avg")}
+    assert "recorded no load average" in paper.results_markdown(results.rows, old)
