@@ -180,7 +180,7 @@ def test_metadata_records_the_load_before_and_after(results):
         (
             (2.5, 3.4),
             "was 2.50 before measuring and 3.40 after (this run included): other work "
-            "kept about 2.5 of its 2 cores busy, which inflates the std of the slower searches.",
+            "kept about 2.5 of its 2 cores busy, which can inflate the std of the slower searches.",
         ),
         ((0.7, None), "was 0.70 before measuring: other work kept about 0.7 of its 2 cores busy"),
         (

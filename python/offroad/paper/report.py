@@ -210,7 +210,7 @@ def machine_remark(meta: dict[str, Any]) -> str:
     share = f" of its {cores} cores" if cores else ""
     return (
         f"Measured on {where}; {load}: other work kept about {start:.1f}{share} busy, "
-        "which inflates the std of the slower searches."
+        "which can inflate the std of the slower searches."
     )
 
 
