@@ -88,7 +88,9 @@ def test_corner_in_a_one_cell_corridor_reports_a_violation():
 def test_staircase_turn_angles():
     t = offroad.Terrain(offroad.Dem(np.zeros((8, 8))))
     diag_then_straight = np.array([[0, 0], [1, 1], [2, 2], [2, 3], [2, 4]])
-    assert offroad.evaluate_cells(t, diag_then_straight).max_turn_deg == pytest.approx(45.0, abs=1e-12)
+    assert offroad.evaluate_cells(t, diag_then_straight).max_turn_deg == pytest.approx(
+        45.0, abs=1e-12
+    )
     right_angle = np.array([[0, 0], [0, 1], [1, 1], [1, 2], [2, 2]])
     assert offroad.evaluate_cells(t, right_angle).max_turn_deg == pytest.approx(90.0, abs=1e-12)
     straight = np.array([[3, 0], [3, 1], [3, 2]])
