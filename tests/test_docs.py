@@ -173,6 +173,8 @@ def test_every_cited_design_section_exists() -> None:
     for path in source_files() + markdown_files():
         for line, text in prose(path):
             for m in _SECTION_REF.finditer(text):
+                if not re.search(r"\w", m.group(1)):
+                    continue  # the form itself, e.g. `DESIGN "…"`, names no section
                 cited += 1
                 if m.group(1).strip().lower() not in names:
                     bad.append(f'{_where(path, line)}: section "{m.group(1)}"')
