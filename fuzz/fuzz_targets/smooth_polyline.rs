@@ -6,7 +6,8 @@
 
 use libfuzzer_sys::fuzz_target;
 use offroad_core::params::Vehicle;
-use offroad_core::smooth::{cell_center, smooth_path, FilterParams, SmoothParams, Smoother};
+use offroad_core::geom::cell_center;
+use offroad_core::smooth::{smooth_path, FilterParams, SmoothParams, Smoother};
 use offroad_fuzz::{small_terrain, Reader};
 
 fuzz_target!(|data: &[u8]| {

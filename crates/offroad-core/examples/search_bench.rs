@@ -8,7 +8,7 @@
 //! `optimal*` runs on a flat terrain (the benchmark's), or with `hilly` on
 //! random elevations, slopes and `k0` (the D4 climb term, as `full_map_timing`). Prints the wall time of each run, the closed cells, pushes and the cost.
 
-use offroad_core::planners::{plan, plan_on_costmap, PlanOptions, PlannerKind};
+use offroad_core::planners::{plan, plan_on_costmap, OptimalNeighbourhood, PlanOptions, PlannerKind};
 use offroad_core::{CellSize, GridShape, TerrainView};
 
 fn main() {
@@ -38,8 +38,16 @@ fn main() {
         |scale: f64| -> Vec<f64> { (0..n).map(|_| if hilly { scale * next() } else { 0.0 }).collect() };
     let (elevation, theta, k0) = (layer(3.0), layer(0.5), layer(20.0));
     let cell = CellSize::square(1.0).expect("unit cells");
-    let view =
-        TerrainView::new(shape, cell, &elevation, &theta, &blocked, &surface, &k0, &zero).expect("view");
+    let view = TerrainView {
+        shape,
+        cell,
+        elevation: &elevation,
+        theta: &theta,
+        impassable: &blocked,
+        surface_cost: &surface,
+        slope_penalty: &k0,
+        potential: &zero,
+    };
     // `parallel` (two threads) unless the fifth argument is `serial`.
     let parallel = args.get(5).is_none_or(|a| a != "serial");
     let base = PlanOptions { record_closed: false, parallel, ..PlanOptions::default() };
@@ -47,10 +55,14 @@ fn main() {
     for _ in 0..repeats {
         let t = std::time::Instant::now();
         let res = match case {
-            "costmap" => plan_on_costmap(&cost, shape, start, goal, false, &base),
-            "costmap-cc" => plan_on_costmap(&cost, shape, start, goal, true, &base),
+            "costmap" => plan_on_costmap(&cost, shape, start, goal, cell, false, &base),
+            "costmap-cc" => plan_on_costmap(&cost, shape, start, goal, cell, true, &base),
             "optimal8" | "optimal24" => {
-                let neigh = if case == "optimal8" { 8 } else { 24 };
+                let neigh = if case == "optimal8" {
+                    OptimalNeighbourhood::Eight
+                } else {
+                    OptimalNeighbourhood::TwentyFour
+                };
                 let o = PlanOptions {
                     planner: PlannerKind::Optimal,
                     optimal_neighbourhood: neigh,

@@ -1,6 +1,6 @@
 //! Path metrics (D13) of a polyline in the local metric frame of D1 (origin 0,
-//! see [`crate::smooth::cell_center`]), or of a grid path with the exact D4
-//! step cost per move.
+//! see [`crate::geom::cell_center`]), or of a grid path with the exact D4
+//! step cost per move ([`crate::cost`]).
 //!
 //! Conventions, chosen here and used by every table:
 //! - A step `p_{i−1} → p_i` is charged on the cell under its end `p_i`:
@@ -18,10 +18,11 @@
 //!   square of the nearest impassable cell (0 on such a cell, `∞` when the map
 //!   has none).
 
+use crate::cost::{driven_step_cost, risk_cost};
 use crate::error::{invalid, Result};
+use crate::geom::{cell_center, distance_to_cell, elevation_at, point_to_cell};
 use crate::grid::Cell;
 use crate::params::Vehicle;
-use crate::smooth::{cell_center, elevation_at, point_to_cell};
 use crate::terrain::TerrainView;
 
 /// The metrics of one path (D13).
@@ -51,14 +52,6 @@ pub struct PathMetrics {
     pub profile_s: Vec<f64>,
     /// Signed discrete curvature at each vertex, 1/m.
     pub profile_kappa: Vec<f64>,
-}
-
-/// Distance from `p` to the closed square of `cell`.
-fn dist_to_square(view: &TerrainView<'_>, p: (f64, f64), cell: Cell) -> f64 {
-    let c = cell_center(cell, view.cell);
-    let ex = ((p.0 - c.0).abs() - 0.5 * view.cell.dx).max(0.0);
-    let ey = ((p.1 - c.1).abs() - 0.5 * view.cell.dy).max(0.0);
-    ex.hypot(ey)
 }
 
 /// The `k`-th cell on the perimeter of the square ring of Chebyshev radius
@@ -114,7 +107,7 @@ fn min_clearance(view: &TerrainView<'_>, pts: &[(f64, f64)], cells: &[Cell]) -> 
                 if view.shape.contains(r, c) {
                     let cell = (r as usize, c as usize);
                     if view.impassable[view.shape.idx(cell)] {
-                        local = local.min(dist_to_square(view, p, cell));
+                        local = local.min(distance_to_cell(p, cell, view.cell));
                     }
                 }
             }
@@ -153,10 +146,8 @@ fn metrics_of(
         l3 += d.hypot(if dz.is_finite() { dz } else { 0.0 });
         profile_s[i] = l2;
         let b = view.shape.idx(cells[i]);
-        let climb = if dz.is_finite() { dz.max(0.0) } else { 0.0 };
-        let step = view.surface_cost[b] * d / view.theta[b].cos() + view.slope_penalty[b] * climb;
-        terrain += if view.passable(b) && step.is_finite() { step } else { f64::INFINITY };
-        risk += view.potential[b] * d;
+        terrain += driven_step_cost(view, b, d, dz);
+        risk += risk_cost(view, b, d);
     }
     let mut profile_kappa = vec![0.0; n];
     let mut max_turn = 0.0f64;
@@ -186,7 +177,8 @@ fn metrics_of(
     }
 }
 
-fn check_common(vehicle: &Vehicle, risk_weight: f64, n: usize) -> Result<()> {
+fn check_common(view: &TerrainView<'_>, vehicle: &Vehicle, risk_weight: f64, n: usize) -> Result<()> {
+    view.validate()?;
     vehicle.validate()?;
     if !(risk_weight.is_finite() && risk_weight >= 0.0) {
         return Err(crate::error::bad_param(format!("risk_weight must be >= 0, got {risk_weight}")));
@@ -210,7 +202,7 @@ pub fn evaluate(
     vehicle: &Vehicle,
     risk_weight: f64,
 ) -> Result<PathMetrics> {
-    check_common(vehicle, risk_weight, points.len())?;
+    check_common(view, vehicle, risk_weight, points.len())?;
     let cells = points
         .iter()
         .map(|&(x, y)| {
@@ -233,7 +225,7 @@ pub fn evaluate_cells(
     vehicle: &Vehicle,
     risk_weight: f64,
 ) -> Result<PathMetrics> {
-    check_common(vehicle, risk_weight, cells.len())?;
+    check_common(view, vehicle, risk_weight, cells.len())?;
     if let Some(c) = cells.iter().find(|c| c.0 >= view.shape.rows || c.1 >= view.shape.cols) {
         return Err(invalid(format!("path cell {c:?} is outside the map")));
     }

@@ -1,4 +1,5 @@
-//! Configuration as plain data (STYLE habit 4): the cost model's parameters and
+//! Configuration as plain data (public fields and `Default`, so a config is
+//! built, read and compared like any value): the cost model's parameters and
 //! the vehicle, with the paper's values as defaults. Each struct has a frozen
 //! Python dataclass twin with the same field names (`python/offroad/config.py`).
 

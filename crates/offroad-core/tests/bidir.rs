@@ -1,9 +1,14 @@
-//! `plan_on_costmap` on a raster large enough for the two-thread exact
-//! search (`planners/bidir.rs`) against the unidirectional engine (forced by
-//! a limit that never triggers): the same optimal cost, a valid path.
+//! `plan_on_costmap` and `optimal` on rasters large enough for the exact
+//! search from both ends on two threads (`planners/exact/two_threads.rs`,
+//! with `parallel`) against the one-thread search: the same optimal cost, a
+//! valid path.
 
 use offroad_core::planners::{plan_on_costmap, PlanOptions};
-use offroad_core::GridShape;
+use offroad_core::{CellSize, GridShape};
+
+fn unit() -> CellSize {
+    CellSize::square(1.0).unwrap()
+}
 
 /// Costs in [1, 10], ~10 % blocked, corners open (the benchmark's raster).
 fn raster(side: usize, seed: u64) -> Vec<f64> {
@@ -30,9 +35,9 @@ fn two_threads_find_the_unidirectional_cost() {
         let cost = raster(side, seed);
         let opts = PlanOptions { record_closed: true, parallel: true, ..PlanOptions::default() };
         let (start, goal) = ((3, 5), (side - 1, side - 1));
-        let bi = plan_on_costmap(&cost, shape, start, goal, corner, &opts).unwrap();
+        let bi = plan_on_costmap(&cost, shape, start, goal, unit(), corner, &opts).unwrap();
         let uni_opts = PlanOptions { parallel: false, ..opts.clone() };
-        let uni = plan_on_costmap(&cost, shape, start, goal, corner, &uni_opts).unwrap();
+        let uni = plan_on_costmap(&cost, shape, start, goal, unit(), corner, &uni_opts).unwrap();
         assert_eq!(uni.backward_nodes, 0);
         assert!(bi.backward_nodes > 0 && bi.forward_nodes > 0, "both threads searched");
         assert!(bi.search_nodes < uni.search_nodes, "{} vs {}", bi.search_nodes, uni.search_nodes);
@@ -43,7 +48,7 @@ fn two_threads_find_the_unidirectional_cost() {
         // cost re-summed from the start to the bit, on every run.
         assert_eq!(bi.cells, uni.cells);
         assert_eq!(bi.search_cost.to_bits(), uni.search_cost.to_bits());
-        let again = plan_on_costmap(&cost, shape, start, goal, corner, &opts).unwrap();
+        let again = plan_on_costmap(&cost, shape, start, goal, unit(), corner, &opts).unwrap();
         assert_eq!((again.cells, again.search_cost.to_bits()), (bi.cells.clone(), bi.search_cost.to_bits()));
         // A chain of 8-moves from start to goal through the meeting cell,
         // whose MCP_Geometric cost re-sums to the reported one.
@@ -74,10 +79,10 @@ fn large_raster_validation_reports_the_first_negative() {
     let opts = PlanOptions { parallel: true, ..PlanOptions::default() };
     let mut cost = vec![1.0; n];
     cost[n - 5] = -2.0;
-    let e = plan_on_costmap(&cost, shape, (0, 0), (1, 1), false, &opts).unwrap_err().to_string();
+    let e = plan_on_costmap(&cost, shape, (0, 0), (1, 1), unit(), false, &opts).unwrap_err().to_string();
     assert!(e.contains(&format!("negative cost -2 at index {}", n - 5)), "{e}");
     cost[7] = -1.0;
-    let e = plan_on_costmap(&cost, shape, (0, 0), (1, 1), false, &opts).unwrap_err().to_string();
+    let e = plan_on_costmap(&cost, shape, (0, 0), (1, 1), unit(), false, &opts).unwrap_err().to_string();
     assert!(e.contains("negative cost -1 at index 7"), "{e}");
 }
 
@@ -86,8 +91,8 @@ fn large_raster_validation_reports_the_first_negative() {
 /// the two-thread search finds the unidirectional cost and a valid path.
 #[test]
 fn optimal_on_two_threads_finds_the_unidirectional_cost() {
-    use offroad_core::planners::{plan, PlannerKind};
-    use offroad_core::{CellSize, TerrainView};
+    use offroad_core::planners::{plan, OptimalNeighbourhood, PlannerKind};
+    use offroad_core::TerrainView;
     let (rows, cols) = (512, 520);
     let shape = GridShape::new(rows, cols);
     let n = shape.len();
@@ -106,11 +111,18 @@ fn optimal_on_two_threads_finds_the_unidirectional_cost() {
     let theta: Vec<f64> = (0..n).map(|_| 0.5 * next()).collect();
     let k0: Vec<f64> = (0..n).map(|_| 20.0 * next()).collect();
     let potential: Vec<f64> = (0..n).map(|_| next()).collect();
-    let cell = CellSize::square(1.0).unwrap();
-    let view =
-        TerrainView::new(shape, cell, &elevation, &theta, &blocked, &surface, &k0, &potential).unwrap();
+    let view = TerrainView {
+        shape,
+        cell: unit(),
+        elevation: &elevation,
+        theta: &theta,
+        impassable: &blocked,
+        surface_cost: &surface,
+        slope_penalty: &k0,
+        potential: &potential,
+    };
     let (start, goal) = ((rows - 1, 2), (0, cols - 1));
-    for neigh in [8, 24] {
+    for neigh in [OptimalNeighbourhood::Eight, OptimalNeighbourhood::TwentyFour] {
         let opts = PlanOptions {
             planner: PlannerKind::Optimal,
             optimal_neighbourhood: neigh,
@@ -120,20 +132,20 @@ fn optimal_on_two_threads_finds_the_unidirectional_cost() {
         };
         let bi = plan(&view, start, goal, &opts).unwrap();
         let uni = plan(&view, start, goal, &PlanOptions { parallel: false, ..opts.clone() }).unwrap();
-        assert!(bi.backward_nodes > 0 && uni.backward_nodes == 0, "{neigh} moves");
+        assert!(bi.backward_nodes > 0 && uni.backward_nodes == 0, "{neigh:?}");
         let rel = (bi.search_cost - uni.search_cost).abs() / uni.search_cost;
-        assert!(rel <= 1e-12, "{neigh} moves: {} vs {}", bi.search_cost, uni.search_cost);
+        assert!(rel <= 1e-12, "{neigh:?}: {} vs {}", bi.search_cost, uni.search_cost);
         assert_eq!(
             (&bi.cells, bi.search_cost.to_bits()),
             (&uni.cells, uni.search_cost.to_bits()),
-            "{neigh} moves"
+            "{neigh:?}"
         );
         // J re-evaluated on the path by the planner equals the search's own sum.
-        assert!((bi.cost_j - bi.search_cost).abs() <= 1e-9 * bi.search_cost, "{neigh} moves");
+        assert!((bi.cost_j - bi.search_cost).abs() <= 1e-9 * bi.search_cost, "{neigh:?}");
         assert_eq!((bi.cells[0], *bi.cells.last().unwrap()), (start, goal));
         for w in bi.cells.windows(2) {
             let (dr, dc) = (w[0].0.abs_diff(w[1].0), w[0].1.abs_diff(w[1].1));
-            assert!(dr.max(dc) <= if neigh == 8 { 1 } else { 2 } && dr + dc > 0);
+            assert!(dr.max(dc) <= if neigh == OptimalNeighbourhood::Eight { 1 } else { 2 } && dr + dc > 0);
             assert!(!blocked[shape.idx(w[1])]);
         }
     }

@@ -3,11 +3,11 @@
 // Pinning exact numbers (45°, 90°, start/goal coordinates) is the point here.
 #![allow(clippy::float_cmp)]
 
+use offroad_core::geom::cell_center;
 use offroad_core::grid::CellSize;
 use offroad_core::metrics::{evaluate, evaluate_cells};
 use offroad_core::params::Vehicle;
 use offroad_core::rng::SplitMix64;
-use offroad_core::smooth::cell_center;
 mod common;
 
 use common::Map;

@@ -123,7 +123,7 @@ fn check_map(dir: &Path, name: &str, per_map: usize) -> usize {
             s.optimal
         );
         assert!((a.terrain_cost - s.optimal).abs() < 1e-4);
-        let c = plan_on_costmap(&cost, map.shape, s.start, s.goal, false, &opts).unwrap();
+        let c = plan_on_costmap(&cost, map.shape, s.start, s.goal, view.cell, false, &opts).unwrap();
         assert!((c.cost_j - s.optimal).abs() < 1e-4, "{name}: costmap {} vs {}", c.cost_j, s.optimal);
         checked += 1;
     }

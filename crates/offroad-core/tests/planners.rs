@@ -3,7 +3,9 @@
 //! numbers on a hand-made map, errors and limits.
 
 use offroad_core::planners::moves::{compile, crossed_cells, move_allowed, EIGHT};
-use offroad_core::planners::{optimal_moves, plan, plan_on_costmap, PlanOptions, PlanResult, PlannerKind};
+use offroad_core::planners::{
+    plan, plan_on_costmap, OptimalNeighbourhood, PlanOptions, PlanResult, PlannerKind,
+};
 use offroad_core::search::{best_first, Limits, SearchConfig};
 use offroad_core::{Cell, CellSize, GridShape, OffroadError, TerrainView};
 use proptest::prelude::*;
@@ -59,17 +61,16 @@ impl Map {
     }
 
     fn view(&self) -> TerrainView<'_> {
-        TerrainView::new(
-            self.shape,
-            self.cell,
-            &self.elev,
-            &self.theta,
-            &self.imp,
-            &self.surf,
-            &self.k0,
-            &self.pot,
-        )
-        .unwrap()
+        TerrainView {
+            shape: self.shape,
+            cell: self.cell,
+            elevation: &self.elev,
+            theta: &self.theta,
+            impassable: &self.imp,
+            surface_cost: &self.surf,
+            slope_penalty: &self.k0,
+            potential: &self.pot,
+        }
     }
 
     fn i(&self, c: Cell) -> usize {
@@ -82,6 +83,16 @@ impl Map {
         let d = self.cell.dist_m(a, b);
         self.surf[ib] * d / self.theta[ib].cos() + self.k0[ib] * (self.elev[ib] - self.elev[ia]).max(0.0)
     }
+}
+
+/// One-metre square cells.
+fn unit() -> CellSize {
+    CellSize::square(1.0).unwrap()
+}
+
+/// Either move set of `optimal`.
+fn neighbourhood() -> impl Strategy<Value = OptimalNeighbourhood> {
+    prop_oneof![Just(OptimalNeighbourhood::Eight), Just(OptimalNeighbourhood::TwentyFour)]
 }
 
 fn opts(planner: PlannerKind) -> PlanOptions {
@@ -138,8 +149,7 @@ type Found = Option<(Vec<Cell>, f64, u64, u64)>;
 /// pop the same cells in the same order, so everything must agree exactly.
 fn generic_search(
     m: &Map,
-    start: Cell,
-    goal: Cell,
+    (start, goal): (Cell, Cell),
     moves: &[(isize, isize)],
     cell: CellSize,
     blocked: &[bool],
@@ -172,7 +182,7 @@ fn generic_search(
 
 /// The old `optimal`: per-metre factors `surface·sec θ + rw·P`, D4 climbs,
 /// heuristic `(min surface + rw·min P)·Euclid`.
-fn generic_optimal(m: &Map, start: Cell, goal: Cell, neigh: u8, rw: f64) -> Found {
+fn generic_optimal(m: &Map, start: Cell, goal: Cell, neigh: OptimalNeighbourhood, rw: f64) -> Found {
     let per_m: Vec<f64> =
         (0..m.shape.len()).map(|i| m.surf[i] * (1.0 / m.theta[i].cos()) + rw * m.pot[i]).collect();
     let passable = || (0..m.shape.len()).filter(|&i| !m.imp[i]);
@@ -183,10 +193,11 @@ fn generic_optimal(m: &Map, start: Cell, goal: Cell, neigh: u8, rw: f64) -> Foun
         per_m[b] * d + if dh > 0.0 { m.k0[b] * dh } else { 0.0 }
     };
     let h = |c: Cell| h_per_m * m.cell.dist_m(c, goal);
-    generic_search(m, start, goal, &optimal_moves(neigh), m.cell, &m.imp, step, h)
+    generic_search(m, (start, goal), &neigh.moves(), m.cell, &m.imp, step, h)
 }
 
-/// The old `plan_on_costmap`: `d·(c_a/2 + c_b/2)`, heuristic `min cost × octile`.
+/// The old `plan_on_costmap` (unit cells): `d·(c_a/2 + c_b/2)`, heuristic
+/// `min cost × octile`.
 fn generic_costmap(m: &Map, cost: &[f64], start: Cell, goal: Cell, cut: bool) -> Found {
     let blocked: Vec<bool> = cost.iter().map(|c| !c.is_finite()).collect();
     let min = cost.iter().copied().filter(|c| c.is_finite()).fold(f64::INFINITY, f64::min);
@@ -223,7 +234,7 @@ fn generic_costmap(m: &Map, cost: &[f64], start: Cell, goal: Cell, cut: bool) ->
         let path = out.frontier.path_to(g).into_iter().map(|i| shape.cell(i)).collect();
         return Some((path, out.frontier.g(g), out.frontier.counters.closed, out.frontier.counters.pushes));
     }
-    generic_search(m, start, goal, &EIGHT, unit, &blocked, step, h)
+    generic_search(m, (start, goal), &EIGHT, unit, &blocked, step, h)
 }
 
 /// The result of a plan as a [`Found`] (`None` for `NoPath`).
@@ -269,7 +280,7 @@ fn err(r: Result<PlanResult, OffroadError>) -> OffroadError {
 
 fn moves_of(p: PlannerKind) -> Vec<(isize, isize)> {
     match p {
-        PlannerKind::TaBvns | PlannerKind::Optimal => optimal_moves(24),
+        PlannerKind::TaBvns | PlannerKind::Optimal => OptimalNeighbourhood::TwentyFour.moves(),
         _ => EIGHT.to_vec(),
     }
 }
@@ -283,7 +294,7 @@ proptest! {
     fn optimal_is_exact_and_unbeaten(
         rows in 3usize..11, cols in 3usize..11, seed in any::<u64>(),
         rw in prop_oneof![Just(0.0), 0.0f64..3.0], blocked in 0.0f64..0.35,
-        dx in prop_oneof![Just(1.0), 0.5f64..2.0], neigh in prop_oneof![Just(8u8), Just(24u8)],
+        dx in prop_oneof![Just(1.0), 0.5f64..2.0], neigh in neighbourhood(),
     ) {
         let mut m = Map::random(rows, cols, seed, blocked, dx, 1.0);
         let (start, goal) = ((0, 0), (rows - 1, cols - 1));
@@ -291,17 +302,17 @@ proptest! {
         m.imp[si] = false;
         m.imp[gi] = false;
         let base = PlanOptions { risk_weight: rw, optimal_neighbourhood: neigh, ..opts(PlannerKind::Optimal) };
-        let reference = dijkstra_j(&m, start, goal, &optimal_moves(neigh), rw);
+        let reference = dijkstra_j(&m, start, goal, &neigh.moves(), rw);
         match (plan(&m.view(), start, goal, &base), reference) {
             (Ok(res), Some(j)) => {
                 prop_assert!((res.cost_j - j).abs() <= 1e-9 * j.max(1.0), "optimal {} vs dijkstra {j}", res.cost_j);
                 prop_assert!((res.search_cost - j).abs() <= 1e-9 * j.max(1.0));
-                check_path(&m, &res, start, goal, &optimal_moves(neigh), rw);
+                check_path(&m, &res, start, goal, &neigh.moves(), rw);
                 for p in ALL {
                     let o = PlanOptions { planner: p, ..base.clone() };
                     let other = plan(&m.view(), start, goal, &o).unwrap();
                     check_path(&m, &other, start, goal, &moves_of(p), rw);
-                    if neigh == 24 || !matches!(p, PlannerKind::TaBvns) {
+                    if neigh == OptimalNeighbourhood::TwentyFour || !matches!(p, PlannerKind::TaBvns) {
                         prop_assert!(other.cost_j >= res.cost_j * (1.0 - 1e-9), "{p:?} beat optimal");
                     }
                     let closed = other.closed.iter().filter(|&&c| c != 0).count() as u64;
@@ -318,10 +329,15 @@ proptest! {
         }
     }
 
-    /// `plan_on_costmap` equals a Dijkstra over `d·(c_a + c_b)/2`.
+    /// `plan_on_costmap` equals a brute-force shortest path over
+    /// `d·(c_a + c_b)/2`, `d` in metres of square or oblong cells.
     #[test]
-    fn costmap_is_exact(rows in 2usize..10, cols in 2usize..10, seed in any::<u64>(), cut in any::<bool>()) {
+    fn costmap_is_exact(
+        rows in 2usize..10, cols in 2usize..10, seed in any::<u64>(), cut in any::<bool>(),
+        dx in prop_oneof![Just(1.0), 0.25f64..4.0], dy in prop_oneof![Just(1.0), 0.25f64..4.0],
+    ) {
         let m = Map::random(rows, cols, seed, 0.25, 1.0, 1.0);
+        let cell = CellSize::new(dx, dy).unwrap();
         let cost: Vec<f64> = (0..rows * cols).map(|i| if m.imp[i] && i != 0 && i != rows * cols - 1 { f64::NAN } else { m.surf[i] }).collect();
         let blocked: Vec<bool> = cost.iter().map(|c| c.is_nan()).collect();
         let (start, goal) = ((0, 0), (rows - 1, cols - 1));
@@ -339,7 +355,7 @@ proptest! {
                     let b = (r as usize, c as usize);
                     let ok = if cut { !blocked[m.i(b)] } else { move_allowed(m.shape, &blocked, a, b) };
                     if ok {
-                        let d = if dr != 0 && dc != 0 { 2f64.sqrt() } else { 1.0 };
+                        let d = ((dr as f64 * dy).powi(2) + (dc as f64 * dx).powi(2)).sqrt();
                         let w = d * 0.5 * (cost[u] + cost[m.i(b)]);
                         dist[m.i(b)] = dist[m.i(b)].min(dist[u] + w);
                     }
@@ -347,7 +363,7 @@ proptest! {
             }
         }
         let want = dist[n - 1];
-        match plan_on_costmap(&cost, m.shape, start, goal, cut, &PlanOptions::default()) {
+        match plan_on_costmap(&cost, m.shape, start, goal, cell, cut, &PlanOptions::default()) {
             Ok(res) => {
                 prop_assert!((res.cost_j - want).abs() <= 1e-9 * want.max(1.0), "{} vs {want}", res.cost_j);
                 prop_assert_eq!(res.cost_j.to_bits(), res.terrain_cost.to_bits());
@@ -370,7 +386,7 @@ proptest! {
     fn exact_engine_matches_the_generic_search(
         rows in 2usize..14, cols in 2usize..14, seed in any::<u64>(), blocked in 0.0f64..0.3,
         dx in prop_oneof![Just(1.0), 0.5f64..2.0], rw in prop_oneof![Just(0.0), 0.0f64..2.0],
-        neigh in prop_oneof![Just(8u8), Just(24u8)], cut in any::<bool>(), wild in any::<bool>(),
+        neigh in neighbourhood(), cut in any::<bool>(), wild in any::<bool>(),
     ) {
         let mut m = Map::random(rows, cols, seed, blocked, dx, 1.0);
         let (start, goal) = ((0, 0), (rows - 1, cols - 1));
@@ -385,7 +401,7 @@ proptest! {
         let fast = found(plan(&m.view(), start, goal, &o));
         prop_assert_eq!(fast, generic_optimal(&m, start, goal, neigh, rw));
         let cost: Vec<f64> = (0..rows * cols).map(|i| if m.imp[i] { f64::INFINITY } else { m.surf[i] }).collect();
-        let fast = found(plan_on_costmap(&cost, m.shape, start, goal, cut, &PlanOptions::default()));
+        let fast = found(plan_on_costmap(&cost, m.shape, start, goal, unit(), cut, &PlanOptions::default()));
         prop_assert_eq!(fast, generic_costmap(&m, &cost, start, goal, cut));
     }
 }
@@ -575,7 +591,6 @@ fn errors_are_typed() {
         PlanOptions { g_balance: Some(-1.0), ..o.clone() },
         PlanOptions { max_time_ms: Some(0.0), ..o.clone() },
         PlanOptions { max_expansions: Some(0), ..o.clone() },
-        PlanOptions { optimal_neighbourhood: 16, ..o.clone() },
         PlanOptions { risk_weight: -1.0, ..o.clone() },
     ];
     for b in bad {
@@ -585,13 +600,40 @@ fn errors_are_typed() {
     let mut neg = golden_map();
     neg.surf[0] = -1.0;
     assert!(matches!(plan(&neg.view(), (6, 0), (0, 6), &o), Err(OffroadError::InvalidInput(_))));
+    let e = OptimalNeighbourhood::from_count(16).unwrap_err();
+    assert_eq!(e, OffroadError::InvalidParameter("optimal_neighbourhood must be 8 or 24, got 16".into()));
+    // A layer of the wrong length is unusable input, not a panic.
+    let short = TerrainView { potential: &m.pot[..48], ..v };
+    assert!(matches!(plan(&short, (6, 0), (0, 6), &o), Err(OffroadError::InvalidInput(_))));
     let shape = GridShape::new(2, 2);
-    let e = err(plan_on_costmap(&[1.0, -1.0, 1.0, 1.0], shape, (0, 0), (1, 1), true, &o));
+    let e = err(plan_on_costmap(&[1.0, -1.0, 1.0, 1.0], shape, (0, 0), (1, 1), unit(), true, &o));
     assert!(matches!(e, OffroadError::InvalidInput(_)));
-    let e = err(plan_on_costmap(&[1.0, 1.0, 1.0], shape, (0, 0), (1, 1), true, &o));
+    let e = err(plan_on_costmap(&[1.0, 1.0, 1.0], shape, (0, 0), (1, 1), unit(), true, &o));
     assert!(matches!(e, OffroadError::InvalidInput(_)));
-    let e = err(plan_on_costmap(&[f64::INFINITY, 1.0, 1.0, 1.0], shape, (0, 0), (1, 1), true, &o));
+    let e = err(plan_on_costmap(&[f64::INFINITY, 1.0, 1.0, 1.0], shape, (0, 0), (1, 1), unit(), true, &o));
     assert_eq!(e, OffroadError::StartBlocked((0, 0)));
+}
+
+/// Lengths in metres: on a 5×5 raster of unit cost with 2 m cells the
+/// corner-to-corner path is the diagonal, 4 moves of 2·√2 m; on 2 m × 1 m
+/// cells across a 1×3 corridor, 2 moves of 2 m.
+#[test]
+fn costmap_lengths_are_metres() {
+    let o = PlanOptions::default();
+    let two = CellSize::square(2.0).unwrap();
+    let res = plan_on_costmap(&[1.0; 25], GridShape::new(5, 5), (0, 0), (4, 4), two, false, &o).unwrap();
+    assert_eq!(res.cells, vec![(0, 0), (1, 1), (2, 2), (3, 3), (4, 4)]);
+    assert!((res.cost_j - 4.0 * 2.0 * 2f64.sqrt()).abs() < 1e-12, "{}", res.cost_j);
+    assert_eq!(res.cost_j.to_bits(), res.terrain_cost.to_bits());
+    let oblong = CellSize::new(2.0, 1.0).unwrap();
+    let res =
+        plan_on_costmap(&[3.0, 1.0, 5.0], GridShape::new(1, 3), (0, 0), (0, 2), oblong, false, &o).unwrap();
+    // 2·(3 + 1)/2 + 2·(1 + 5)/2.
+    assert_eq!(res.cost_j.to_bits(), 10f64.to_bits());
+    // Straight down a column of 3 m rows: 3·(1 + 1)/2 per move.
+    let tall = CellSize::new(1.0, 3.0).unwrap();
+    let res = plan_on_costmap(&[1.0; 4], GridShape::new(4, 1), (0, 0), (3, 0), tall, false, &o).unwrap();
+    assert_eq!((res.cost_j.to_bits(), res.cells.len()), (9f64.to_bits(), 4));
 }
 
 /// Corner cutting on a cost raster: two blocked orthogonals forbid the diagonal.
@@ -601,10 +643,10 @@ fn costmap_corner_cutting_rule() {
     let cost = [1.0, nan, 1.0, nan, 1.0, 1.0, 1.0, 1.0, 1.0];
     let shape = GridShape::new(3, 3);
     let o = PlanOptions::default();
-    let cut = plan_on_costmap(&cost, shape, (0, 0), (1, 1), true, &o).unwrap();
+    let cut = plan_on_costmap(&cost, shape, (0, 0), (1, 1), unit(), true, &o).unwrap();
     assert_eq!(cut.cells, vec![(0, 0), (1, 1)]);
     assert!((cut.cost_j - 2f64.sqrt()).abs() < 1e-12);
-    let e = err(plan_on_costmap(&cost, shape, (0, 0), (1, 1), false, &o));
+    let e = err(plan_on_costmap(&cost, shape, (0, 0), (1, 1), unit(), false, &o));
     assert_eq!(e, OffroadError::NoPath((0, 0), (1, 1)));
 }
 
@@ -627,7 +669,7 @@ fn limits_are_timeouts() {
     assert!(matches!(e, OffroadError::Timeout { expansions: 1024, .. }), "{e}");
     let cost = vec![1.0; 120 * 120];
     let o = PlanOptions { max_expansions: Some(5), ..PlanOptions::default() };
-    let e = err(plan_on_costmap(&cost, GridShape::new(120, 120), (0, 0), (119, 119), false, &o));
+    let e = err(plan_on_costmap(&cost, GridShape::new(120, 120), (0, 0), (119, 119), unit(), false, &o));
     assert!(matches!(e, OffroadError::Timeout { expansions: 5, .. }));
 }
 
@@ -646,7 +688,7 @@ fn full_map_timing() {
     for corner in [false, true] {
         let t = std::time::Instant::now();
         let o = PlanOptions { record_closed: false, ..PlanOptions::default() };
-        let res = plan_on_costmap(&cost, m.shape, start, goal, corner, &o).unwrap();
+        let res = plan_on_costmap(&cost, m.shape, start, goal, unit(), corner, &o).unwrap();
         println!(
             "plan_on_costmap {side}x{side} corner_cutting={corner}: {:.3} s total, search {:.3} s, closed {}, pushes {}",
             t.elapsed().as_secs_f64(),
@@ -655,15 +697,19 @@ fn full_map_timing() {
             res.pushes
         );
     }
-    let neighbourhoods: &[u8] =
-        if std::env::var("OFFROAD_BENCH_COSTMAP_ONLY").is_ok() { &[] } else { &[8, 24] };
+    let neighbourhoods: &[OptimalNeighbourhood] = if std::env::var("OFFROAD_BENCH_COSTMAP_ONLY").is_ok() {
+        &[]
+    } else {
+        &[OptimalNeighbourhood::Eight, OptimalNeighbourhood::TwentyFour]
+    };
     for &neigh in neighbourhoods {
         let t = std::time::Instant::now();
         let o =
             PlanOptions { record_closed: false, optimal_neighbourhood: neigh, ..opts(PlannerKind::Optimal) };
         let res = plan(&m.view(), start, goal, &o).unwrap();
         println!(
-            "optimal/{neigh} {side}x{side}: {:.3} s total, search {:.3} s, closed {}, pushes {}",
+            "optimal/{} {side}x{side}: {:.3} s total, search {:.3} s, closed {}, pushes {}",
+            neigh.count(),
             t.elapsed().as_secs_f64(),
             res.search_time_ms / 1e3,
             res.search_nodes,

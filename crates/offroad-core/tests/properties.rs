@@ -24,12 +24,11 @@ const ALL: [PlannerKind; 5] = [
     PlannerKind::Optimal,
 ];
 
-/// A terrain from plain vectors (row-major), with the default cost model.
+/// A terrain of `rows × cols` cells of `dx × dy` metres from plain vectors
+/// (row-major), with the default cost model.
 fn terrain(
-    rows: usize,
-    cols: usize,
-    dx: f64,
-    dy: f64,
+    (rows, cols): (usize, usize),
+    (dx, dy): (f64, f64),
     z: &[f64],
     codes: &[u8],
     obst: &[bool],
@@ -161,7 +160,7 @@ proptest! {
     /// goal, `NoPath` exactly when it does not; `optimal` is never beaten.
     #[test]
     fn no_path_exactly_when_disconnected((rows, cols, dx, dy, z, codes, obst, seed) in map_inputs(), ks in any::<u64>(), kg in any::<u64>()) {
-        let t = terrain(rows, cols, dx, dy, &z, &codes, &obst, seed);
+        let t = terrain((rows, cols), (dx, dy), &z, &codes, &obst, seed);
         let free: Vec<usize> = (0..t.shape.len()).filter(|&i| !t.impassable[i]).collect();
         prop_assume!(!free.is_empty());
         let (start, goal) = (t.shape.cell(pick(&free, ks)), t.shape.cell(pick(&free, kg)));
@@ -190,9 +189,9 @@ proptest! {
     /// impassability (D2, D5): only differences of heights enter them.
     #[test]
     fn a_constant_offset_changes_no_layer((rows, cols, dx, dy, z, codes, obst, seed) in map_inputs(), offset in -500.0f64..500.0) {
-        let a = terrain(rows, cols, dx, dy, &z, &codes, &obst, seed);
+        let a = terrain((rows, cols), (dx, dy), &z, &codes, &obst, seed);
         let shifted: Vec<f64> = z.iter().map(|v| v + offset).collect();
-        let b = terrain(rows, cols, dx, dy, &shifted, &codes, &obst, seed);
+        let b = terrain((rows, cols), (dx, dy), &shifted, &codes, &obst, seed);
         for i in 0..z.len() {
             prop_assert!((a.slope_percent[i] - b.slope_percent[i]).abs() < 1e-9, "slope at {i}");
             prop_assert!((a.sigma[i] - b.sigma[i]).abs() < 1e-9, "sigma at {i}");
@@ -207,10 +206,10 @@ proptest! {
     #[test]
     fn slope_and_sigma_follow_a_180_degree_rotation((rows, cols, dx, dy, z, codes, obst, seed) in map_inputs()) {
         let rev = |v: &[f64]| v.iter().rev().copied().collect::<Vec<f64>>();
-        let a = terrain(rows, cols, dx, dy, &z, &codes, &obst, seed);
+        let a = terrain((rows, cols), (dx, dy), &z, &codes, &obst, seed);
         let codes_r: Vec<u8> = codes.iter().rev().copied().collect();
         let obst_r: Vec<bool> = obst.iter().rev().copied().collect();
-        let b = terrain(rows, cols, dx, dy, &rev(&z), &codes_r, &obst_r, seed);
+        let b = terrain((rows, cols), (dx, dy), &rev(&z), &codes_r, &obst_r, seed);
         let n = z.len();
         for i in 0..n {
             let j = n - 1 - i;
@@ -228,7 +227,7 @@ proptest! {
         let n = rows * cols;
         // gx, gy are gradients in m/m: z rises gx per metre east and gy per metre north.
         let z: Vec<f64> = (0..n).map(|i| { let (r, c) = (i / cols, i % cols); gx * c as f64 * dx - gy * r as f64 * dy }).collect();
-        let t = terrain(rows, cols, dx, dy, &z, &vec![0; n], &vec![false; n], 1);
+        let t = terrain((rows, cols), (dx, dy), &z, &vec![0; n], &vec![false; n], 1);
         let want = 100.0 * gx.hypot(gy);
         let centre = t.sigma[cols + 1];
         for r in 1..rows - 1 {
@@ -246,7 +245,7 @@ proptest! {
     /// cell centres by one cell, and samples at most `sample_spacing_m` apart.
     #[test]
     fn a_feasible_smoothed_path_passes_an_independent_recheck((rows, cols, dx, dy, z, codes, obst, seed) in map_inputs(), ks in any::<u64>(), kg in any::<u64>()) {
-        let t = terrain(rows, cols, dx, dy, &z, &codes, &obst, seed);
+        let t = terrain((rows, cols), (dx, dy), &z, &codes, &obst, seed);
         let free: Vec<usize> = (0..t.shape.len()).filter(|&i| !t.impassable[i]).collect();
         prop_assume!(!free.is_empty());
         let (start, goal) = (t.shape.cell(pick(&free, ks)), t.shape.cell(pick(&free, kg)));
@@ -319,7 +318,7 @@ fn diagonal_gap_is_no_path_for_every_planner() {
     let mut obst = vec![false; 9];
     obst[1] = true; // (0, 1)
     obst[3] = true; // (1, 0): (0, 0) touches (1, 1) only at a corner
-    let t = terrain(3, 3, 1.0, 1.0, &z, &[0; 9], &obst, 0);
+    let t = terrain((3, 3), (1.0, 1.0), &z, &[0; 9], &obst, 0);
     for kind in ALL {
         let r = plan(&t.view(), (0, 0), (2, 2), &PlanOptions { planner: kind, ..PlanOptions::default() });
         assert_eq!(r.unwrap_err(), OffroadError::NoPath((0, 0), (2, 2)), "{}", kind.name());
@@ -379,7 +378,7 @@ fn fuzz_regression_absurd_finite_elevation_is_refused() {
 #[test]
 fn fuzz_regression_too_many_samples_is_refused_not_a_hang() {
     let dy = f64::from_le_bytes([0, 0, 255, 111, 41, 45, 255, 111]);
-    let t = terrain(2, 2, 16.0, dy, &[0.0; 4], &[0; 4], &[false; 4], 0);
+    let t = terrain((2, 2), (16.0, dy), &[0.0; 4], &[0; 4], &[false; 4], 0);
     let cells = [(0, 0), (1, 0)];
     let err = smooth_path(
         &t.view(),
@@ -391,7 +390,7 @@ fn fuzz_regression_too_many_samples_is_refused_not_a_hang() {
     )
     .unwrap_err();
     assert!(matches!(err, OffroadError::TooLarge(_)), "{err}");
-    let t = terrain(2, 2, 1.0, 1.0, &[0.0; 4], &[0; 4], &[false; 4], 0);
+    let t = terrain((2, 2), (1.0, 1.0), &[0.0; 4], &[0; 4], &[false; 4], 0);
     let tiny = SmoothParams { sample_spacing_m: 1e-9, ..SmoothParams::default() };
     let err =
         smooth_path(&t.view(), &cells, &Vehicle::default(), Smoother::G2, &FilterParams::default(), &tiny)
@@ -407,7 +406,7 @@ fn fuzz_regression_too_many_samples_is_refused_not_a_hang() {
 fn fuzz_regression_huge_anisotropic_cells_do_not_hang_the_filter() {
     let dy = f64::from_le_bytes([0, 7, 100, 111, 112, 33, 0, 75]);
     assert!(dy > 1e50);
-    let t = terrain(2, 2, 16.0, dy, &[0.0; 4], &[0; 4], &[false; 4], 0);
+    let t = terrain((2, 2), (16.0, dy), &[0.0; 4], &[0; 4], &[false; 4], 0);
     let cells = [(0, 0), (0, 1), (1, 1), (1, 0)];
     let started = std::time::Instant::now();
     for smoother in [Smoother::Bezier, Smoother::G2] {
@@ -431,7 +430,8 @@ fn fuzz_regression_huge_anisotropic_cells_do_not_hang_the_filter() {
 #[test]
 fn fuzz_regression_huge_cells_never_overflow_the_samples() {
     let dx = 3.008_004_448_531_006e231;
-    let t = terrain(2, 2, dx, 14.25, &[3.75, 3.75, 4.0, 7.5], &[0, 0, 0, 2], &[false, true, true, false], 46);
+    let t =
+        terrain((2, 2), (dx, 14.25), &[3.75, 3.75, 4.0, 7.5], &[0, 0, 0, 2], &[false, true, true, false], 46);
     for cells in [vec![(1, 0), (0, 0)], vec![(1, 1), (0, 0), (0, 1)], vec![(0, 0), (1, 1), (1, 0), (0, 1)]] {
         for smoother in [Smoother::Bezier, Smoother::G2] {
             let r = smooth_path(

@@ -3,12 +3,13 @@
 // Pinning exact numbers (45°, 90°, start/goal coordinates) is the point here.
 #![allow(clippy::float_cmp)]
 
+use offroad_core::geom::{cell_center, point_to_cell};
 use offroad_core::grid::{Cell, CellSize};
 use offroad_core::params::Vehicle;
 use offroad_core::rng::SplitMix64;
 use offroad_core::smooth::{
-    cell_center, filter_nodes, g2_blend, g2_c4, paper_cubic, point_to_cell, smooth_keys, smooth_path,
-    CubicBezier, FilterParams, SmoothParams, SmoothResult, Smoother, ViolationKind,
+    filter_nodes, g2_blend, g2_c4, paper_cubic, smooth_keys, smooth_path, CubicBezier, FilterParams,
+    SmoothParams, SmoothResult, Smoother, ViolationKind,
 };
 mod common;
 

@@ -1,12 +1,12 @@
 //! The kinematic turn test (D11 test 4, our reading) and the corner repair
 //! between filtering and smoothing (docs/smoothing.md).
 
+use offroad_core::geom::{cell_center, point_to_cell};
 use offroad_core::grid::Cell;
 use offroad_core::params::Vehicle;
 use offroad_core::rng::SplitMix64;
 use offroad_core::smooth::{
-    cell_center, g2_blend, g2_c4, point_to_cell, repair_keys, smooth_keys, smooth_path, turn_fits,
-    FilterParams, SmoothParams, Smoother,
+    g2_blend, g2_c4, repair_keys, smooth_keys, smooth_path, turn_fits, FilterParams, SmoothParams, Smoother,
 };
 mod common;
 

@@ -1,23 +1,26 @@
 //! [`super::plan_on_costmap`]: the exact least-cost path on a user's own
-//! cost raster, scikit-image `MCP_Geometric`'s model: the move `a → b` of
-//! `d` cells (1 or √2) costs `d·(c_a + c_b)/2`.
+//! cost raster, scikit-image `MCP_Geometric`'s model with its `sampling`:
+//! the move `a → b` of `d` metres (`dx` along a row, `dy` along a column,
+//! `hypot(dx, dy)` diagonally) costs `d·(c_a + c_b)/2`; on the padded engine
+//! of `exact` with the heuristic `min finite cost × octile distance`.
 
-use std::f64::consts::SQRT_2;
-
-use super::bidir;
-use super::exact::{MoveTable, Padded, StepModel};
+use super::checks::check_endpoints;
+use super::exact::{self, MoveTable, Padded, Problem, StepModel, STOP_TEST_EVERY};
 use super::moves::EIGHT;
-use super::PlanOptions;
-use super::PlanResult;
-use crate::error::{invalid, OffroadError, Result};
-use crate::grid::{Cell, GridShape};
+use super::types::{validate_options, PlanOptions, PlanResult};
+use crate::error::{invalid, Result};
+use crate::grid::{Cell, CellSize, GridShape};
 
-/// Octile distance in cells (1 straight, √2 diagonal) from `a` to `b`.
+/// The shortest 8-connected distance in metres from `a` to `b` ignoring
+/// obstacles: `min(|dr|, |dc|)` diagonals and the rest straight along the
+/// longer axis (`hypot(dx, dy) ≤ dx + dy`, so diagonals pay; `≥ max(dx, dy)`,
+/// so no more of them). A graph distance, hence consistent. On unit cells
+/// `hi − lo + √2·lo`.
 #[inline]
-pub(super) fn octile(a: Cell, b: Cell) -> f64 {
+pub(super) fn octile_m(a: Cell, b: Cell, cell: CellSize, diagonal_m: f64) -> f64 {
     let (dr, dc) = (a.0.abs_diff(b.0) as f64, a.1.abs_diff(b.1) as f64);
-    let (lo, hi) = if dr < dc { (dr, dc) } else { (dc, dr) };
-    hi - lo + SQRT_2 * lo
+    let diag = dr.min(dc);
+    (dc - diag) * cell.dx + (dr - diag) * cell.dy + diag * diagonal_m
 }
 
 /// `MCP_Geometric`'s step `d·(c_a + c_b)/2`, from the stored halves.
@@ -63,73 +66,90 @@ fn min_cost_of(cost: &[f64], base: usize) -> Result<f64> {
     Ok(min)
 }
 
-/// Start and goal inside and on a finite cost.
-fn check_ends(cost: &[f64], shape: GridShape, start: Cell, goal: Cell) -> Result<()> {
-    let inside = |c: Cell| c.0 < shape.rows && c.1 < shape.cols;
-    if !inside(start) {
-        return Err(OffroadError::StartOutsideMap(start, shape.rows, shape.cols));
-    }
-    if !inside(goal) {
-        return Err(OffroadError::GoalOutsideMap(goal, shape.rows, shape.cols));
-    }
-    if !cost[shape.idx(start)].is_finite() {
-        return Err(OffroadError::StartBlocked(start));
-    }
-    if !cost[shape.idx(goal)].is_finite() {
-        return Err(OffroadError::GoalBlocked(goal));
-    }
-    Ok(())
-}
-
 /// See [`super::plan_on_costmap`].
 pub(super) fn run(
     cost: &[f64],
     shape: GridShape,
-    start: Cell,
-    goal: Cell,
+    (start, goal): (Cell, Cell),
+    cell: CellSize,
     corner_cutting: bool,
     opts: &PlanOptions,
 ) -> Result<PlanResult> {
-    super::validate_options(opts)?;
+    validate_options(opts)?;
     if shape.is_empty() {
         return Err(invalid("cost raster is empty"));
     }
     shape.check_len("cost", cost)?;
     let min_cost = min_cost(cost)?;
-    check_ends(cost, shape, start, goal)?;
+    check_endpoints(shape, start, goal, |i| !cost[i].is_finite())?;
     let clock = std::time::Instant::now();
     // D4's corner rule (a diagonal needs both orthogonals) unless cutting.
     let grid = Padded::new(shape, 1)?;
-    let moves = MoveTable::<8>::new(
-        &EIGHT,
-        grid.width,
-        |dr, dc| if dr != 0 && dc != 0 { SQRT_2 } else { 1.0 },
-        corner_cutting,
-    );
+    let moves = MoveTable::<8>::new(&EIGHT, grid.width, |dr, dc| cell.step_m(dr, dc), corner_cutting);
+    let diagonal_m = cell.step_m(1, 1);
+    let h = if min_cost.is_finite() { min_cost } else { 0.0 };
+    let problem = Problem {
+        grid,
+        moves,
+        model: HalfSum,
+        start,
+        goal,
+        heuristic: |a: Cell, b: Cell| h * octile_m(a, b, cell, diagonal_m),
+        // The longest move costs at most d·2·max_w; h changes by at most h·d along it.
+        span: |max_w: f64| diagonal_m * (2.0 * max_w + h),
+        limits: opts.limits(),
+        record_closed: opts.record_closed,
+        parallel: opts.parallel,
+        stop_test_every: STOP_TEST_EVERY,
+    };
     // Step factor = half the cost: the move costs `d·(c_a/2 + c_b/2)`.
     let build = || grid.nodes((), |i| (if cost[i].is_finite() { 0.5 * cost[i] } else { f64::INFINITY }, ()));
-    let h = if min_cost.is_finite() { min_cost } else { 0.0 };
-    // A diagonal costs at most √2·2·max_w; h changes by at most √2·h along it.
-    let span = |max_w: f64| SQRT_2 * (2.0 * max_w + h);
-    // Large rasters search from both ends on two threads (`bidir`).
-    let (h_f, h_b) = (|m: Cell| h * octile(m, goal), |m: Cell| h * octile(m, start));
-    let searched = bidir::search(
-        grid,
-        build,
-        &moves,
-        &HalfSum,
-        (start, goal),
-        &h_f,
-        &h_b,
-        span,
-        &opts.limits(),
-        opts.parallel,
-        opts.record_closed,
-    )?;
+    let searched = exact::search(&problem, build)?;
     let mut res = searched.into_result(shape, start, goal, clock)?;
     let total = res.search_cost;
     res.terrain_cost = total;
     res.cost_j = total;
     res.risk = 0.0;
     Ok(res)
+}
+
+#[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values on hand-checkable inputs
+mod tests {
+    use super::*;
+
+    /// The octile distance in metres by hand, and against a brute-force
+    /// shortest path over the 8 moves of an open grid.
+    #[test]
+    fn octile_in_metres() {
+        let cell = CellSize::new(2.0, 3.0).unwrap();
+        let diag = 13f64.sqrt();
+        assert_eq!(octile_m((0, 0), (0, 0), cell, diag), 0.0);
+        // 1 row, 4 columns: one diagonal and three column steps of 2 m.
+        assert!((octile_m((5, 1), (4, 5), cell, diag) - (diag + 6.0)).abs() < 1e-12);
+        // 3 rows, 1 column: one diagonal and two row steps of 3 m.
+        assert!((octile_m((0, 0), (3, 1), cell, diag) - (diag + 6.0)).abs() < 1e-12);
+        let unit = CellSize::square(1.0).unwrap();
+        let sqrt2 = std::f64::consts::SQRT_2;
+        assert_eq!(octile_m((0, 0), (2, 5), unit, sqrt2).to_bits(), (5.0 - 2.0 + sqrt2 * 2.0).to_bits());
+        // Bellman-Ford from (0, 0) on a 6×7 open grid of these cells.
+        let shape = GridShape::new(6, 7);
+        let mut dist = vec![f64::INFINITY; shape.len()];
+        dist[0] = 0.0;
+        for _ in 0..shape.len() {
+            for u in 0..shape.len() {
+                let (r, c) = shape.cell(u);
+                for (dr, dc) in EIGHT {
+                    let (rr, cc) = (r as isize + dr, c as isize + dc);
+                    if shape.contains(rr, cc) {
+                        let v = shape.idx((rr as usize, cc as usize));
+                        dist[v] = dist[v].min(dist[u] + cell.step_m(dr, dc));
+                    }
+                }
+            }
+        }
+        for (v, &d) in dist.iter().enumerate() {
+            assert!((octile_m((0, 0), shape.cell(v), cell, diag) - d).abs() < 1e-9, "{v}");
+        }
+    }
 }

@@ -1,299 +1,38 @@
 //! The planners of the paper and the exact yardstick, selected by name
 //! (DESIGN "The planners"): `astar-2d`, `astar-3d`, `ta-astar`, `ta-bvns`,
-//! `optimal`; and [`plan_on_costmap`] for a user's own cost raster. The two
-//! exact raster searches share the padded engine of `exact`, run from both
-//! ends on two threads on large rasters without limits (`bidir`).
+//! `optimal`; and [`plan_on_costmap`] for a user's own cost raster. This
+//! module is the facade: [`plan`], [`plan_on_costmap`] and the re-exported
+//! plain data. Underneath, one module per job, none importing this one:
+//!
+//! - `types`: [`PlannerKind`], [`PlanOptions`], [`OptimalNeighbourhood`],
+//!   [`PlanResult`] and the search outcome every planner returns;
+//! - `checks`: endpoint and layer checks run before any search;
+//! - [`moves`]: the move sets, crossed cells and D10 extras;
+//! - `baselines`: `astar-2d`, `astar-3d` on the generic search;
+//! - `ta`: `ta-astar` / `ta-bvns` (D7–D10);
+//! - `optimal` and `costmap`: the two exact searches, on the padded engine of
+//!   `exact/` (one thread, or both ends on two threads).
+//!
+//! The D4 cost itself lives in [`crate::cost`].
 
-mod astar;
-mod bidir;
-pub mod cost;
+mod baselines;
+mod checks;
 mod costmap;
 mod exact;
 pub mod moves;
+mod optimal;
 mod ta;
+mod types;
 
 use std::time::Instant;
 
-pub use astar::optimal_moves;
+pub use types::{validate_options, OptimalNeighbourhood, PlanOptions, PlanResult, PlannerKind};
 
-use crate::error::{bad_param, OffroadError, Result};
-use crate::grid::{Cell, GridShape};
-use crate::search::{BiOutcome, Counters, Limits, Outcome};
+use crate::cost::path_costs;
+use crate::error::Result;
+use crate::grid::{Cell, CellSize, GridShape};
 use crate::terrain::TerrainView;
-
-/// Which planner to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PlannerKind {
-    /// A*, 8-connected, obstacles only, Euclidean step and heuristic.
-    Astar2d,
-    /// A* with 3D distance `d·sec θ` and uphill slope cost; no surface, no potential.
-    Astar3d,
-    /// Unidirectional A* with the full terrain model (D4, D7, D8).
-    TaAstar,
-    /// TA-BVNS-A* (D7–D10).
-    TaBvns,
-    /// Exact least-cost path of `J` (D4 + optional risk term).
-    Optimal,
-}
-
-impl PlannerKind {
-    /// Every planner name, in table order.
-    pub const NAMES: [&'static str; 5] = ["astar-2d", "astar-3d", "ta-astar", "ta-bvns", "optimal"];
-
-    /// Parses a planner name.
-    ///
-    /// # Errors
-    /// [`OffroadError::UnknownName`] for an unknown name.
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "astar-2d" => Ok(Self::Astar2d),
-            "astar-3d" => Ok(Self::Astar3d),
-            "ta-astar" => Ok(Self::TaAstar),
-            "ta-bvns" => Ok(Self::TaBvns),
-            "optimal" => Ok(Self::Optimal),
-            _ => Err(OffroadError::UnknownName {
-                kind: "planner",
-                name: name.to_string(),
-                choices: Self::NAMES.join(", "),
-            }),
-        }
-    }
-
-    /// The planner's name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Astar2d => "astar-2d",
-            Self::Astar3d => "astar-3d",
-            Self::TaAstar => "ta-astar",
-            Self::TaBvns => "ta-bvns",
-            Self::Optimal => "optimal",
-        }
-    }
-}
-
-/// Options of [`plan`], with the paper's defaults.
-// Plain data with one switch per mechanism (STYLE habit 4), not a state machine.
-#[allow(clippy::struct_excessive_bools)]
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlanOptions {
-    /// Which planner.
-    pub planner: PlannerKind,
-    /// α of Eq. (9): weight of `g`.
-    pub alpha: f64,
-    /// β of Eq. (9): weight of the (exponentially weighted) heuristic.
-    pub beta: f64,
-    /// γ of Eq. (9): weight of the potential `P(n)`.
-    pub gamma: f64,
-    /// `w` of Eq. (12): cost per impassable cell near the segment.
-    pub w: f64,
-    /// `G` of Eq. (9); `None` = `1 / max(map width, map height)` in metres.
-    pub g_balance: Option<f64>,
-    /// Safety distance of D8, metres (half the vehicle width).
-    pub safety_distance_m: f64,
-    /// `ta-bvns`: alternate a forward and a backward search (D9).
-    pub bidirectional: bool,
-    /// `ta-bvns`: add the 11/13-neighbourhood moves (D10).
-    pub variable_neighbourhood: bool,
-    /// `ta-bvns`: multiply `h` by `e^{h·G}` (D7).
-    pub exponential_weighting: bool,
-    /// Weight of the risk term `Σ P(b)·d` in `J` (0 = pure terrain cost).
-    pub risk_weight: f64,
-    /// Stop after this many closed cells (reported as a timeout).
-    pub max_expansions: Option<u64>,
-    /// Stop after this much wall time (reported as a timeout).
-    pub max_time_ms: Option<f64>,
-    /// Keep the mask of closed cells in the result.
-    pub record_closed: bool,
-    /// Move set of `optimal`: 24 (default) = the 8 neighbours plus the 16
-    /// long moves of the 5×5 ring, a superset of every planner's moves (so
-    /// no planner can beat `optimal` on `J`); 8 = plain 8-connected.
-    pub optimal_neighbourhood: u8,
-    /// `optimal` and [`plan_on_costmap`] on rasters of at least 2^18 cells:
-    /// search from both ends on two threads (about 1.6–2× faster on 2 cores).
-    /// The cost is the same exact optimum, but the closed-cell counts and, on
-    /// exact ties, the path may differ from run to run; off by default, so
-    /// identical inputs give bit-identical results.
-    pub parallel: bool,
-}
-
-impl Default for PlanOptions {
-    fn default() -> Self {
-        Self {
-            planner: PlannerKind::TaBvns,
-            alpha: 0.1,
-            beta: 0.75,
-            gamma: 0.15,
-            w: 1.5,
-            g_balance: None,
-            safety_distance_m: 1.0,
-            bidirectional: true,
-            variable_neighbourhood: true,
-            exponential_weighting: true,
-            risk_weight: 0.0,
-            max_expansions: None,
-            max_time_ms: None,
-            record_closed: true,
-            optimal_neighbourhood: 24,
-            parallel: false,
-        }
-    }
-}
-
-impl PlanOptions {
-    /// The search limits of these options.
-    pub fn limits(&self) -> Limits {
-        Limits { max_expansions: self.max_expansions, max_time_ms: self.max_time_ms }
-    }
-}
-
-/// Checks every option; the message names the first bad field.
-///
-/// # Errors
-/// [`OffroadError::InvalidParameter`]: a negative or non-finite weight,
-/// `G` or safety distance, `max_time_ms <= 0`, `max_expansions = 0`, an
-/// `optimal_neighbourhood` other than 8 or 24.
-pub fn validate_options(opts: &PlanOptions) -> Result<()> {
-    for (name, v) in [
-        ("alpha", opts.alpha),
-        ("beta", opts.beta),
-        ("gamma", opts.gamma),
-        ("w", opts.w),
-        ("safety_distance_m", opts.safety_distance_m),
-        ("risk_weight", opts.risk_weight),
-        ("g_balance", opts.g_balance.unwrap_or(0.0)),
-    ] {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(bad_param(format!("{name} must be a finite number >= 0, got {v}")));
-        }
-    }
-    if let Some(ms) = opts.max_time_ms {
-        if !(ms.is_finite() && ms > 0.0) {
-            return Err(bad_param(format!("max_time_ms must be a finite number > 0, got {ms}")));
-        }
-    }
-    if opts.max_expansions == Some(0) {
-        return Err(bad_param("max_expansions must be at least 1"));
-    }
-    if !matches!(opts.optimal_neighbourhood, 8 | 24) {
-        return Err(bad_param(format!(
-            "optimal_neighbourhood must be 8 or 24, got {}",
-            opts.optimal_neighbourhood
-        )));
-    }
-    Ok(())
-}
-
-/// What a search produced, before the path's costs are summed.
-#[derive(Debug, Clone)]
-pub(crate) struct Searched {
-    path: Option<Vec<usize>>,
-    forward: Counters,
-    backward: Counters,
-    meeting: Option<usize>,
-    closed: Vec<u8>,
-    cost: f64,
-}
-
-impl Searched {
-    fn mask(shape: GridShape, record: bool, f: impl Fn(usize) -> u8) -> Vec<u8> {
-        if record {
-            (0..shape.len()).map(f).collect()
-        } else {
-            Vec::new()
-        }
-    }
-
-    pub(crate) fn from_unidirectional(out: &Outcome, shape: GridShape, record: bool) -> Self {
-        Self {
-            path: out.found.map(|g| out.frontier.path_to(g)),
-            forward: out.frontier.counters,
-            backward: Counters::default(),
-            meeting: None,
-            closed: Self::mask(shape, record, |i| u8::from(out.frontier.is_closed(i))),
-            cost: out.found.map_or(f64::INFINITY, |g| out.frontier.g(g)),
-        }
-    }
-
-    pub(crate) fn from_bidirectional(out: &BiOutcome, shape: GridShape, record: bool) -> Self {
-        Self {
-            path: out.path(),
-            forward: out.forward.counters,
-            backward: out.backward.counters,
-            meeting: out.meeting,
-            closed: Self::mask(shape, record, |i| {
-                u8::from(out.forward.is_closed(i)) | (u8::from(out.backward.is_closed(i)) << 1)
-            }),
-            cost: out.meeting.map_or(f64::INFINITY, |m| out.forward.g(m) + out.backward.g(m)),
-        }
-    }
-
-    /// The result with zero costs (the caller sums them).
-    ///
-    /// # Errors
-    /// [`OffroadError::NoPath`] when the search found none.
-    pub(crate) fn into_result(
-        self,
-        shape: GridShape,
-        start: Cell,
-        goal: Cell,
-        clock: Instant,
-    ) -> Result<PlanResult> {
-        let path = self.path.ok_or(OffroadError::NoPath(start, goal))?;
-        Ok(PlanResult {
-            cells: path.into_iter().map(|i| shape.cell(i)).collect(),
-            search_nodes: self.forward.closed + self.backward.closed,
-            forward_nodes: self.forward.closed,
-            backward_nodes: self.backward.closed,
-            pushes: self.forward.pushes + self.backward.pushes,
-            reopenings: self.forward.reopenings + self.backward.reopenings,
-            cost_j: 0.0,
-            terrain_cost: 0.0,
-            risk: 0.0,
-            search_cost: self.cost,
-            meeting_cell: self.meeting.map(|m| shape.cell(m)),
-            closed: self.closed,
-            search_time_ms: clock.elapsed().as_secs_f64() * 1e3,
-        })
-    }
-}
-
-/// What a successful search returns: always a path.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlanResult {
-    /// The path, start first, goal last.
-    pub cells: Vec<Cell>,
-    /// Cells closed by all searches together. On a large raster `optimal`
-    /// and [`plan_on_costmap`] search from both ends on two threads: this
-    /// count and its split vary slightly from run to run (where the threads
-    /// stop), the cost does not; any limit selects the one-thread search.
-    pub search_nodes: u64,
-    /// Cells closed by the forward search.
-    pub forward_nodes: u64,
-    /// Cells closed by the backward search (0 for unidirectional planners).
-    pub backward_nodes: u64,
-    /// Heap pushes.
-    pub pushes: u64,
-    /// Closed cells re-opened with a better `g`.
-    pub reopenings: u64,
-    /// `J = Σ D4 step cost + risk_weight·Σ P(b)·d` of the path.
-    pub cost_j: f64,
-    /// `Σ` D4 step cost of the path.
-    pub terrain_cost: f64,
-    /// `Σ P(b)·d` of the path.
-    pub risk: f64,
-    /// The planner's own cost of the path as its search accumulated it
-    /// (`g` at the goal; forward `g` + backward `g` at the meeting cell for
-    /// D9): metres for `astar-2d`, D4 for `ta-*`, `J` for `optimal`.
-    pub search_cost: f64,
-    /// Where the two searches of `ta-bvns` met (and those of `optimal` and
-    /// [`plan_on_costmap`] on a large raster, searched from both ends).
-    pub meeting_cell: Option<Cell>,
-    /// Per cell: 0 not closed, 1 closed forward, 2 closed backward, 3 both.
-    /// Empty when `record_closed` is off.
-    pub closed: Vec<u8>,
-    /// Wall time of the search alone, milliseconds.
-    pub search_time_ms: f64,
-}
+use types::Searched;
 
 /// Plans a path from `start` to `goal` (row, col) on the terrain with the
 /// planner of `opts.planner` (DESIGN "The planners"). `start == goal` gives a
@@ -305,12 +44,17 @@ pub struct PlanResult {
 /// use offroad_core::planners::{plan, PlanOptions, PlannerKind};
 /// use offroad_core::{CellSize, GridShape, TerrainView};
 /// // A flat, open 3×3 map of unit surface cost.
-/// let shape = GridShape::new(3, 3);
-/// let zero = vec![0.0; 9];
-/// let one = vec![1.0; 9];
-/// let open = vec![false; 9];
-/// let cell = CellSize::square(1.0).unwrap();
-/// let view = TerrainView::new(shape, cell, &zero, &zero, &open, &one, &zero, &zero).unwrap();
+/// let (zero, one, open) = (vec![0.0; 9], vec![1.0; 9], vec![false; 9]);
+/// let view = TerrainView {
+///     shape: GridShape::new(3, 3),
+///     cell: CellSize::square(1.0).unwrap(),
+///     elevation: &zero,
+///     theta: &zero,
+///     impassable: &open,
+///     surface_cost: &one,
+///     slope_penalty: &zero,
+///     potential: &zero,
+/// };
 /// let opts = PlanOptions { planner: PlannerKind::Astar2d, ..PlanOptions::default() };
 /// let res = plan(&view, (0, 0), (2, 2), &opts).unwrap();
 /// assert_eq!(res.cells, vec![(0, 0), (1, 1), (2, 2)]);
@@ -320,20 +64,22 @@ pub struct PlanResult {
 /// # Errors
 /// `StartOutsideMap` / `GoalOutsideMap`, `StartBlocked` / `GoalBlocked`,
 /// `NoPath`, `Timeout` (a limit hit first), `InvalidParameter` (bad options),
-/// `InvalidInput` (a passable cell with a non-finite or negative layer value).
+/// `InvalidInput` (a layer of the wrong length, or a passable cell with a
+/// non-finite or negative layer value).
 pub fn plan(view: &TerrainView<'_>, start: Cell, goal: Cell, opts: &PlanOptions) -> Result<PlanResult> {
     validate_options(opts)?;
+    view.validate()?;
     let shape = view.shape;
-    cost::check_endpoints(shape, view.impassable, start, goal)?;
-    let (min_surface, min_potential) = cost::check_layers(view)?;
+    checks::check_endpoints(shape, start, goal, |i| view.impassable[i])?;
+    let (min_surface, min_potential) = checks::check_layers(view)?;
     let clock = Instant::now();
     let searched = if start == goal {
-        trivial(shape, start, opts.record_closed)
+        Searched::trivial(shape, start, opts.record_closed)
     } else {
         match opts.planner {
-            PlannerKind::Astar2d => astar::astar_2d(view, start, goal, opts)?,
-            PlannerKind::Astar3d => astar::astar_3d(view, start, goal, opts)?,
-            PlannerKind::Optimal => astar::optimal(view, start, goal, opts, min_surface, min_potential)?,
+            PlannerKind::Astar2d => baselines::astar_2d(view, start, goal, opts)?,
+            PlannerKind::Astar3d => baselines::astar_3d(view, start, goal, opts)?,
+            PlannerKind::Optimal => optimal::optimal(view, start, goal, opts, min_surface, min_potential)?,
             PlannerKind::TaAstar => ta::run(view, start, goal, opts, ta::Mechanisms::NONE)?,
             PlannerKind::TaBvns => ta::run(
                 view,
@@ -349,40 +95,32 @@ pub fn plan(view: &TerrainView<'_>, start: Cell, goal: Cell, opts: &PlanOptions)
         }
     };
     let mut res = searched.into_result(shape, start, goal, clock)?;
-    let costs = cost::path_costs(view, &res.cells, opts.risk_weight);
+    let costs = path_costs(view, &res.cells, opts.risk_weight);
     res.terrain_cost = costs.terrain;
     res.risk = costs.risk;
     res.cost_j = costs.j;
     Ok(res)
 }
 
-/// The search of `start == goal`: the start alone, closed once.
-fn trivial(shape: GridShape, start: Cell, record: bool) -> Searched {
-    let s = shape.idx(start);
-    Searched {
-        path: Some(vec![s]),
-        forward: Counters { closed: 1, pushes: 1, reopenings: 0 },
-        backward: Counters::default(),
-        meeting: None,
-        closed: Searched::mask(shape, record, |i| u8::from(i == s)),
-        cost: 0.0,
-    }
-}
-
-/// Exact least-cost path on a user's cost raster: edge cost
-/// `d·(c_a + c_b)/2` (scikit-image `MCP_Geometric`'s model), d in cells
-/// (1 or √2); a NaN or infinite cost blocks the cell. A* with the consistent
-/// heuristic `min finite cost × octile distance`. With `corner_cutting`
-/// false a diagonal needs both orthogonal cells unblocked. `cost_j` and
-/// `terrain_cost` are the path's total cost; `risk` is 0.
+/// Exact least-cost path on a user's cost raster with cells of `cell`
+/// metres (scikit-image `MCP_Geometric`'s model and `sampling`): the move
+/// `a → b` of `d` metres (`dx` along a row, `dy` along a column,
+/// `hypot(dx, dy)` diagonally) costs `d·(c_a + c_b)/2`; a NaN or infinite
+/// cost blocks the cell. A* with the consistent heuristic `min finite cost ×
+/// octile distance in metres`. With `corner_cutting` false a diagonal needs
+/// both orthogonal cells unblocked. `cost_j` and `terrain_cost` are the
+/// path's total cost; `risk` is 0.
 ///
 /// ```
 /// use offroad_core::planners::{plan_on_costmap, PlanOptions};
-/// use offroad_core::GridShape;
+/// use offroad_core::{CellSize, GridShape};
 /// let cost = [1.0, 1.0, 1.0, f64::NAN, 1.0, 1.0];
-/// let res = plan_on_costmap(&cost, GridShape::new(2, 3), (0, 0), (1, 2), false, &PlanOptions::default()).unwrap();
+/// let cell = CellSize::new(2.0, 1.0).unwrap();
+/// let opts = PlanOptions::default();
+/// let res = plan_on_costmap(&cost, GridShape::new(2, 3), (0, 0), (1, 2), cell, false, &opts).unwrap();
 /// assert_eq!(res.cells, vec![(0, 0), (0, 1), (1, 2)]);
-/// assert!((res.cost_j - (1.0 + 2f64.sqrt())).abs() < 1e-12);
+/// // 2 m east, then the diagonal of a 2 m × 1 m cell.
+/// assert!((res.cost_j - (2.0 + 5f64.sqrt())).abs() < 1e-12);
 /// ```
 ///
 /// # Errors
@@ -392,8 +130,9 @@ pub fn plan_on_costmap(
     shape: GridShape,
     start: Cell,
     goal: Cell,
+    cell: CellSize,
     corner_cutting: bool,
     opts: &PlanOptions,
 ) -> Result<PlanResult> {
-    costmap::run(cost, shape, start, goal, corner_cutting, opts)
+    costmap::run(cost, shape, (start, goal), cell, corner_cutting, opts)
 }

@@ -9,17 +9,54 @@
 //!   search's current target;
 //! - `exponential_weighting` (D7): `h` is multiplied by `e^{h·G}`.
 //!
-//! `g` is the D4 cost; the priority is D7, `f = α·g + β·[e^{h·G}]·h + γ·P(n)`,
-//! with the D8 heuristic `h = Euclid(n, target) + w·r(parent → n)`. Closed
-//! nodes are never re-opened (Algorithm 1: "M ∉ Closed").
+//! `g` is the D4 cost ([`crate::cost::move_cost`]); the priority is D7,
+//! `f = α·g + β·[e^{h·G}]·h + γ·P(n)`, with the D8 heuristic
+//! `h = Euclid(n, target) + w·r(parent → n)` ([`hazards_near_segment`]).
+//! Closed nodes are never re-opened (Algorithm 1: "M ∉ Closed").
 
-use super::cost::{d4_step, hazards_near_segment};
-use super::moves::{compile, vn_extra, Move, EIGHT};
-use super::{PlanOptions, Searched};
+use super::moves::{compile, vn_extra, Move, EIGHT, RING16};
+use super::types::{PlanOptions, Searched};
+use crate::cost::move_cost;
 use crate::error::Result;
 use crate::grid::Cell;
-use crate::search::{best_first, bidirectional, SearchConfig};
+use crate::search::{best_first, bidirectional, SearchConfig, Side};
 use crate::terrain::TerrainView;
+
+/// D8: the number of impassable cells whose centre lies closer than
+/// `safety_m` to the segment between the centres of `a` and `b`.
+pub(super) fn hazards_near_segment(view: &TerrainView<'_>, a: Cell, b: Cell, safety_m: f64) -> u32 {
+    if safety_m <= 0.0 {
+        return 0;
+    }
+    let (dx, dy) = (view.cell.dx, view.cell.dy);
+    let reach_r = (safety_m / dy).ceil() as usize;
+    let reach_c = (safety_m / dx).ceil() as usize;
+    let shape = view.shape;
+    let r0 = a.0.min(b.0).saturating_sub(reach_r);
+    let r1 = (a.0.max(b.0) + reach_r).min(shape.rows - 1);
+    let c0 = a.1.min(b.1).saturating_sub(reach_c);
+    let c1 = (a.1.max(b.1) + reach_c).min(shape.cols - 1);
+    // Metric coordinates relative to a's centre: x east, y south.
+    let (sx, sy) = ((b.1 as f64 - a.1 as f64) * dx, (b.0 as f64 - a.0 as f64) * dy);
+    let len2 = sx * sx + sy * sy;
+    let limit2 = safety_m * safety_m;
+    let mut count = 0;
+    for r in r0..=r1 {
+        let row = r * shape.cols;
+        for c in c0..=c1 {
+            if !view.impassable[row + c] {
+                continue;
+            }
+            let (px, py) = ((c as f64 - a.1 as f64) * dx, (r as f64 - a.0 as f64) * dy);
+            let t = if len2 > 0.0 { ((px * sx + py * sy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+            let (ex, ey) = (px - t * sx, py - t * sy);
+            if ex * ex + ey * ey < limit2 {
+                count += 1;
+            }
+        }
+    }
+    count
+}
 
 /// The switches of the terrain-adaptive search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -110,7 +147,7 @@ pub(super) fn run(
     let ta = Ta {
         view,
         eight: compile(&EIGHT, shape, view.cell),
-        ring: compile(&super::moves::RING16, shape, view.cell),
+        ring: compile(&RING16, shape, view.cell),
         vn: mech.variable_neighbourhood,
         exp: mech.exponential_weighting,
         alpha: opts.alpha,
@@ -126,7 +163,7 @@ pub(super) fn run(
         let out = best_first(
             shape.len(),
             s,
-            |i, buf| ta.moves_from(i, t, |j, d| buf.push((j, d4_step(view, i, j, d)))),
+            |i, buf| ta.moves_from(i, t, |j, d| buf.push((j, move_cost(view, i, j, d)))),
             |m, g, p| ta.priority(m, g, p, t),
             |i| i == t,
             // D7/D8 priorities are not monotone: the binary heap, no re-opening.
@@ -135,17 +172,53 @@ pub(super) fn run(
         )?;
         return Ok(Searched::from_unidirectional(&out, shape, opts.record_closed));
     }
-    let out = bidirectional(
-        shape.len(),
-        s,
-        t,
-        false,
-        &limits,
-        |i, target, buf| ta.moves_from(i, target, |j, d| buf.push((j, d4_step(view, i, j, d)))),
-        // Backward: the vehicle drives j → i, so the edge pays D4 of j → i.
-        |i, target, buf| ta.moves_from(i, target, |j, d| buf.push((j, d4_step(view, j, i, d)))),
-        |m, g, p, target| ta.priority(m, g, p, target),
-        |m, g, p, target| ta.priority(m, g, p, target),
-    )?;
+    let forward = Side {
+        successors: |i, target, buf: &mut Vec<(usize, f64)>| {
+            ta.moves_from(i, target, |j, d| buf.push((j, move_cost(view, i, j, d))));
+        },
+        priority: |m, g, p, target| ta.priority(m, g, p, target),
+    };
+    let backward = Side {
+        // The vehicle drives j → i, so the edge pays D4 of j → i.
+        successors: |i, target, buf: &mut Vec<(usize, f64)>| {
+            ta.moves_from(i, target, |j, d| buf.push((j, move_cost(view, j, i, d))));
+        },
+        priority: |m, g, p, target| ta.priority(m, g, p, target),
+    };
+    let out = bidirectional(shape.len(), (s, t), false, &limits, forward, backward)?;
     Ok(Searched::from_bidirectional(&out, shape, opts.record_closed))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::{CellSize, GridShape};
+
+    #[test]
+    fn hazards_count_cells_near_the_segment() {
+        // 3×5, an obstacle row below the segment (0,0) → (0,4) and one far cell.
+        let shape = GridShape::new(3, 5);
+        let n = shape.len();
+        let mut imp = vec![false; n];
+        imp[shape.idx((1, 2))] = true; // 1 m from the segment
+        imp[shape.idx((2, 2))] = true; // 2 m
+        let z = vec![0.0; n];
+        let v = TerrainView {
+            shape,
+            cell: CellSize::square(1.0).unwrap(),
+            elevation: &z,
+            theta: &z,
+            impassable: &imp,
+            surface_cost: &z,
+            slope_penalty: &z,
+            potential: &z,
+        };
+        assert_eq!(hazards_near_segment(&v, (0, 0), (0, 4), 1.0), 0); // strictly closer
+        assert_eq!(hazards_near_segment(&v, (0, 0), (0, 4), 1.01), 1);
+        assert_eq!(hazards_near_segment(&v, (0, 0), (0, 4), 2.5), 2);
+        // The segment (0,0) → (0,1) ends 1.41 m from (1, 2).
+        assert_eq!(hazards_near_segment(&v, (0, 0), (0, 1), 1.4), 0);
+        assert_eq!(hazards_near_segment(&v, (0, 0), (0, 1), 1.5), 1);
+        assert_eq!(hazards_near_segment(&v, (0, 0), (0, 4), 0.0), 0);
+    }
 }

@@ -38,12 +38,22 @@ impl BiOutcome {
     }
 }
 
+/// One direction of [`bidirectional`]: its successors and its priority, each
+/// told the direction's current target.
+#[derive(Debug, Clone, Copy)]
+pub struct Side<S, P> {
+    /// `successors(node, target, buf)` fills `buf` with `(next, step cost)`.
+    pub successors: S,
+    /// `priority(node, g, parent, target)`: the open-list priority of `node`
+    /// reached from `parent` with cost `g`.
+    pub priority: P,
+}
+
 /// Alternating bidirectional best-first search (D9) between `start` and
-/// `goal` (`start != goal`). `succ_f(node, target, buf)` fills the forward
-/// successors with their step costs; `succ_b(node, target, buf)` fills the
-/// backward ones, i.e. the nodes `p` the vehicle may drive `p → node` from,
-/// each with the cost of that directed move. `prio_f(node, g, parent, target)`
-/// and `prio_b` give the priorities. Closed nodes are never re-opened when
+/// `goal` (`start != goal`). The `forward` side's successors are the nodes
+/// the vehicle may drive to from a node; the `backward` side's successors of
+/// a node are the nodes `p` the vehicle may drive `p → node` from, each with
+/// the cost of that directed move. Closed nodes are never re-opened when
 /// `reopen` is false (Algorithm 1: "M ∉ Closed").
 ///
 /// # Errors
@@ -51,14 +61,11 @@ impl BiOutcome {
 /// together) is hit first; [`crate::OffroadError::TooLarge`] for huge `n`.
 pub fn bidirectional<SF, SB, PF, PB>(
     n: usize,
-    start: usize,
-    goal: usize,
+    (start, goal): (usize, usize),
     reopen: bool,
     limits: &Limits,
-    mut succ_f: SF,
-    mut succ_b: SB,
-    mut prio_f: PF,
-    mut prio_b: PB,
+    forward_side: Side<SF, PF>,
+    backward_side: Side<SB, PB>,
 ) -> Result<BiOutcome>
 where
     SF: FnMut(usize, usize, &mut Vec<(usize, f64)>),
@@ -66,6 +73,8 @@ where
     PF: FnMut(usize, f64, usize, usize) -> f64,
     PB: FnMut(usize, f64, usize, usize) -> f64,
 {
+    let Side { successors: mut succ_f, priority: mut prio_f } = forward_side;
+    let Side { successors: mut succ_b, priority: mut prio_b } = backward_side;
     let limiter = Limiter::new(*limits);
     let mut forward = Frontier::new(n, reopen)?;
     let mut backward = Frontier::new(n, reopen)?;
@@ -113,7 +122,8 @@ mod tests {
         };
         // Priority = distance to the target: each search walks toward the other.
         let prio = |m: usize, _g: f64, _p: usize, t: usize| m.abs_diff(t) as f64;
-        let out = bidirectional(7, 0, 6, false, &Limits::default(), succ, succ, prio, prio).unwrap();
+        let side = Side { successors: succ, priority: prio };
+        let out = bidirectional(7, (0, 6), false, &Limits::default(), side, side).unwrap();
         // F closes 0, B closes 6, F 1, B 5, F 2, B 4, F 3, B selects 3 (closed by F).
         assert_eq!(out.meeting, Some(3));
         assert_eq!(out.forward.counters.closed, 4);
@@ -126,7 +136,8 @@ mod tests {
         // Nodes 0-1 and 2-3 are separate components.
         let succ = |i: usize, _t: usize, buf: &mut Vec<(usize, f64)>| buf.push((i ^ 1, 1.0));
         let prio = |_m: usize, g: f64, _p: usize, _t: usize| g;
-        let out = bidirectional(4, 0, 3, false, &Limits::default(), succ, succ, prio, prio).unwrap();
+        let side = Side { successors: succ, priority: prio };
+        let out = bidirectional(4, (0, 3), false, &Limits::default(), side, side).unwrap();
         assert_eq!(out.meeting, None);
         assert!(out.path().is_none());
     }

@@ -1,5 +1,5 @@
-//! Generic best-first search over dense arrays (like the `pathfinding` crate,
-//! STYLE "evenfurther/pathfinding"): nodes are `usize` indices `0..n`, a
+//! Generic best-first search over dense arrays (like the `pathfinding` crate):
+//! nodes are `usize` indices `0..n`, a
 //! successors callback fills a reusable `Vec<(node, step_cost)>`, a priority
 //! callback gives the priority of a node when it is pushed or improved (from
 //! its `g` and its parent), and a goal test ends the search. The search never
@@ -17,8 +17,10 @@
 //! priorities never decrease) may use a radix heap instead
 //! ([`SearchConfig::monotone`]), several times faster on large maps. The
 //! exact raster planners (`optimal`, `plan_on_costmap`) use their own padded
-//! engine (`planners::exact`) with the crate's bucket queue (`bucket`, exact,
-//! O(1) pushes for bounded step costs).
+//! engine (`planners/exact/`) with the crate's bucket queue (`bucket`, exact,
+//! O(1) pushes for bounded step costs). [`bidirectional`] is the paper's
+//! alternating search of D9 (`ta-bvns`), not that engine's search from both
+//! ends on two threads.
 //!
 //! ```
 //! use offroad_core::search::{best_first, Limits, SearchConfig};
@@ -45,7 +47,7 @@ mod bidirectional;
 pub(crate) mod bucket;
 pub(crate) mod radix;
 
-pub use bidirectional::{bidirectional, BiOutcome};
+pub use bidirectional::{bidirectional, BiOutcome, Side};
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;

@@ -13,8 +13,9 @@
 
 use super::check::{piece_ok, Limits};
 use super::cubic::{CubicBezier, Sample, Track};
-use super::geom::{cost_per_m, samples_cost_per_m, Point};
-use super::SmoothParams;
+use super::params::SmoothParams;
+use crate::cost::{polyline_cost_per_m, samples_cost_per_m};
+use crate::geom::Point;
 use crate::terrain::TerrainView;
 
 fn unit(a: Point, b: Point) -> Point {
@@ -63,7 +64,7 @@ pub(crate) fn fit_piece(
 ) -> Option<(Vec<Sample>, f64)> {
     let t3 = unit(p0, p3);
     let t0 = prev.map_or(t3, |q| unit(q, p0));
-    let reference = cost_per_m(view, &[p0, p3], params.sample_spacing_m);
+    let reference = polyline_cost_per_m(view, &[p0, p3], params.sample_spacing_m);
     factors(params).into_iter().find_map(|f| {
         let samples = paper_cubic(p0, p3, t0, t3, f, f).sample(params.sample_spacing_m);
         piece_ok(view, &samples, reference, lim).then_some((samples, reference))

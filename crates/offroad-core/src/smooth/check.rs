@@ -4,7 +4,8 @@
 //! whether a candidate curve is accepted and re-check the final path.
 
 use super::cubic::{Sample, Track};
-use super::geom::{nearest_blocked_centre, point_passable, samples_cost_per_m};
+use crate::cost::samples_cost_per_m;
+use crate::geom::{nearest_blocked_centre, point_passable};
 use crate::terrain::TerrainView;
 
 /// What a violation is about.

@@ -2,7 +2,7 @@
 //! dense sampling; plus [`Track`], the growing list of output samples that both
 //! smoothers append their pieces to.
 
-use super::geom::Point;
+use crate::geom::Point;
 
 /// A planar cubic Bézier curve `B(t) = Σ C(3,i)·(1−t)^{3−i}·t^i·P_i`, `t ∈ [0, 1]`.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -25,8 +25,10 @@
 //! (that only shortens the legs); it is left to the corner repair
 //! ([`super::repair_keys`]).
 
-use super::geom::{cell_center, polyline_cost, segment_clear, segment_passable, Point};
+use super::g2::blend_need;
+use crate::cost::polyline_cost;
 use crate::error::{bad_param, Result};
+use crate::geom::{cell_center, segment_clear, segment_passable, Point};
 use crate::grid::Cell;
 use crate::params::Vehicle;
 use crate::terrain::TerrainView;
@@ -101,12 +103,6 @@ pub fn turn_fits(theta_rad: f64, l1: f64, l2: f64, max_curvature: f64) -> bool {
         return false;
     }
     blend_need(psi, max_curvature) <= 0.5 * l1.min(l2) + 1e-9
-}
-
-/// Size `d` of the G2 blend of half turn `psi` whose peak curvature is
-/// `max_curvature` (g2.rs): `c4·sin ψ / (κ_max·cos² ψ)`.
-pub(crate) fn blend_need(psi: f64, max_curvature: f64) -> f64 {
-    super::g2::g2_c4() * psi.sin() / (max_curvature * psi.cos().powi(2))
 }
 
 /// Tests 1–3 of D11 against a reference polyline, and test 4 (kinematic turn
@@ -215,6 +211,7 @@ pub fn filter_nodes(
 ) -> Result<Vec<usize>> {
     params.validate()?;
     vehicle.validate()?;
+    view.validate()?;
     if cells.len() <= 2 {
         return Ok((0..cells.len()).collect());
     }

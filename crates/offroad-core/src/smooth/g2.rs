@@ -18,9 +18,9 @@
 
 use super::check::{piece_ok, Limits};
 use super::cubic::{CubicBezier, Sample, Track};
-use super::filter::blend_need;
-use super::geom::{cost_per_m, samples_cost_per_m, Point};
-use super::SmoothParams;
+use super::params::SmoothParams;
+use crate::cost::{polyline_cost_per_m, samples_cost_per_m};
+use crate::geom::Point;
 use crate::terrain::TerrainView;
 
 /// `c1` of Yang & Sukkarieh (2010).
@@ -42,6 +42,13 @@ fn c3() -> f64 {
 pub fn g2_c4() -> f64 {
     let e = 1.0 - c3() * (1.0 + c2());
     2.0 * c3() / (3.0 * e * e)
+}
+
+/// Size `d` of the G2 blend of half turn `psi` whose peak curvature is
+/// `max_curvature`: `c4·sin ψ / (κ_max·cos² ψ)` (the peak `κ` of the module
+/// notes solved for `d`).
+pub(crate) fn blend_need(psi: f64, max_curvature: f64) -> f64 {
+    g2_c4() * psi.sin() / (max_curvature * psi.cos().powi(2))
 }
 
 /// The two cubics blending the corner `w` (incoming unit `u1`, outgoing unit
@@ -166,7 +173,7 @@ pub(crate) fn fit_corner(
             let [a, b] = g2_blend(w, u1, u2, d);
             let mut samples = a.sample(spacing);
             samples.extend_from_slice(&b.sample(spacing)[1..]);
-            let reference = cost_per_m(view, &[a.p[0], w, b.p[3]], spacing);
+            let reference = polyline_cost_per_m(view, &[a.p[0], w, b.p[3]], spacing);
             piece_ok(view, &samples, reference, lim).then_some(Some((samples, reference)))
         })
         .ok_or(())

@@ -5,16 +5,29 @@
 //! output sample, so that a path is never reported feasible when it is not.
 //!
 //! Everything works in the local metric frame of D1 with origin 0 (x east,
-//! y north, cell `(r, c)` centred at `((c + 0.5)·dx, −(r + 0.5)·dy)`); the
-//! Python side adds the DEM origin.
+//! y north, cell `(r, c)` centred at `((c + 0.5)·dx, −(r + 0.5)·dy)`, see
+//! [`crate::geom`]); the Python side adds the DEM origin. Costs are those of
+//! [`crate::cost`].
+//!
+//! Layout: `params` (the smoother and its parameters), `filter` (D11, with
+//! [`FilterParams`]), `repair` (the corner repair), `cubic` (Bézier pieces
+//! and sampled tracks), `bezier` (D12) and `g2` (the G2 corner blend),
+//! `check` (the re-check); this module runs them in order.
 //!
 //! ```
 //! use offroad_core::{grid::{CellSize, GridShape}, params::Vehicle, TerrainView};
 //! use offroad_core::smooth::{smooth_path, FilterParams, SmoothParams, Smoother};
-//! let shape = GridShape::new(3, 40);
-//! let (z, zero, open) = (vec![0.0; 120], vec![0.0; 120], vec![false; 120]);
-//! let cost = vec![1.0; 120];
-//! let view = TerrainView::new(shape, CellSize::square(1.0).unwrap(), &z, &zero, &open, &cost, &zero, &zero).unwrap();
+//! let (zero, one, open) = (vec![0.0; 120], vec![1.0; 120], vec![false; 120]);
+//! let view = TerrainView {
+//!     shape: GridShape::new(3, 40),
+//!     cell: CellSize::square(1.0).unwrap(),
+//!     elevation: &zero,
+//!     theta: &zero,
+//!     impassable: &open,
+//!     surface_cost: &one,
+//!     slope_penalty: &zero,
+//!     potential: &zero,
+//! };
 //! let cells: Vec<_> = (0..40).map(|c| (1, c)).collect();
 //! let out = smooth_path(&view, &cells, &Vehicle::default(), Smoother::G2,
 //!                       &FilterParams::default(), &SmoothParams::default()).unwrap();
@@ -28,7 +41,7 @@ mod check;
 mod cubic;
 mod filter;
 mod g2;
-mod geom;
+mod params;
 mod repair;
 
 pub use bezier::paper_cubic;
@@ -36,142 +49,15 @@ pub use check::{Violation, ViolationKind};
 pub use cubic::CubicBezier;
 pub use filter::{filter_nodes, turn_fits, FilterParams};
 pub use g2::{g2_blend, g2_c4};
-pub use geom::{cell_center, point_to_cell};
+pub use params::{SmoothParams, Smoother};
 pub use repair::repair_keys;
 
-pub(crate) use geom::{elevation_at, Point};
-
-use crate::error::{bad_param, invalid, OffroadError, Result};
+use crate::error::{invalid, OffroadError, Result};
+use crate::geom::{cell_center, elevation_at, Point};
 use crate::grid::Cell;
 use crate::params::Vehicle;
 use crate::terrain::TerrainView;
 use std::time::Instant;
-
-/// Which smoother to run after filtering.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Smoother {
-    /// The paper's one cubic per filtered segment (D12): G1, curvature jumps at joints.
-    #[default]
-    Bezier,
-    /// Corner blends of two zero-end-curvature cubics: curvature continuous (G2).
-    G2,
-}
-
-impl Smoother {
-    /// Every smoother name.
-    pub const NAMES: [&'static str; 2] = ["bezier", "g2"];
-
-    /// Parses `"bezier"` or `"g2"`.
-    ///
-    /// # Errors
-    /// [`OffroadError::UnknownName`] for any other name.
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "bezier" => Ok(Self::Bezier),
-            "g2" => Ok(Self::G2),
-            _ => Err(OffroadError::UnknownName {
-                kind: "smoother",
-                name: name.to_string(),
-                choices: Self::NAMES.join(", "),
-            }),
-        }
-    }
-
-    /// The smoother's name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Bezier => "bezier",
-            Self::G2 => "g2",
-        }
-    }
-}
-
-impl std::str::FromStr for Smoother {
-    type Err = OffroadError;
-    fn from_str(s: &str) -> Result<Self> {
-        Self::parse(s)
-    }
-}
-
-/// Parameters of the smoothers (D12), with the paper's defaults.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SmoothParams {
-    /// Largest distance between consecutive output samples, metres.
-    pub sample_spacing_m: f64,
-    /// First value of `α0 = β0` (Eq. 17–18).
-    pub alpha_start: f64,
-    /// Amount `α0` is lowered by after a failed check.
-    pub alpha_step: f64,
-    /// Smallest `α0` tried.
-    pub alpha_min: f64,
-    /// Clearance in cells: no impassable cell centre strictly closer than
-    /// `clearance_cells·max(dx, dy)` metres to any sample.
-    pub clearance_cells: f64,
-    /// A piece's terrain cost per metre may be at most this many times that
-    /// of the polyline it replaces.
-    pub cost_ratio_max: f64,
-    /// G2: the first blend tried at a corner is sized for a peak curvature of
-    /// this fraction of `κ_max` (or as large as the legs allow); it then
-    /// shrinks while a check fails, down to the size `κ_max` itself needs.
-    pub g2_start_kappa_fraction: f64,
-    /// Run the corner repair between filtering and smoothing
-    /// ([`repair_keys`]) in [`smooth_path`].
-    pub repair_corners: bool,
-}
-
-impl Default for SmoothParams {
-    fn default() -> Self {
-        Self {
-            sample_spacing_m: 0.1,
-            alpha_start: 0.4,
-            alpha_step: 0.05,
-            alpha_min: 0.1,
-            clearance_cells: 1.0,
-            cost_ratio_max: 1.5,
-            g2_start_kappa_fraction: 0.5,
-            repair_corners: true,
-        }
-    }
-}
-
-impl SmoothParams {
-    /// Checks every value; the message names the first bad field.
-    ///
-    /// # Errors
-    /// [`OffroadError::InvalidParameter`] naming the field.
-    pub fn validate(&self) -> Result<()> {
-        let pos = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(bad_param(format!("{name} must be a finite positive number, got {v}")))
-            }
-        };
-        pos("sample_spacing_m", self.sample_spacing_m)?;
-        pos("alpha_start", self.alpha_start)?;
-        pos("alpha_step", self.alpha_step)?;
-        pos("alpha_min", self.alpha_min)?;
-        if self.alpha_min > self.alpha_start {
-            return Err(bad_param(format!(
-                "alpha_min {} must not exceed alpha_start {}",
-                self.alpha_min, self.alpha_start
-            )));
-        }
-        if !(self.clearance_cells.is_finite() && self.clearance_cells >= 0.0) {
-            return Err(bad_param(format!("clearance_cells must be >= 0, got {}", self.clearance_cells)));
-        }
-        if !(self.cost_ratio_max.is_finite() && self.cost_ratio_max >= 1.0) {
-            return Err(bad_param(format!("cost_ratio_max must be >= 1, got {}", self.cost_ratio_max)));
-        }
-        if !(self.g2_start_kappa_fraction > 0.0 && self.g2_start_kappa_fraction <= 1.0) {
-            return Err(bad_param(format!(
-                "g2_start_kappa_fraction must lie in (0, 1], got {}",
-                self.g2_start_kappa_fraction
-            )));
-        }
-        Ok(())
-    }
-}
 
 /// The smoothed path: dense samples and an honest verdict.
 #[derive(Debug, Clone, PartialEq)]
@@ -200,9 +86,11 @@ pub struct SmoothResult {
     pub smooth_time_ms: f64,
 }
 
-/// Checks a path: non-empty, inside the map, no cell repeated consecutively,
-/// and with `grid_moves`, moves of at most 2 cells along each axis (D10).
+/// Checks the view's layers and a path: non-empty, inside the map, no cell
+/// repeated consecutively, and with `grid_moves`, moves of at most 2 cells
+/// along each axis (D10).
 fn validate_cells(view: &TerrainView<'_>, cells: &[Cell], grid_moves: bool) -> Result<()> {
+    view.validate()?;
     if cells.is_empty() {
         return Err(invalid("the path is empty"));
     }

@@ -23,9 +23,9 @@ use super::bezier::{factors, fit_piece, paper_cubic};
 use super::check::Limits;
 use super::filter::{FilterParams, Pass};
 use super::g2::{fit_corner, kinematic_corner_ok};
-use super::geom::{cell_center, segment_clear, segment_passable, Point};
-use super::{SmoothParams, Smoother};
+use super::params::{SmoothParams, Smoother};
 use crate::error::Result;
+use crate::geom::{cell_center, segment_clear, segment_passable, Point};
 use crate::grid::Cell;
 use crate::params::Vehicle;
 use crate::terrain::TerrainView;
@@ -255,6 +255,7 @@ pub fn repair_keys(
     filter.validate()?;
     params.validate()?;
     vehicle.validate()?;
+    view.validate()?;
     if keys.len() < 3 {
         return Ok(keys.to_vec());
     }

@@ -91,7 +91,8 @@ impl Terrain {
     }
 }
 
-/// What a planner, smoother or metric needs of the map, borrowed.
+/// What a planner, smoother or metric needs of the map, borrowed: build it
+/// as a struct literal (named fields) and check it with [`TerrainView::validate`].
 #[derive(Debug, Clone, Copy)]
 pub struct TerrainView<'a> {
     /// Rows and columns.
@@ -112,28 +113,39 @@ pub struct TerrainView<'a> {
     pub potential: &'a [f64],
 }
 
-impl<'a> TerrainView<'a> {
-    /// A view over existing layers, with every length checked.
+impl TerrainView<'_> {
+    /// Checks that every layer holds `shape.len()` cells. A view is built as
+    /// a struct literal over borrowed layers; every public entry point that
+    /// takes one (planners, smoothing, metrics) calls this first.
+    ///
+    /// ```
+    /// use offroad_core::{CellSize, GridShape, TerrainView};
+    /// let (zero, open) = (vec![0.0; 6], vec![false; 6]);
+    /// let view = TerrainView {
+    ///     shape: GridShape::new(2, 3),
+    ///     cell: CellSize::square(1.0).unwrap(),
+    ///     elevation: &zero,
+    ///     theta: &zero,
+    ///     impassable: &open,
+    ///     surface_cost: &zero,
+    ///     slope_penalty: &zero,
+    ///     potential: &zero,
+    /// };
+    /// assert!(view.validate().is_ok());
+    /// let short = TerrainView { potential: &zero[..5], ..view };
+    /// assert!(short.validate().unwrap_err().to_string().contains("potential has 5 cells"));
+    /// ```
     ///
     /// # Errors
-    /// [`crate::OffroadError::InvalidInput`] when a layer has the wrong length.
-    pub fn new(
-        shape: GridShape,
-        cell: CellSize,
-        elevation: &'a [f64],
-        theta: &'a [f64],
-        impassable: &'a [bool],
-        surface_cost: &'a [f64],
-        slope_penalty: &'a [f64],
-        potential: &'a [f64],
-    ) -> Result<Self> {
-        shape.check_len("elevation", elevation)?;
-        shape.check_len("theta", theta)?;
-        shape.check_len("impassable", impassable)?;
-        shape.check_len("surface_cost", surface_cost)?;
-        shape.check_len("slope_penalty", slope_penalty)?;
-        shape.check_len("potential", potential)?;
-        Ok(Self { shape, cell, elevation, theta, impassable, surface_cost, slope_penalty, potential })
+    /// [`crate::OffroadError::InvalidInput`] naming the first layer of the wrong length.
+    pub fn validate(&self) -> Result<()> {
+        let shape = self.shape;
+        shape.check_len("elevation", self.elevation)?;
+        shape.check_len("theta", self.theta)?;
+        shape.check_len("impassable", self.impassable)?;
+        shape.check_len("surface_cost", self.surface_cost)?;
+        shape.check_len("slope_penalty", self.slope_penalty)?;
+        shape.check_len("potential", self.potential)
     }
 
     /// True when the cell at row-major index `i` can be driven on.

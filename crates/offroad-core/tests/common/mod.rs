@@ -49,16 +49,17 @@ impl Map {
 
     /// The borrowed view planners, smoothers and metrics read.
     pub fn view(&self) -> TerrainView<'_> {
-        TerrainView::new(
-            self.shape,
-            self.cell,
-            &self.z,
-            &self.theta,
-            &self.blocked,
-            &self.cost,
-            &self.k0,
-            &self.pot,
-        )
-        .unwrap()
+        let view = TerrainView {
+            shape: self.shape,
+            cell: self.cell,
+            elevation: &self.z,
+            theta: &self.theta,
+            impassable: &self.blocked,
+            surface_cost: &self.cost,
+            slope_penalty: &self.k0,
+            potential: &self.pot,
+        };
+        view.validate().unwrap();
+        view
     }
 }

@@ -1,0 +1,179 @@
+//! The one relaxation kernel of the exact engine, shared by the one-thread
+//! search and both sides of the two-thread search: a [`Wavefront`] (one
+//! search from one root: its labels, parents, bucket queue and counters)
+//! pops the next open cell, closes it and relaxes its allowed moves with
+//! [`Wavefront::expand`]. The direction is a const generic: forward, a move
+//! from `i` to `j` costs `model.step(w_i, w_j, x_i, x_j, d)`; backward (a
+//! search from the goal over the reversed moves) the vehicle drives `j → i`,
+//! so it costs `model.step(w_j, w_i, x_j, x_i, d)`. Where the labels live is
+//! the [`Labels`] trait: in the nodes themselves (one thread) or in a shared
+//! array of pairs (two threads).
+
+use super::{MoveTable, Padded, StepModel, ROOT};
+use crate::grid::Cell;
+use crate::search::bucket::BucketQueue;
+use crate::search::Counters;
+
+/// Where one search keeps its cost-to-come labels (sign bit set = closed)
+/// and reads the cells' step factors and extra data.
+pub(super) trait Labels<X> {
+    /// Step factor and extra data of padded cell `j`.
+    fn node(&self, j: usize) -> (f64, X);
+    /// Cost-to-come of `j` (`inf` unreached, negative closed).
+    fn g(&self, j: usize) -> f64;
+    /// Records a better cost-to-come `g ≥ 0` of `j`.
+    fn improve(&mut self, j: usize, g: f64);
+    /// Marks `j`, reached with cost `g`, closed.
+    fn close(&mut self, j: usize, g: f64);
+}
+
+/// One search from one root: its labels, parent moves, queue and counters.
+pub(super) struct Wavefront<'p, const N: usize, M, L, K> {
+    /// The padded layout.
+    pub grid: Padded,
+    /// The moves this search relaxes (the reversed ones for a backward search).
+    pub moves: &'p MoveTable<N>,
+    /// The step cost of a move, in the driving direction.
+    pub model: &'p M,
+    /// The labels.
+    pub labels: L,
+    /// Parent move index of each padded cell ([`ROOT`] for the root and the unreached).
+    pub parent: Vec<u8>,
+    /// Open cells by priority.
+    pub heap: BucketQueue,
+    /// Closed cells, pushes, re-openings.
+    pub counters: Counters,
+    /// `key(g, cell)`: the priority of a cell reached with cost `g`.
+    pub key: K,
+}
+
+impl<'p, const N: usize, M, L, K> Wavefront<'p, N, M, L, K>
+where
+    M: StepModel,
+    L: Labels<M::X>,
+    K: Fn(f64, Cell) -> f64,
+{
+    /// A search from `root` (cost 0, pushed once) with a queue window `span`.
+    pub fn new(
+        grid: Padded,
+        (moves, model): (&'p MoveTable<N>, &'p M),
+        labels: L,
+        key: K,
+        span: f64,
+        root: usize,
+    ) -> Self {
+        let mut front = Self {
+            grid,
+            moves,
+            model,
+            labels,
+            parent: vec![ROOT; grid.len()],
+            heap: BucketQueue::new(span),
+            counters: Counters::default(),
+            key,
+        };
+        front.labels.improve(root, 0.0);
+        // The root's own priority anchors the queue's window (it pops first anyway).
+        front.heap.push((front.key)(0.0, grid.cell(root)), root as u32);
+        front.counters.pushes += 1;
+        front
+    }
+
+    /// The next open cell and its cost-to-come (lazy deletion: closed
+    /// entries are skipped); `None` when the queue ran dry.
+    #[inline]
+    pub fn pop(&mut self) -> Option<(usize, f64)> {
+        loop {
+            let p = self.heap.pop()? as usize;
+            let g = self.labels.g(p);
+            if !g.is_sign_negative() {
+                return Some((p, g));
+            }
+        }
+    }
+
+    /// Closes the popped cell `i` (cost-to-come `gi`).
+    #[inline]
+    pub fn close(&mut self, i: usize, gi: f64) {
+        self.labels.close(i, gi);
+        self.counters.closed += 1;
+    }
+
+    /// Relaxes every allowed move out of the closed cell `i` (cost-to-come
+    /// `gi`), in the order of the move list: the relaxation kernel. A move
+    /// improves a neighbour when `gi + step < |g|` (a closed neighbour is
+    /// re-opened, and counted, when rounding makes a consistent heuristic
+    /// very slightly inconsistent, so the result stays exact).
+    #[inline]
+    pub fn expand<const FORWARD: bool>(&mut self, i: usize, gi: f64) {
+        let (moves, model) = (self.moves, self.model);
+        let (wi, xi) = self.labels.node(i);
+        let from = self.grid.cell(i);
+        // Read the neighbours once: passable end cells, then the moves whose
+        // every needed cell is passable.
+        let near: [(f64, M::X); N] =
+            std::array::from_fn(|k| self.labels.node(i.wrapping_add_signed(moves.offset[k])));
+        let mut open = 0u32;
+        for (k, &(w, _)) in near.iter().enumerate() {
+            open |= u32::from(w < f64::INFINITY) << k;
+        }
+        let mut allowed = 0u32;
+        for k in 0..N {
+            allowed |= u32::from(open & moves.need[k] == moves.need[k]) << k;
+        }
+        let step = |k: usize| {
+            let (wj, xj) = near[k];
+            if FORWARD {
+                model.step(wi, wj, xi, xj, moves.dist[k])
+            } else {
+                model.step(wj, wi, xj, xi, moves.dist[k])
+            }
+        };
+        if N <= 8 {
+            // Few moves, most of them allowed: relax every move without a
+            // branch on the outcome (an improvement is unpredictable; a
+            // blocked end cell has `w = inf`, so its `gm` never improves, and
+            // `allowed` adds the crossed-cell rule), then update the improved
+            // ones in move order.
+            let mut gms = [0.0f64; N];
+            let mut olds = [0.0f64; N];
+            let mut better = 0u32;
+            for k in 0..N {
+                gms[k] = gi + step(k);
+                olds[k] = self.labels.g(i.wrapping_add_signed(moves.offset[k]));
+                better |= u32::from((allowed >> k) & 1 != 0 && gms[k] < olds[k].abs()) << k;
+            }
+            while better != 0 {
+                let k = better.trailing_zeros() as usize;
+                better &= better - 1;
+                self.improve(i, from, k, gms[k], olds[k]);
+            }
+        } else {
+            // Many moves, a few improve: the allowed ones only, branching, in
+            // the move list's order (set bits ascending).
+            while allowed != 0 {
+                let k = allowed.trailing_zeros() as usize;
+                allowed &= allowed - 1;
+                let gm = gi + step(k);
+                let old = self.labels.g(i.wrapping_add_signed(moves.offset[k]));
+                if gm < old.abs() {
+                    self.improve(i, from, k, gm, old);
+                }
+            }
+        }
+    }
+
+    /// The move `k` from `i` (the cell `(r, c)`) found the better cost `gm`
+    /// (over `old`) of its end cell.
+    #[inline]
+    fn improve(&mut self, i: usize, (r, c): Cell, k: usize, gm: f64, old: f64) {
+        let j = i.wrapping_add_signed(self.moves.offset[k]);
+        self.counters.reopenings += u64::from(old.is_sign_negative());
+        self.labels.improve(j, gm);
+        self.parent[j] = k as u8;
+        let (dr, dc) = self.moves.steps[k];
+        let cell = ((r as isize + dr) as usize, (c as isize + dc) as usize);
+        self.heap.push((self.key)(gm, cell), j as u32);
+        self.counters.pushes += 1;
+    }
+}

@@ -1,0 +1,442 @@
+//! The exact search from both ends on two threads, for large rasters: a
+//! forward [`Wavefront`] from the start and a backward one from the goal on
+//! the reversed directed moves, each with its own bucket queue and parent
+//! moves, sharing the read-only step factors of the padded nodes and one
+//! array of `g` pairs (16 bytes a cell: each side writes its half; the other
+//! half, read by the meeting test, is on the same line). Memory: 16 (nodes)
+//! + 16 (`g` pairs) + 2 (parents) bytes a padded cell.
+//!
+//! Exactness (the standard rule of bidirectional Dijkstra on reduced costs):
+//! both sides use the *average* potentials `p = (h_f − h_b)/2` (forward) and
+//! `−p` (backward), consistent when `h_f`, `h_b` are, shifted by `D/2` (`D` =
+//! `h_f(start)` ≥ `|h_f − h_b|` by the triangle inequality) so that keys stay
+//! non-negative. `μ` is the least `g_f(v) + g_b(v)` over cells labelled by
+//! both sides; a side stops when its top key plus the other's (published)
+//! top key reaches `μ + D` (with a relative margin for rounding, so it stops
+//! a little later, never earlier). Every label is stored and the other side's
+//! label read with `SeqCst` (Dekker's pattern): of two final labels of a cell,
+//! the later writer sees the earlier, so their sum enters `μ`.
+//!
+//! The reported cost is the path's cost re-accumulated from the start with
+//! the engine's expressions (the unidirectional `g` of the goal, to the bit,
+//! whenever both return the same path). With ties between optimal paths the
+//! meeting cell, hence the path, may differ from run to run (thread timing);
+//! the cost is optimal either way (equal to the unidirectional one to
+//! rounding, `tests/bidir.rs`). Each side's own expansion order does not
+//! depend on the other thread, only where both stop: with a unique optimum
+//! the path and its cost are the same every run; the closed-cell counters
+//! vary slightly. The D14 paper scenarios (≤ 200², below the size that may
+//! use two threads) stay on the one-thread engine, so D15's exact node
+//! counts are unchanged.
+
+use std::sync::atomic::{
+    AtomicBool, AtomicU64,
+    Ordering::{Acquire, Relaxed, Release, SeqCst},
+};
+use std::sync::OnceLock;
+
+use super::relax::{Labels, Wavefront};
+use super::{walk_back, MoveTable, Node, Padded, Problem, StepModel};
+use crate::grid::Cell;
+use crate::planners::types::Searched;
+use crate::search::Counters;
+
+/// Relative margin of the stopping rule over `μ + D` (rounding of the keys).
+const MARGIN: f64 = 1e-9;
+
+/// Pops between two publications of a side's top key and stop tests: the
+/// shared cache lines are touched rarely (a later stop, never an earlier one).
+pub(in crate::planners) const STOP_TEST_EVERY: u32 = 256;
+
+/// An atomic on its own cache line pair (no false sharing between sides).
+#[repr(align(128))]
+struct Line(AtomicU64);
+
+/// The state both threads share.
+struct Shared {
+    /// Bits of `μ` (non-negative floats order as their bits).
+    mu: Line,
+    /// Bits of each side's last published popped key.
+    top: [Line; 2],
+    /// Set by the side that decides to stop (or runs dry).
+    stop: AtomicBool,
+}
+
+/// One side's labels: its half of the shared `g` pairs, the read-only nodes,
+/// and its best meeting `(g_f + g_b, cell)`, published into `μ`.
+struct Pairs<'s, X> {
+    nodes: &'s [Node<X>],
+    g: &'s [[AtomicU64; 2]],
+    /// 0 forward, 1 backward: this side's half of a pair.
+    dir: usize,
+    mu: &'s AtomicU64,
+    best: (f64, usize),
+}
+
+impl<X: Copy> Labels<X> for Pairs<'_, X> {
+    #[inline]
+    fn node(&self, j: usize) -> (f64, X) {
+        (self.nodes[j].w, self.nodes[j].x)
+    }
+    #[inline]
+    fn g(&self, j: usize) -> f64 {
+        f64::from_bits(self.g[j][self.dir].load(Relaxed))
+    }
+    /// Stores the label, then meets the other side's label of the cell.
+    #[inline]
+    fn improve(&mut self, j: usize, g: f64) {
+        self.g[j][self.dir].store(g.to_bits(), SeqCst);
+        let other = f64::from_bits(self.g[j][1 - self.dir].load(SeqCst)).abs();
+        if other < f64::INFINITY {
+            let cand = g + other;
+            if cand.total_cmp(&self.best.0).then(j.cmp(&self.best.1)).is_lt() {
+                self.best = (cand, j);
+                self.mu.fetch_min(cand.to_bits(), SeqCst);
+            }
+        }
+    }
+    #[inline]
+    fn close(&mut self, j: usize, g: f64) {
+        self.g[j][self.dir].store((-g).to_bits(), Relaxed);
+    }
+}
+
+/// What one side leaves behind.
+struct Side {
+    parent: Vec<u8>,
+    counters: Counters,
+    /// Its best meeting: `(g_f + g_b, cell)`.
+    best: (f64, usize),
+}
+
+/// The moves of the backward search: move `k` goes from `v` to its
+/// predecessor `u = v − step_k`, allowed when the forward move `k` from `u`
+/// is (its needed cells `u + step_b`, i.e. `step_b − step_k` from `v`).
+fn reversed<const N: usize>(moves: &MoveTable<N>) -> MoveTable<N> {
+    let steps: [(isize, isize); N] = std::array::from_fn(|k| (-moves.steps[k].0, -moves.steps[k].1));
+    let slot = |c: (isize, isize)| steps.iter().position(|&s| s == c).expect("a symmetric move set");
+    let need = std::array::from_fn(|k| {
+        let (sr, sc) = moves.steps[k];
+        (0..N).filter(|b| moves.need[k] >> b & 1 != 0).fold(1u32 << k, |m, b| {
+            let (br, bc) = moves.steps[b];
+            if b == k {
+                m
+            } else {
+                m | 1u32 << slot((br - sr, bc - sc))
+            }
+        })
+    });
+    MoveTable { steps, offset: std::array::from_fn(|k| -moves.offset[k]), dist: moves.dist, need }
+}
+
+/// Everything one side reads: the problem, its moves, the shared state and
+/// the potentials' shift `D`.
+struct Context<'s, const N: usize, M: StepModel, H, S> {
+    problem: &'s Problem<N, M, H, S>,
+    moves: [&'s MoveTable<N>; 2],
+    shared: &'s Shared,
+    d0: f64,
+    nodes: &'s [Node<M::X>],
+    max_w: f64,
+    g: &'s [[AtomicU64; 2]],
+}
+
+/// One side's search until the stopping rule (or an empty queue) ends it.
+fn run_side<const FORWARD: bool, const N: usize, M, H, S>(cx: &Context<'_, N, M, H, S>) -> Side
+where
+    M: StepModel,
+    H: Fn(Cell, Cell) -> f64,
+    S: Fn(f64) -> f64,
+{
+    let p = cx.problem;
+    let dir = usize::from(!FORWARD);
+    let (start, goal, d0) = (p.start, p.goal, cx.d0);
+    let potential = |c: Cell| 0.5 * ((p.heuristic)(c, goal) - (p.heuristic)(c, start) + d0);
+    let key = |g: f64, c: Cell| if FORWARD { g + potential(c) } else { g + (d0 - potential(c)) };
+    let root = p.grid.idx(if FORWARD { start } else { goal });
+    let labels =
+        Pairs { nodes: cx.nodes, g: cx.g, dir, mu: &cx.shared.mu.0, best: (f64::INFINITY, usize::MAX) };
+    let span = (p.span)(cx.max_w);
+    let mut front = Wavefront::new(p.grid, (cx.moves[dir], &p.model), labels, key, span, root);
+    let shared = cx.shared;
+    let mut countdown = 0u32;
+    loop {
+        let Some((i, gi)) = front.pop() else {
+            shared.stop.store(true, Relaxed);
+            break;
+        };
+        if countdown == 0 {
+            countdown = p.stop_test_every;
+            if shared.stop.load(Relaxed) {
+                break;
+            }
+            let ki = key(gi, p.grid.cell(i));
+            shared.top[dir].0.store(ki.to_bits(), Release);
+            // The other's top first (Acquire), then μ: every meeting the
+            // other side found before publishing its top is in μ.
+            let other_top = f64::from_bits(shared.top[1 - dir].0.load(Acquire));
+            let mu = f64::from_bits(shared.mu.0.load(Acquire)).min(front.labels.best.0);
+            if ki + other_top >= (mu + d0) * (1.0 + MARGIN) {
+                shared.stop.store(true, Relaxed);
+                break;
+            }
+        }
+        countdown -= 1;
+        front.close(i, gi);
+        front.expand::<FORWARD>(i, gi);
+    }
+    Side { parent: front.parent, counters: front.counters, best: front.labels.best }
+}
+
+/// Exact A* from `start` to `goal` on two threads: the calling thread builds
+/// the nodes while the other writes both halves of every `g` pair (first
+/// touch of 2×8 bytes a cell), then each runs one side. Returns a `None`
+/// path when the goal is unreachable.
+pub(super) fn astar<const N: usize, M, H, S>(
+    problem: &Problem<N, M, H, S>,
+    build: impl FnOnce() -> (Vec<Node<M::X>>, f64),
+) -> Searched
+where
+    M: StepModel + Sync,
+    M::X: Send + Sync,
+    H: Fn(Cell, Cell) -> f64 + Sync,
+    S: Fn(f64) -> f64 + Sync,
+{
+    let grid: Padded = problem.grid;
+    let moves = &problem.moves;
+    let back = reversed(moves);
+    let (start, goal) = (problem.start, problem.goal);
+    let d0 = (problem.heuristic)(start, goal).max((problem.heuristic)(goal, start));
+    let shared = Shared {
+        mu: Line(AtomicU64::new(f64::INFINITY.to_bits())),
+        top: [Line(AtomicU64::new(0)), Line(AtomicU64::new(0))],
+        stop: AtomicBool::new(false),
+    };
+    let gs: OnceLock<Vec<[AtomicU64; 2]>> = OnceLock::new();
+    let inf = f64::INFINITY.to_bits();
+    let fill = || (0..grid.len()).map(|_| [AtomicU64::new(inf), AtomicU64::new(inf)]).collect();
+    let built: OnceLock<(Vec<Node<M::X>>, f64)> = OnceLock::new();
+    let run = |forward: bool| -> Side {
+        let g = gs.get_or_init(fill);
+        let (nodes, max_w) = loop {
+            if let Some((nodes, max_w)) = built.get() {
+                break (nodes.as_slice(), *max_w);
+            }
+            std::thread::yield_now();
+        };
+        let cx = Context { problem, moves: [moves, &back], shared: &shared, d0, nodes, max_w, g };
+        if forward {
+            run_side::<true, N, M, H, S>(&cx)
+        } else {
+            run_side::<false, N, M, H, S>(&cx)
+        }
+    };
+    let (fwd, bwd) = std::thread::scope(|scope| {
+        let b = scope.spawn(|| {
+            gs.get_or_init(fill);
+            run(false)
+        });
+        assert!(built.set(build()).is_ok(), "built once");
+        let f = run(true);
+        (f, b.join().expect("the backward search does not panic"))
+    });
+    let (nodes, _) = built.into_inner().expect("built");
+    let g = gs.into_inner().unwrap_or_default();
+    let best = if bwd.best.0.total_cmp(&fwd.best.0).then(bwd.best.1.cmp(&fwd.best.1)).is_lt() {
+        bwd.best
+    } else {
+        fwd.best
+    };
+    let (path, cost) = if best.0 < f64::INFINITY {
+        let m = best.1;
+        // Start … m by the forward parents, then m … goal by the backward ones.
+        let mut path = walk_back(&fwd.parent, moves, m);
+        path.extend(walk_back(&bwd.parent, &back, m).into_iter().rev().skip(1));
+        // Re-accumulate from the start (the forward move between neighbours).
+        let mut cost = 0.0;
+        for w in path.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let k = (0..N).find(|&k| a.wrapping_add_signed(moves.offset[k]) == b).expect("a move");
+            cost += problem.model.step(nodes[a].w, nodes[b].w, nodes[a].x, nodes[b].x, moves.dist[k]);
+        }
+        (Some(path.into_iter().map(|p| grid.unpad_index(p)).collect::<Vec<_>>()), cost)
+    } else {
+        (None, f64::INFINITY)
+    };
+    let closed = Searched::mask(grid.shape, problem.record_closed, |o| {
+        let p = grid.pad_index(o);
+        let neg = |d: usize| u8::from(f64::from_bits(g[p][d].load(Relaxed)).is_sign_negative());
+        neg(0) | neg(1) << 1
+    });
+    Searched {
+        meeting: path.as_ref().map(|_| grid.unpad_index(best.1)),
+        path,
+        forward: fwd.counters,
+        backward: bwd.counters,
+        closed,
+        cost,
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values on hand-checkable inputs
+mod tests {
+    use super::super::one_thread;
+    use super::*;
+    use crate::grid::GridShape;
+    use crate::planners::moves::{EIGHT, RING16};
+    use crate::search::Limits;
+    use proptest::prelude::*;
+
+    /// An asymmetric step (climbing costs extra, descending does not), so the
+    /// backward search must really use the reversed moves.
+    struct Uphill;
+    impl StepModel for Uphill {
+        type X = f64;
+        fn step(&self, _wa: f64, wb: f64, xa: f64, xb: f64, d: f64) -> f64 {
+            d * wb + 3.0 * (xb - xa).max(0.0)
+        }
+    }
+
+    fn chebyshev(a: Cell, b: Cell) -> f64 {
+        a.0.abs_diff(b.0).max(a.1.abs_diff(b.1)) as f64
+    }
+
+    /// Unidirectional and bidirectional results of one random raster:
+    /// `w` in [1, 5] or blocked, `x` heights in [0, 2]. The stopping rule is
+    /// tested after every pop, so it decides on these tiny rasters.
+    fn both<const N: usize>(
+        shape: GridShape,
+        cells: &[(bool, f64, f64)],
+        steps: &[(isize, isize)],
+        (start, goal): (Cell, Cell),
+        cut: bool,
+    ) -> (Searched, Searched, MoveTable<N>, Padded) {
+        let grid = Padded::new(shape, if N == 24 { 2 } else { 1 }).unwrap();
+        let moves = MoveTable::<N>::new(steps, grid.width, |dr, dc| ((dr * dr + dc * dc) as f64).sqrt(), cut);
+        let build = || {
+            grid.nodes(0.0, |i| {
+                let (blocked, w, x) = cells[i];
+                (if blocked && i != shape.idx(start) && i != shape.idx(goal) { f64::INFINITY } else { w }, x)
+            })
+        };
+        // Every move of length d costs at least d (w ≥ 1) ≥ the Chebyshev change.
+        let problem = Problem {
+            grid,
+            moves: moves.clone(),
+            model: Uphill,
+            start,
+            goal,
+            heuristic: chebyshev,
+            span: |w: f64| 3.0 * (w + 7.0),
+            limits: Limits::default(),
+            record_closed: true,
+            parallel: true,
+            stop_test_every: 1,
+        };
+        let (nodes, max_w) = build();
+        let uni = one_thread::astar(&problem, nodes, max_w).unwrap();
+        let bi = astar(&problem, build);
+        (uni, bi, moves, grid)
+    }
+
+    /// The bidirectional path is a chain of allowed moves from start to goal
+    /// through the meeting cell.
+    fn check_path<const N: usize>(
+        bi: &Searched,
+        moves: &MoveTable<N>,
+        grid: Padded,
+        start: Cell,
+        goal: Cell,
+    ) {
+        let path = bi.path.as_ref().unwrap();
+        let shape = grid.shape;
+        assert_eq!((path[0], *path.last().unwrap()), (shape.idx(start), shape.idx(goal)));
+        for w in path.windows(2) {
+            let (a, b) = (shape.cell(w[0]), shape.cell(w[1]));
+            let step = (b.0 as isize - a.0 as isize, b.1 as isize - a.1 as isize);
+            assert!(moves.steps.contains(&step), "{a:?} -> {b:?} is a move");
+        }
+        let m = bi.meeting.unwrap();
+        assert!(path.contains(&m), "the meeting cell lies on the path");
+    }
+
+    fn raster(n: usize) -> impl Strategy<Value = Vec<(bool, f64, f64)>> {
+        prop::collection::vec((prop::bool::weighted(0.2), 1.0..5.0f64, 0.0..2.0f64), n)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(128))]
+
+        /// Same optimal cost as the unidirectional engine (1e-12 relative),
+        /// a valid path, both found or both not, on 8 and 24 moves.
+        #[test]
+        fn equals_the_unidirectional_cost(
+            cells in raster(13 * 11),
+            s in (0usize..13, 0usize..11),
+            t in (0usize..13, 0usize..11),
+            cut in any::<bool>(),
+            ring in any::<bool>(),
+        ) {
+            let shape = GridShape::new(13, 11);
+            let (uni, bi) = if ring {
+                let mut all = EIGHT.to_vec();
+                all.extend_from_slice(&RING16);
+                let (uni, bi, moves, grid) = both::<24>(shape, &cells, &all, (s, t), false);
+                if bi.path.is_some() {
+                    check_path(&bi, &moves, grid, s, t);
+                }
+                (uni, bi)
+            } else {
+                let (uni, bi, moves, grid) = both::<8>(shape, &cells, &EIGHT, (s, t), cut);
+                if bi.path.is_some() {
+                    check_path(&bi, &moves, grid, s, t);
+                }
+                (uni, bi)
+            };
+            prop_assert_eq!(uni.path.is_some(), bi.path.is_some());
+            if uni.path.is_some() {
+                prop_assert!((uni.cost - bi.cost).abs() <= 1e-12 * uni.cost.max(1.0), "{} vs {}", uni.cost, bi.cost);
+            }
+            // Closed marks: bit 1 forward, bit 2 backward.
+            prop_assert!(bi.closed.iter().all(|&c| c <= 3));
+        }
+    }
+
+    /// By hand: on a 1×3 corridor of unit factors climbing 0, 1, 0 the path
+    /// is the corridor, cost (1 + 3) + 1 = 5; start = goal costs 0.
+    #[test]
+    fn tiny_corridor_and_same_cell() {
+        let shape = GridShape::new(1, 3);
+        let cells = [(false, 1.0, 0.0), (false, 1.0, 1.0), (false, 1.0, 0.0)];
+        let (uni, bi, ..) = both::<8>(shape, &cells, &EIGHT, ((0, 0), (0, 2)), false);
+        assert_eq!((uni.cost, bi.cost), (5.0, 5.0));
+        assert_eq!(bi.path, Some(vec![0, 1, 2]));
+        // One closed mark per cell (where each side stops depends on the threads).
+        assert!(bi.closed.len() == 3 && bi.closed.iter().all(|&c| c <= 3));
+        // The way back climbs the same step once: (1 + 3) + 1 again.
+        let (_, back, ..) = both::<8>(shape, &cells, &EIGHT, ((0, 2), (0, 0)), false);
+        assert_eq!(back.cost, 5.0);
+        let (_, same, ..) = both::<8>(shape, &cells, &EIGHT, ((0, 1), (0, 1)), false);
+        assert_eq!((same.cost, same.path), (0.0, Some(vec![1])));
+        // A blocked middle cell: no path either way.
+        let wall = [(false, 1.0, 0.0), (true, 1.0, 0.0), (false, 1.0, 0.0)];
+        let (uni, bi, ..) = both::<8>(shape, &wall, &EIGHT, ((0, 0), (0, 2)), false);
+        assert_eq!((uni.path, bi.path, bi.cost), (None, None, f64::INFINITY));
+    }
+
+    /// The reversed masks of the corner rule: the backward diagonal from `v`
+    /// to `u = v − (−1, 1)` needs `u` and the two cells beside the diagonal.
+    #[test]
+    fn reversed_masks() {
+        let eight = MoveTable::<8>::new(&EIGHT, 10, |_, _| 1.0, false);
+        let back = reversed(&eight);
+        assert_eq!(back.steps[1], (1, -1));
+        assert_eq!(back.offset, [10, 9, -1, -11, -10, -9, 1, 11]);
+        // Backward move 1 reaches (1, −1), beside the cells (1, 0) and
+        // (0, −1): backward slots 0 and 2. The corner rule is symmetric, so
+        // the reversed masks equal the forward ones.
+        assert_eq!(back.need[1], 0b111);
+        assert_eq!(back.need, eight.need);
+    }
+}

@@ -1,0 +1,145 @@
+//! `optimal`: the exact minimum of `J = Σ D4 + risk_weight·Σ P(b)·d` over the
+//! moves of [`OptimalNeighbourhood`] (24 by default: every move any planner
+//! can make, so no planner beats it on `J`), on the padded engine of
+//! `exact`.
+//!
+//! The per-metre part of every cell, [`crate::cost::cost_per_m`]` +
+//! risk_weight·P`, is computed once (one `cos` per sloped cell instead of one
+//! per move) into the engine's nodes; the step model adds the length and the
+//! D4 climb term ([`crate::cost::climb_cost`]). The heuristic `(min
+//! surface_cost + risk_weight·min P)·Euclid` is admissible and consistent:
+//! every move costs at least that slope times its length (`sec θ ≥ 1`, the
+//! climb is non-negative).
+
+use super::exact::{self, MoveTable, Padded, Problem, StepModel, STOP_TEST_EVERY};
+use super::types::{OptimalNeighbourhood, PlanOptions, Searched};
+use crate::cost::{climb_cost, cost_per_m};
+use crate::error::Result;
+use crate::grid::Cell;
+use crate::terrain::TerrainView;
+
+/// `optimal`'s D4 step with the climb term: `(H, k0)` in every node.
+struct Climbing;
+
+impl StepModel for Climbing {
+    type X = [f64; 2];
+    #[inline]
+    fn step(&self, _wa: f64, wb: f64, [ha, _]: [f64; 2], [hb, kb]: [f64; 2], d: f64) -> f64 {
+        wb * d + climb_cost(kb, hb - ha)
+    }
+}
+
+/// `optimal`'s D4 step on a terrain that never climbs (all passable cells at
+/// one elevation, or every `k0` zero): the climb term is exactly 0.
+struct Level;
+
+impl StepModel for Level {
+    type X = ();
+    #[inline]
+    fn step(&self, _wa: f64, wb: f64, (): (), (): (), d: f64) -> f64 {
+        wb * d
+    }
+}
+
+/// `optimal` from `start` to `goal`; `min_surface` and `min_potential` are
+/// the least layer values over passable cells (the heuristic's slopes).
+///
+/// # Errors
+/// `Timeout` when a limit is hit first; `TooLarge` for a raster beyond `u32` indices.
+pub(super) fn optimal(
+    view: &TerrainView<'_>,
+    start: Cell,
+    goal: Cell,
+    opts: &PlanOptions,
+    min_surface: f64,
+    min_potential: f64,
+) -> Result<Searched> {
+    let mut h_per_m = min_surface + opts.risk_weight * min_potential;
+    if !h_per_m.is_finite() {
+        h_per_m = 0.0;
+    }
+    match opts.optimal_neighbourhood {
+        OptimalNeighbourhood::TwentyFour => optimal_n::<24>(view, (start, goal), opts, h_per_m),
+        OptimalNeighbourhood::Eight => optimal_n::<8>(view, (start, goal), opts, h_per_m),
+    }
+}
+
+/// [`optimal`] over `N` moves (8, or 24 with a 2-cell border).
+fn optimal_n<const N: usize>(
+    view: &TerrainView<'_>,
+    (start, goal): (Cell, Cell),
+    opts: &PlanOptions,
+    h_per_m: f64,
+) -> Result<Searched> {
+    let rw = opts.risk_weight;
+    let cell = view.cell;
+    let grid = Padded::new(view.shape, if N == 24 { 2 } else { 1 })?;
+    let moves = MoveTable::<N>::new(
+        &opts.optimal_neighbourhood.moves(),
+        grid.width,
+        |dr, dc| cell.step_m(dr, dc),
+        false,
+    );
+    let factor = |i: usize| {
+        if view.impassable[i] {
+            f64::INFINITY
+        } else {
+            cost_per_m(view, i) + rw * view.potential[i]
+        }
+    };
+    // The heuristic to the goal, and to the start for the backward half of
+    // the two-thread search.
+    let heuristic = |a: Cell, b: Cell| h_per_m * cell.dist_m(a, b);
+    // The queue's window: the longest move's surface step plus its change of
+    // h (climbs, rarer and unbounded here, wrap around the queue).
+    let max_d = moves.max_dist();
+    let span = |max_w: f64| max_d * (max_w + h_per_m);
+    // Floating-point rounding can make a consistent heuristic very slightly
+    // inconsistent; the engine re-opens, so the result stays exact (it never
+    // happens in exact arithmetic and is counted in `reopenings`).
+    if climbs(view) {
+        let problem = Problem {
+            grid,
+            moves,
+            model: Climbing,
+            start,
+            goal,
+            heuristic,
+            span,
+            limits: opts.limits(),
+            record_closed: opts.record_closed,
+            parallel: opts.parallel,
+            stop_test_every: STOP_TEST_EVERY,
+        };
+        exact::search(&problem, || {
+            grid.nodes([0.0; 2], |i| (factor(i), [view.elevation[i], view.slope_penalty[i]]))
+        })
+    } else {
+        let problem = Problem {
+            grid,
+            moves,
+            model: Level,
+            start,
+            goal,
+            heuristic,
+            span,
+            limits: opts.limits(),
+            record_closed: opts.record_closed,
+            parallel: opts.parallel,
+            stop_test_every: STOP_TEST_EVERY,
+        };
+        exact::search(&problem, || grid.nodes((), |i| (factor(i), ())))
+    }
+}
+
+/// True unless the D4 climb term is 0 on every move between passable cells:
+/// all passable cells at one elevation, or every passable `k0` zero.
+// Exact comparisons: only exactly equal heights (or an exactly zero k0) give
+// an exactly zero climb term.
+#[allow(clippy::float_cmp)]
+fn climbs(view: &TerrainView<'_>) -> bool {
+    let passable = || (0..view.shape.len()).filter(|&i| !view.impassable[i]);
+    let Some(first) = passable().next() else { return false };
+    let h0 = view.elevation[first];
+    passable().any(|i| view.elevation[i] != h0) && passable().any(|i| view.slope_penalty[i] != 0.0)
+}

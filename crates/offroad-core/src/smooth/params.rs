@@ -1,0 +1,130 @@
+//! The plain data of smoothing: which smoother ([`Smoother`]) and its
+//! parameters ([`SmoothParams`], D12), read by every smoothing module.
+
+use crate::error::{bad_param, OffroadError, Result};
+
+/// Which smoother to run after filtering.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Smoother {
+    /// The paper's one cubic per filtered segment (D12): G1, curvature jumps at joints.
+    #[default]
+    Bezier,
+    /// Corner blends of two zero-end-curvature cubics: curvature continuous (G2).
+    G2,
+}
+
+impl Smoother {
+    /// Every smoother name.
+    pub const NAMES: [&'static str; 2] = ["bezier", "g2"];
+
+    /// Parses `"bezier"` or `"g2"`.
+    ///
+    /// # Errors
+    /// [`OffroadError::UnknownName`] for any other name.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "bezier" => Ok(Self::Bezier),
+            "g2" => Ok(Self::G2),
+            _ => Err(OffroadError::UnknownName {
+                kind: "smoother",
+                name: name.to_string(),
+                choices: Self::NAMES.join(", "),
+            }),
+        }
+    }
+
+    /// The smoother's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Bezier => "bezier",
+            Self::G2 => "g2",
+        }
+    }
+}
+
+impl std::str::FromStr for Smoother {
+    type Err = OffroadError;
+    fn from_str(s: &str) -> Result<Self> {
+        Self::parse(s)
+    }
+}
+
+/// Parameters of the smoothers (D12), with the paper's defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmoothParams {
+    /// Largest distance between consecutive output samples, metres.
+    pub sample_spacing_m: f64,
+    /// First value of `α0 = β0` (Eq. 17–18).
+    pub alpha_start: f64,
+    /// Amount `α0` is lowered by after a failed check.
+    pub alpha_step: f64,
+    /// Smallest `α0` tried.
+    pub alpha_min: f64,
+    /// Clearance in cells: no impassable cell centre strictly closer than
+    /// `clearance_cells·max(dx, dy)` metres to any sample.
+    pub clearance_cells: f64,
+    /// A piece's terrain cost per metre may be at most this many times that
+    /// of the polyline it replaces.
+    pub cost_ratio_max: f64,
+    /// G2: the first blend tried at a corner is sized for a peak curvature of
+    /// this fraction of `κ_max` (or as large as the legs allow); it then
+    /// shrinks while a check fails, down to the size `κ_max` itself needs.
+    pub g2_start_kappa_fraction: f64,
+    /// Run the corner repair between filtering and smoothing
+    /// ([`super::repair_keys`]) in [`super::smooth_path`].
+    pub repair_corners: bool,
+}
+
+impl Default for SmoothParams {
+    fn default() -> Self {
+        Self {
+            sample_spacing_m: 0.1,
+            alpha_start: 0.4,
+            alpha_step: 0.05,
+            alpha_min: 0.1,
+            clearance_cells: 1.0,
+            cost_ratio_max: 1.5,
+            g2_start_kappa_fraction: 0.5,
+            repair_corners: true,
+        }
+    }
+}
+
+impl SmoothParams {
+    /// Checks every value; the message names the first bad field.
+    ///
+    /// # Errors
+    /// [`OffroadError::InvalidParameter`] naming the field.
+    pub fn validate(&self) -> Result<()> {
+        let pos = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(bad_param(format!("{name} must be a finite positive number, got {v}")))
+            }
+        };
+        pos("sample_spacing_m", self.sample_spacing_m)?;
+        pos("alpha_start", self.alpha_start)?;
+        pos("alpha_step", self.alpha_step)?;
+        pos("alpha_min", self.alpha_min)?;
+        if self.alpha_min > self.alpha_start {
+            return Err(bad_param(format!(
+                "alpha_min {} must not exceed alpha_start {}",
+                self.alpha_min, self.alpha_start
+            )));
+        }
+        if !(self.clearance_cells.is_finite() && self.clearance_cells >= 0.0) {
+            return Err(bad_param(format!("clearance_cells must be >= 0, got {}", self.clearance_cells)));
+        }
+        if !(self.cost_ratio_max.is_finite() && self.cost_ratio_max >= 1.0) {
+            return Err(bad_param(format!("cost_ratio_max must be >= 1, got {}", self.cost_ratio_max)));
+        }
+        if !(self.g2_start_kappa_fraction > 0.0 && self.g2_start_kappa_fraction <= 1.0) {
+            return Err(bad_param(format!(
+                "g2_start_kappa_fraction must lie in (0, 1], got {}",
+                self.g2_start_kappa_fraction
+            )));
+        }
+        Ok(())
+    }
+}
