@@ -128,8 +128,7 @@ def validate_vehicle(obj: Any) -> None: ...
 def core_defaults_debug() -> list[tuple[str, str]]: ...
 def build_terrain(
     elevation: npt.NDArray[np.float64],
-    dx: float,
-    dy: float,
+    cell_size_m: tuple[float, float],
     params: Any,
     seed: int,
     surface: npt.NDArray[np.uint8] | None = None,
@@ -149,6 +148,7 @@ def plan_on_costmap(
     goal: tuple[int, int],
     corner_cutting: bool,
     options: Any,
+    cell_size_m: tuple[float, float] = ...,
 ) -> RawPlan: ...
 def smooth_path(
     terrain: Any,

@@ -123,8 +123,7 @@ class Terrain:
         t0 = time.perf_counter()
         layers = _core.build_terrain(
             dem.elevation,
-            float(dem.cell_size_m[0]),
-            float(dem.cell_size_m[1]),
+            (float(dem.cell_size_m[0]), float(dem.cell_size_m[1])),
             params,
             int(seed),
             surface=_as_grid("surface", surface, shape, np.uint8),

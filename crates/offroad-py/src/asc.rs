@@ -1,6 +1,5 @@
 //! `parse_asc`: ESRI ASCII grid bytes → the core parser → a dict with numpy
-//! values; and `_panic_for_tests`, the hidden hook that proves a core panic
-//! becomes `offroad.InternalError` and never crosses the Python boundary.
+//! values.
 
 use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
@@ -26,11 +25,4 @@ pub fn parse_asc<'py>(py: Python<'py>, data: &Bound<'py, PyBytes>) -> PyResult<B
         .map_err(|e| InvalidInputError::new_err(e.to_string()))?;
     out.set_item("values", values.into_pyarray(py))?;
     Ok(out)
-}
-
-/// Test hook: panics inside `guard`, which must turn it into
-/// `offroad.InternalError` with the bug-report message.
-#[pyfunction]
-pub fn _panic_for_tests() -> PyResult<()> {
-    guard(|| -> offroad_core::Result<()> { panic!("deliberate panic for the test suite") })
 }

@@ -1,6 +1,8 @@
 //! One mapping from each core error variant to exactly one Python exception
-//! class (STYLE habit 3). The classes live here so that `offroad.errors`
-//! re-exports the very objects the native code raises.
+//! class (one enum in the core, one hierarchy in Python, mapped once here),
+//! and [`guard`], which turns any panic into `offroad.InternalError`. The
+//! classes live here so that `offroad.errors` re-exports the very objects
+//! the native code raises.
 
 use offroad_core::OffroadError as CoreError;
 use pyo3::create_exception;
@@ -57,6 +59,15 @@ pub fn guard<T>(f: impl FnOnce() -> Result<T, CoreError> + std::panic::UnwindSaf
     }
 }
 
+/// Test hook: panics inside [`guard`], which must turn it into
+/// `offroad.InternalError` with the bug-report message (it proves a core
+/// panic never crosses the Python boundary).
+#[pyfunction]
+pub fn _panic_for_tests() -> PyResult<()> {
+    guard(|| -> Result<(), CoreError> { panic!("deliberate panic for the test suite") })
+}
+
+/// Adds the exception classes and the panic test hook to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("OffroadError", py.get_type::<OffroadError>())?;
@@ -72,5 +83,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PlannerTimeoutError", py.get_type::<PlannerTimeoutError>())?;
     m.add("TooLargeError", py.get_type::<TooLargeError>())?;
     m.add("InternalError", py.get_type::<InternalError>())?;
+    m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }

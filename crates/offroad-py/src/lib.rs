@@ -1,6 +1,11 @@
 //! The native module `offroad._core`: numpy arrays in → `offroad-core` → numpy
 //! arrays out, with errors mapped to the `offroad.OffroadError` hierarchy.
-//! No algorithm lives here (STYLE habit 2).
+//! No algorithm lives here: each function extracts its arguments, runs one
+//! core function with the GIL released, and converts the result.
+//!
+//! `config` reads the Python config objects, `view` converts arrays and
+//! borrows the terrain layers, `errors` maps errors and guards panics;
+//! `terrain`, `planning`, `smoothing` and `asc` hold the functions.
 
 use pyo3::prelude::*;
 
@@ -28,6 +33,5 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(smoothing::evaluate_cells, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::evaluate_points, m)?)?;
     m.add_function(wrap_pyfunction!(asc::parse_asc, m)?)?;
-    m.add_function(wrap_pyfunction!(asc::_panic_for_tests, m)?)?;
     Ok(())
 }

@@ -1,38 +1,16 @@
-//! `plan` and `plan_on_costmap`: terrain layers (numpy) → core planners → dict.
+//! `plan` and `plan_on_costmap`: terrain layers or a cost raster (numpy) →
+//! core planners → dict.
 
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyReadonlyArray2};
 use offroad_core::grid::{Cell, GridShape};
-use offroad_core::planners::{self, PlanOptions, PlanResult, PlannerKind};
+use offroad_core::planners::{self, PlanResult};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::{guard, to_py, InvalidInputError};
-use crate::terrain::slice2;
-use crate::view::{field, Layers};
-
-/// Reads an `offroad.PlanOptions` (same field names as the Rust struct).
-pub fn plan_options(obj: &Bound<'_, PyAny>) -> PyResult<PlanOptions> {
-    let planner: String = field(obj, "planner")?;
-    Ok(PlanOptions {
-        planner: PlannerKind::parse(&planner).map_err(to_py)?,
-        alpha: field(obj, "alpha")?,
-        beta: field(obj, "beta")?,
-        gamma: field(obj, "gamma")?,
-        w: field(obj, "w")?,
-        g_balance: field(obj, "g_balance")?,
-        safety_distance_m: field(obj, "safety_distance_m")?,
-        bidirectional: field(obj, "bidirectional")?,
-        variable_neighbourhood: field(obj, "variable_neighbourhood")?,
-        exponential_weighting: field(obj, "exponential_weighting")?,
-        risk_weight: field(obj, "risk_weight")?,
-        max_expansions: field(obj, "max_expansions")?,
-        max_time_ms: field(obj, "max_time_ms")?,
-        record_closed: field(obj, "record_closed")?,
-        optimal_neighbourhood: field(obj, "optimal_neighbourhood")?,
-        parallel: field(obj, "parallel")?,
-    })
-}
+use crate::config::{cell_size, plan_options};
+use crate::errors::{guard, GoalOutsideMapError, InvalidInputError, StartOutsideMapError};
+use crate::view::{cells_array, shape_of, slice2, Layers};
 
 fn cell_arg(what: &str, c: (i64, i64), shape: GridShape) -> PyResult<Cell> {
     let inside = |v: i64, n: usize| usize::try_from(v).ok().filter(|&u| u < n);
@@ -41,24 +19,16 @@ fn cell_arg(what: &str, c: (i64, i64), shape: GridShape) -> PyResult<Cell> {
     } else {
         let msg = format!("{what} {c:?} is outside the map of {} rows x {} columns", shape.rows, shape.cols);
         Err(if what == "start" {
-            crate::errors::StartOutsideMapError::new_err(msg)
+            StartOutsideMapError::new_err(msg)
         } else {
-            crate::errors::GoalOutsideMapError::new_err(msg)
+            GoalOutsideMapError::new_err(msg)
         })
     }
 }
 
 fn result_dict(py: Python<'_>, r: PlanResult, shape: GridShape) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
-    let n = r.cells.len();
-    let mut flat = Vec::with_capacity(2 * n);
-    for &(a, b) in &r.cells {
-        flat.push(a as i64);
-        flat.push(b as i64);
-    }
-    let cells =
-        Array2::from_shape_vec((n, 2), flat).map_err(|e| InvalidInputError::new_err(e.to_string()))?;
-    d.set_item("cells", cells.into_pyarray(py))?;
+    d.set_item("cells", cells_array(py, &r.cells)?)?;
     d.set_item("search_nodes", r.search_nodes)?;
     d.set_item("forward_nodes", r.forward_nodes)?;
     d.set_item("backward_nodes", r.backward_nodes)?;
@@ -83,7 +53,6 @@ fn result_dict(py: Python<'_>, r: PlanResult, shape: GridShape) -> PyResult<Boun
 /// Plans on the terrain layers. Returns a dict (see `offroad.planning`).
 #[pyfunction]
 #[pyo3(signature = (terrain, start, goal, options))]
-#[allow(clippy::needless_pass_by_value)]
 pub fn plan<'py>(
     py: Python<'py>,
     terrain: &Bound<'py, PyAny>,
@@ -100,10 +69,11 @@ pub fn plan<'py>(
     result_dict(py, r, shape)
 }
 
-/// Exact search on a user's cost raster. Returns a dict (see `offroad.planning`).
+/// Exact search on a user's cost raster of cells `cell_size_m = (dx, dy)`
+/// metres (lengths and costs in metres). Returns a dict (see `offroad.planning`).
 #[pyfunction]
-#[pyo3(signature = (cost, start, goal, corner_cutting, options))]
-#[allow(clippy::needless_pass_by_value)]
+#[pyo3(signature = (cost, start, goal, corner_cutting, options, cell_size_m=(1.0, 1.0)))]
+#[allow(clippy::needless_pass_by_value)] // pyo3 hands the array over by value
 pub fn plan_on_costmap<'py>(
     py: Python<'py>,
     cost: PyReadonlyArray2<'py, f64>,
@@ -111,13 +81,15 @@ pub fn plan_on_costmap<'py>(
     goal: (i64, i64),
     corner_cutting: bool,
     options: &Bound<'py, PyAny>,
+    cell_size_m: (f64, f64),
 ) -> PyResult<Bound<'py, PyDict>> {
     let opts = plan_options(options)?;
-    let s = cost.shape();
-    let shape = GridShape::new(s[0], s[1]);
+    let cell = cell_size("cell_size_m", cell_size_m)?;
+    let shape = shape_of(&cost);
     let data = slice2(&cost, "cost")?;
     let (start, goal) = (cell_arg("start", start, shape)?, cell_arg("goal", goal, shape)?);
-    let r =
-        py.detach(|| guard(|| planners::plan_on_costmap(data, shape, start, goal, corner_cutting, &opts)))?;
+    let r = py.detach(|| {
+        guard(|| planners::plan_on_costmap(data, shape, start, goal, cell, corner_cutting, &opts))
+    })?;
     result_dict(py, r, shape)
 }

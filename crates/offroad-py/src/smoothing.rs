@@ -1,17 +1,15 @@
 //! `smooth_path`, `evaluate_cells`, `evaluate_points`: a path (numpy) → core
 //! filtering, smoothing and metrics → dicts.
 
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
 use offroad_core::grid::{Cell, GridShape};
 use offroad_core::metrics::{self, PathMetrics};
-use offroad_core::smooth::{self, FilterParams, SmoothParams, Smoother, ViolationKind};
+use offroad_core::smooth::{self, Smoother, ViolationKind};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::{guard, to_py, InvalidInputError};
-use crate::terrain::slice2;
-use crate::view::{field, Layers};
+use crate::view::{array1, cells_array, slice2, Layers};
 
 fn cells_of(a: &PyReadonlyArray2<'_, i64>, shape: GridShape) -> PyResult<Vec<Cell>> {
     let s = a.shape();
@@ -42,21 +40,10 @@ fn kind_name(k: ViolationKind) -> &'static str {
     }
 }
 
-fn array1(py: Python<'_>, v: Vec<f64>) -> Bound<'_, PyAny> {
-    v.into_pyarray(py).into_any()
-}
-
-fn cells_array<'py>(py: Python<'py>, cells: &[Cell]) -> PyResult<Bound<'py, PyAny>> {
-    let flat: Vec<i64> = cells.iter().flat_map(|&(r, c)| [r as i64, c as i64]).collect();
-    let a = Array2::from_shape_vec((cells.len(), 2), flat)
-        .map_err(|e| InvalidInputError::new_err(e.to_string()))?;
-    Ok(a.into_pyarray(py).into_any())
-}
-
 /// Filters and smooths a grid path. Returns a dict (see `offroad.smoothing`).
 #[pyfunction]
 #[pyo3(signature = (terrain, cells, vehicle, smoother, filter_params, smooth_params))]
-#[allow(clippy::needless_pass_by_value)]
+#[allow(clippy::needless_pass_by_value)] // pyo3 hands the array over by value
 pub fn smooth_path<'py>(
     py: Python<'py>,
     terrain: &Bound<'py, PyAny>,
@@ -71,22 +58,8 @@ pub fn smooth_path<'py>(
     let path = cells_of(&cells, view.shape)?;
     let vehicle = crate::config::vehicle(vehicle)?;
     let smoother = Smoother::parse(smoother).map_err(to_py)?;
-    let filter = FilterParams {
-        clearance_cells: field(filter_params, "clearance_cells")?,
-        cost_ratio_max: field(filter_params, "cost_ratio_max")?,
-        max_turn_deg: field(filter_params, "max_turn_deg")?,
-        cost_step_cells: field(filter_params, "cost_step_cells")?,
-    };
-    let params = SmoothParams {
-        sample_spacing_m: field(smooth_params, "sample_spacing_m")?,
-        alpha_start: field(smooth_params, "alpha_start")?,
-        alpha_step: field(smooth_params, "alpha_step")?,
-        alpha_min: field(smooth_params, "alpha_min")?,
-        clearance_cells: field(smooth_params, "clearance_cells")?,
-        cost_ratio_max: field(smooth_params, "cost_ratio_max")?,
-        g2_start_kappa_fraction: field(smooth_params, "g2_start_kappa_fraction")?,
-        repair_corners: field(smooth_params, "repair_corners")?,
-    };
+    let filter = crate::config::filter_params(filter_params)?;
+    let params = crate::config::smooth_params(smooth_params)?;
     let r =
         py.detach(|| guard(|| smooth::smooth_path(&view, &path, &vehicle, smoother, &filter, &params)))?;
     let d = PyDict::new(py);
@@ -126,7 +99,7 @@ fn metrics_dict(py: Python<'_>, m: PathMetrics) -> PyResult<Bound<'_, PyDict>> {
 /// Metrics of a grid path with the exact D4 cost of each move.
 #[pyfunction]
 #[pyo3(signature = (terrain, cells, vehicle, risk_weight))]
-#[allow(clippy::needless_pass_by_value)]
+#[allow(clippy::needless_pass_by_value)] // pyo3 hands the array over by value
 pub fn evaluate_cells<'py>(
     py: Python<'py>,
     terrain: &Bound<'py, PyAny>,
@@ -145,7 +118,7 @@ pub fn evaluate_cells<'py>(
 /// Metrics of a polyline of points in local metres (origin = the DEM's top-left corner).
 #[pyfunction]
 #[pyo3(signature = (terrain, points, vehicle, risk_weight))]
-#[allow(clippy::needless_pass_by_value)]
+#[allow(clippy::needless_pass_by_value)] // pyo3 hands the array over by value
 pub fn evaluate_points<'py>(
     py: Python<'py>,
     terrain: &Bound<'py, PyAny>,

@@ -1,60 +1,32 @@
 //! `build_terrain`: numpy DEM (+ optional rasters) → every layer as numpy arrays.
 
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::PyReadonlyArray2;
 use offroad_core::grid::{CellSize, GridShape};
 use offroad_core::terrain::{self, TerrainInput};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::{guard, to_py, InvalidInputError};
+use crate::errors::{guard, to_py};
+use crate::view::{check_shape, shape_of, slice2, to_2d};
 
-/// A contiguous slice of a read-only 2-D array, or a clear error.
-pub fn slice2<'a, T: numpy::Element>(a: &'a PyReadonlyArray2<'_, T>, what: &str) -> PyResult<&'a [T]> {
-    a.as_slice().map_err(|_| InvalidInputError::new_err(format!("{what} must be a C-contiguous array")))
-}
-
-fn shape_of<T: numpy::Element>(a: &PyReadonlyArray2<'_, T>) -> GridShape {
-    let s = a.shape();
-    GridShape::new(s[0], s[1])
-}
-
-fn check_shape<T: numpy::Element>(what: &str, a: &PyReadonlyArray2<'_, T>, shape: GridShape) -> PyResult<()> {
-    let s = shape_of(a);
-    if s == shape {
-        Ok(())
-    } else {
-        Err(InvalidInputError::new_err(format!(
-            "{what} has shape ({}, {}) but the DEM has shape ({}, {})",
-            s.rows, s.cols, shape.rows, shape.cols
-        )))
-    }
-}
-
-fn to_2d<T: numpy::Element>(py: Python<'_>, v: Vec<T>, shape: GridShape) -> PyResult<Bound<'_, PyAny>> {
-    let a = Array2::from_shape_vec((shape.rows, shape.cols), v)
-        .map_err(|e| InvalidInputError::new_err(e.to_string()))?;
-    Ok(a.into_pyarray(py).into_any())
-}
-
-/// Builds all terrain layers; returns a dict of name → 2-D array.
+/// Builds all terrain layers of a DEM with cells of `cell_size_m = (dx, dy)`
+/// metres; returns a dict of name → 2-D array.
 #[pyfunction]
-#[pyo3(signature = (elevation, dx, dy, params, seed, surface=None, rolling_resistance=None, obstacles=None))]
-#[allow(clippy::needless_pass_by_value)]
+#[pyo3(signature = (elevation, cell_size_m, params, seed, surface=None, rolling_resistance=None, obstacles=None))]
+#[allow(clippy::needless_pass_by_value)] // pyo3 hands the arrays over by value
 pub fn build_terrain<'py>(
-    py: Python<'py>,
     elevation: PyReadonlyArray2<'py, f64>,
-    dx: f64,
-    dy: f64,
+    cell_size_m: (f64, f64),
     params: &Bound<'py, PyAny>,
     seed: u64,
     surface: Option<PyReadonlyArray2<'py, u8>>,
     rolling_resistance: Option<PyReadonlyArray2<'py, f64>>,
     obstacles: Option<PyReadonlyArray2<'py, bool>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let py = params.py();
     let params = crate::config::cost_params(params)?;
     let shape = shape_of(&elevation);
-    let cell = CellSize::new(dx, dy).map_err(to_py)?;
+    let cell = CellSize::new(cell_size_m.0, cell_size_m.1).map_err(to_py)?;
     if let Some(a) = &surface {
         check_shape("surface", a, shape)?;
     }
