@@ -1,4 +1,4 @@
-"""The Python config dataclasses mirror the Rust structs (STYLE habit 4)."""
+"""The Python config dataclasses mirror the Rust structs field for field (config is plain data, kept in step by this test)."""
 
 import dataclasses
 import re

@@ -1,4 +1,4 @@
-"""The `.pyi` stubs of the native module match it (mypy.stubtest, STYLE: pydantic-core's habit)."""
+"""The `.pyi` stubs of the native module match it (mypy.stubtest), so type checkers see the real API."""
 
 import subprocess
 import sys

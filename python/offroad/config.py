@@ -45,7 +45,7 @@ PAPER_SURFACES: tuple[SurfaceClass, ...] = (
 
 @dataclass(frozen=True)
 class CostParams:
-    """Parameters of the terrain cost model (paper Sec. 2; DESIGN D2-D6).
+    """Parameters of the terrain cost model (paper Sec. 2; D2-D6).
 
     `water_level_m` is off (`None`) by default: a real DEM's sea level is not the
     paper's 0.2 m; the paper scenarios set it to 0.2. `slope_method` is `"paper"`

@@ -1,4 +1,4 @@
-"""Honest metrics for any path, grid or smoothed (DESIGN D13; docs/metrics.md).
+"""Honest metrics for any path, grid or smoothed (D13; docs/metrics.md).
 
 >>> import offroad
 >>> sc = offroad.scenarios.paper(50)

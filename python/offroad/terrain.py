@@ -63,7 +63,7 @@ def _as_grid(
 
 
 class Terrain:
-    """The terrain layers of a DEM (paper Sec. 2, DESIGN D1-D6).
+    """The terrain layers of a DEM (paper Sec. 2, D1-D6).
 
     Parameters
     ----------
