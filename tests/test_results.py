@@ -77,3 +77,53 @@ def test_path_length_by_hand():
     want = 2.0 + np.hypot(2.0, 5.0) + np.hypot(2.0, 10.0)
     assert offroad.planning.path_length_m(cells, (2.0, 5.0)) == pytest.approx(want, rel=1e-15)
     assert offroad.planning.path_length_m(cells[:1], (2.0, 5.0)) == 0.0
+
+
+def test_costmap_lengths_are_metres():
+    # A 5 x 5 unit-cost raster corner to corner: 4 diagonals.
+    cost = np.ones((5, 5))
+    one = offroad.plan_on_costmap(cost, (0, 0), (4, 4))
+    assert one.length_m == pytest.approx(4 * np.sqrt(2.0), rel=1e-15)
+    two = offroad.plan_on_costmap(cost, (0, 0), (4, 4), cell_size_m=2.0)
+    assert two.length_m == pytest.approx(8 * np.sqrt(2.0), rel=1e-15)
+    assert two.cost_j == pytest.approx(8 * np.sqrt(2.0), rel=1e-12)
+    np.testing.assert_allclose(two.xy[-1], [9.0, -9.0])
+    # Non-square cells (dx, dy) = (1, 3): going along a row is cheaper per cell.
+    r = offroad.plan_on_costmap(np.ones((3, 7)), (1, 0), (1, 6), cell_size_m=(1.0, 3.0))
+    assert r.length_m == pytest.approx(6.0) and r.cost_j == pytest.approx(6.0)
+    c = offroad.plan_on_costmap(np.ones((7, 3)), (0, 1), (6, 1), cell_size_m=(1.0, 3.0))
+    assert c.length_m == pytest.approx(18.0) and c.cost_j == pytest.approx(18.0)
+    for bad in (0.0, -1.0, (1.0,), (1.0, np.inf), "x"):
+        with pytest.raises(offroad.InvalidParameterError, match="cell_size_m"):
+            offroad.plan_on_costmap(cost, (0, 0), (4, 4), cell_size_m=bad)  # type: ignore[arg-type]
+
+
+def test_costmap_on_metre_cells_equals_an_independent_dijkstra():
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    rng = np.random.default_rng(5)
+    rows, cols, (dx, dy) = 9, 11, (2.0, 0.5)
+    cost = rng.uniform(1.0, 4.0, size=(rows, cols))
+    cost[rng.random((rows, cols)) < 0.15] = np.inf
+    cost[0, 0] = cost[-1, -1] = 1.0
+    src, dst, w = [], [], []
+    for r in range(rows):
+        for c in range(cols):
+            for dr in (-1, 0, 1):
+                for dc in (-1, 0, 1):
+                    rr, cc = r + dr, c + dc
+                    if (dr, dc) == (0, 0) or not (0 <= rr < rows and 0 <= cc < cols):
+                        continue
+                    if not (np.isfinite(cost[r, c]) and np.isfinite(cost[rr, cc])):
+                        continue
+                    if dr and dc and not (np.isfinite(cost[r, cc]) and np.isfinite(cost[rr, c])):
+                        continue
+                    src.append(r * cols + c)
+                    dst.append(rr * cols + cc)
+                    w.append(np.hypot(dc * dx, dr * dy) * (cost[r, c] + cost[rr, cc]) / 2)
+    graph = csr_matrix((w, (src, dst)), shape=(rows * cols, rows * cols))
+    want = dijkstra(graph, indices=0)[-1]
+    got = offroad.plan_on_costmap(cost, (0, 0), (rows - 1, cols - 1), cell_size_m=(dx, dy))
+    assert np.isfinite(want)
+    assert got.cost_j == pytest.approx(want, rel=1e-9)

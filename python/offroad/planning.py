@@ -306,10 +306,8 @@ def plan_on_costmap(
         record_closed=record_closed,
         parallel=bool(parallel),
     )
-    # TRANSITION: the binding's cell_size_m argument lands with the Rust restructuring.
-    extra = () if (dx, dy) == (1.0, 1.0) else ((dx, dy),)
     raw = _core.plan_on_costmap(
-        a, _cell("start", start), _cell("goal", goal), bool(corner_cutting), opts, *extra
+        a, _cell("start", start), _cell("goal", goal), bool(corner_cutting), opts, (dx, dy)
     )
     cells = raw["cells"]
     xy = np.column_stack([(cells[:, 1] + 0.5) * dx, -(cells[:, 0] + 0.5) * dy]).astype(np.float64)
