@@ -144,6 +144,25 @@ pub fn validate_vehicle(obj: &Bound<'_, PyAny>) -> PyResult<()> {
     vehicle(obj)?.validate().map_err(to_py)
 }
 
+/// Validates a `PlanOptions` with the core's rules (planner name, weights,
+/// limits, `optimal_neighbourhood`).
+#[pyfunction]
+pub fn validate_plan_options(obj: &Bound<'_, PyAny>) -> PyResult<()> {
+    offroad_core::planners::validate_options(&plan_options(obj)?).map_err(to_py)
+}
+
+/// Validates a `FilterParams` with the core's rules.
+#[pyfunction]
+pub fn validate_filter_params(obj: &Bound<'_, PyAny>) -> PyResult<()> {
+    filter_params(obj)?.validate().map_err(to_py)
+}
+
+/// Validates a `SmoothParams` with the core's rules.
+#[pyfunction]
+pub fn validate_smooth_params(obj: &Bound<'_, PyAny>) -> PyResult<()> {
+    smooth_params(obj)?.validate().map_err(to_py)
+}
+
 /// The `Debug` text of the core's default configs, from which tests read the
 /// Rust field names and default values.
 #[pyfunction]
@@ -152,5 +171,7 @@ pub fn core_defaults_debug() -> Vec<(String, String)> {
         ("CostParams".to_string(), format!("{:?}", CostParams::default())),
         ("Vehicle".to_string(), format!("{:?}", Vehicle::default())),
         ("PlanOptions".to_string(), format!("{:?}", PlanOptions::default())),
+        ("FilterParams".to_string(), format!("{:?}", FilterParams::default())),
+        ("SmoothParams".to_string(), format!("{:?}", SmoothParams::default())),
     ]
 }

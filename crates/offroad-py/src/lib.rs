@@ -24,6 +24,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_function(wrap_pyfunction!(config::validate_cost_params, m)?)?;
     m.add_function(wrap_pyfunction!(config::validate_vehicle, m)?)?;
+    m.add_function(wrap_pyfunction!(config::validate_plan_options, m)?)?;
+    m.add_function(wrap_pyfunction!(config::validate_filter_params, m)?)?;
+    m.add_function(wrap_pyfunction!(config::validate_smooth_params, m)?)?;
     m.add_function(wrap_pyfunction!(config::core_defaults_debug, m)?)?;
     m.add_function(wrap_pyfunction!(terrain::build_terrain, m)?)?;
     m.add_function(wrap_pyfunction!(terrain::terrain_bytes_estimate, m)?)?;
