@@ -604,8 +604,18 @@ def polyline_cost(
                 charged = end if i == 0 else c
                 terrain += weight * length * rates.w(charged)
                 risk += weight * length * rates.p(charged)
+    terrain += _climb_along(lay, segs)
+    return terrain, risk, terrain + risk_weight * risk
+
+
+def _climb_along(lay: Layers, segs: list[_Segment], first: Cell | None = None) -> float:
+    """The climb over the sequence of crossed cells of `segs` (each one cell, or the two
+    sides of a run along a grid line, averaged), after the cell `first` if given."""
+    terrain = 0.0
     # The climb: positions along the path, each one cell or the two sides of a run.
     positions: list[tuple[int | None, tuple[Cell, ...]]] = []
+    if first is not None:
+        positions.append((None, (first,)))
     run = -1
     previous_line: tuple[str, int] | None = None
     for seg in segs:
@@ -624,6 +634,101 @@ def polyline_cost(
         else:
             wa, wb = 1.0 / len(cells_a), 1.0 / len(cells_b)
             terrain += sum(wa * wb * _climb(lay, x, y) for x in cells_a for y in cells_b)
+    return terrain
+
+
+# --- the look-ahead reading: one integral for grid moves and curves ---------------------------
+
+
+def lookahead_m(heading: Point, cell_size_m: CellSize) -> float:
+    """Distance from a cell's centre to its boundary along `heading`: ``0.5 / max(|u_x|/dx,
+    |u_y|/dy)`` (half a cell along an axis, half the diagonal along a diagonal)."""
+    dx, dy = cell_size(cell_size_m)
+    ux, uy = heading
+    return 0.5 / max(abs(ux) / dx, abs(uy) / dy)
+
+
+def _in_rect(p: Point, shape: tuple[int, int], cell: tuple[float, float]) -> bool:
+    eps = 1e-12 * max(shape[0] * cell[1], shape[1] * cell[0])
+    return -eps <= p[0] <= shape[1] * cell[0] + eps and -eps <= p[1] <= shape[0] * cell[1] + eps
+
+
+def _rect_interval(p: Point, q: Point, shape: tuple[int, int], cell: tuple[float, float]):
+    """The parameter interval [t0, t1] of p + t(q - p), t in [0, 1], inside the map (or None)."""
+    lo, hi = 0.0, 1.0
+    for a, b, top in ((p[0], q[0], shape[1] * cell[0]), (p[1], q[1], shape[0] * cell[1])):
+        d = b - a
+        if d == 0.0:
+            if not (0.0 <= a <= top):
+                return None
+            continue
+        t_a, t_b = (0.0 - a) / d, (top - a) / d
+        lo, hi = max(lo, min(t_a, t_b)), min(hi, max(t_a, t_b))
+    return (lo, hi) if hi - lo > TOL else None
+
+
+def curve_cost(
+    layers: Any,
+    points_xy_local: Any,
+    cell_size_m: CellSize,
+    risk_weight: float = 0.0,
+    limits: Any = None,
+) -> tuple[float, float, float]:
+    """``(terrain, risk, J)`` of a polyline under the look-ahead reading of D4 (v2).
+
+    The rate at a point p driven with heading u is that of the cell containing the
+    look-ahead point p + h(u)·u (`lookahead_m`); where that point is off the map, the cell
+    containing p itself. Integrated exactly segment by segment (each segment's look-ahead
+    path is the segment shifted by h(u)·u); the climb over the sequence of rate cells,
+    starting at the cell of the first point. On cell centres this equals `path_cost`; it
+    does not change when a segment is cut into collinear pieces.
+    """
+    lay = as_layers(layers)
+    cell = cell_size(cell_size_m)
+    lim = as_limits(limits)
+    pts = np.asarray(points_xy_local, dtype=np.float64)
+    if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) == 0:
+        raise ValueError(f"points must be a non-empty (n, 2) array, got shape {pts.shape}")
+    first = _cells_at(pts[0][0] / cell[0], pts[0][1] / cell[1], lay.shape)
+    if not first:
+        raise OffMapError(f"the first point {tuple(pts[0])} is off the map")
+    terrain = risk = 0.0
+    pieces: list[_Segment] = []
+    for p0, q0 in itertools.pairwise(pts):
+        p, q = (float(p0[0]), float(p0[1])), (float(q0[0]), float(q0[1]))
+        length = math.hypot(q[0] - p[0], q[1] - p[1])
+        if length == 0.0:
+            continue
+        u = _unit(q[0] - p[0], q[1] - p[1])
+        h = lookahead_m(u, cell)
+        ps, qs = (p[0] + h * u[0], p[1] + h * u[1]), (q[0] + h * u[0], q[1] + h * u[1])
+        inside = _rect_interval(ps, qs, lay.shape, cell)
+        # Sub-ranges of t: look-ahead in the map (shifted), else the point's own cell.
+        spans = []
+        if inside is None:
+            spans.append((0.0, 1.0, False))
+        else:
+            t0, t1 = inside
+            if t0 > TOL:
+                spans.append((0.0, t0, False))
+            spans.append((t0, t1, True))
+            if t1 < 1.0 - TOL:
+                spans.append((t1, 1.0, False))
+        for ta, tb, shifted in spans:
+            a_, b_ = (ps, qs) if shifted else (p, q)
+            sa = (a_[0] + ta * (b_[0] - a_[0]), a_[1] + ta * (b_[1] - a_[1]))
+            sb = (a_[0] + tb * (b_[0] - a_[0]), a_[1] + tb * (b_[1] - a_[1]))
+            seg = _segment(sa, sb, lay.shape, cell)
+            if seg is None:
+                continue
+            pieces.append(seg)
+            rates = _Rates(lay, cell, lim, u)
+            weight = 1.0 / len(seg.strands)
+            for strand in seg.strands:
+                for c, piece in strand:
+                    terrain += weight * piece * rates.w(c)
+                    risk += weight * piece * rates.p(c)
+    terrain += _climb_along(lay, pieces, first=min(first))
     return terrain, risk, terrain + risk_weight * risk
 
 

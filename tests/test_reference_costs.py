@@ -588,3 +588,46 @@ def test_layers_from_a_terrain_and_from_a_dict():
         ref.as_layers({"elevation": np.zeros((2, 2)), "slope": np.zeros((2, 2))})
     with pytest.raises(ValueError, match="cell size"):
         ref.move_allowed(ref.Layers(np.zeros((2, 2))), (0, 0), (0, 1), {"max_roll_percent": 10.0})
+
+
+# --- the look-ahead reading -------------------------------------------------------------------
+
+
+def test_lookahead_is_half_a_cell_along_the_heading():
+    assert ref.lookahead_m((1.0, 0.0), (2.0, 3.0)) == pytest.approx(1.0)
+    assert ref.lookahead_m((0.0, -1.0), (2.0, 3.0)) == pytest.approx(1.5)
+    u = (2.0 / np.hypot(2.0, 3.0), 3.0 / np.hypot(2.0, 3.0))
+    assert ref.lookahead_m(u, (2.0, 3.0)) == pytest.approx(np.hypot(2.0, 3.0) / 2)
+
+
+def test_curve_cost_on_centres_equals_the_grid_rule_and_ignores_subdivision():
+    rng = np.random.default_rng(11)
+    shape, cell = (9, 9), (1.5, 1.0)
+    lay = ref.Layers(
+        elevation=rng.uniform(0, 3, shape),
+        surface_cost=rng.uniform(1, 5, shape),
+        theta=rng.uniform(0, 0.4, shape),
+        slope_penalty=rng.uniform(0, 20, shape),
+        potential=rng.uniform(0, 2, shape),
+    )
+    cells = [(1, 1), (2, 2), (2, 4), (4, 5), (6, 5), (6, 3), (8, 1), (7, 1)]
+    centres = np.array([ref.cell_centre(c, cell) for c in cells])
+    want = ref.path_cost(lay, cells, cell, risk_weight=0.7)
+    got = ref.curve_cost(lay, centres, cell, risk_weight=0.7)
+    np.testing.assert_allclose(got, want, rtol=1e-12)
+    # Cutting every segment into 7 collinear pieces changes nothing.
+    dense = [centres[0]]
+    for p, q in itertools.pairwise(centres):
+        dense.extend(p + (q - p) * k / 7 for k in range(1, 8))
+    np.testing.assert_allclose(ref.curve_cost(lay, np.array(dense), cell, 0.7), want, rtol=1e-12)
+
+
+def test_curve_cost_off_map_lookahead_uses_the_own_cell():
+    shape, cell = (1, 3), (1.0, 1.0)
+    lay = ref.Layers(elevation=np.zeros(shape), surface_cost=np.array([[1.0, 2.0, 4.0]]))
+    # From x = 2.2 to 2.9 eastwards in the last cell: the look-ahead (+0.5) leaves at x = 3.
+    t, _, _ = ref.curve_cost(lay, np.array([[2.2, 0.5], [2.9, 0.5]]), cell)
+    assert t == pytest.approx(0.7 * 4.0)
+    # From x = 0.2 to 0.9: the look-ahead runs 0.7 to 1.4, 0.3 m in cell 0 and 0.4 in cell 1.
+    t, _, _ = ref.curve_cost(lay, np.array([[0.2, 0.5], [0.9, 0.5]]), cell)
+    assert t == pytest.approx(0.3 * 1.0 + 0.4 * 2.0)
