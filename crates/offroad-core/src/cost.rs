@@ -14,9 +14,9 @@
 //! way.
 //!
 //! The API is "the cost of a move `a → b`" ([`move_cost`], [`step_cost`],
-//! [`point_step_cost`]) and "the per-metre cost of a cell" ([`cost_per_m`]),
-//! so a change of the model (e.g. charging every cell a long move crosses)
-//! is made here.
+//! [`point_step_cost`], all of the form [`charged_step_cost`]) and "the
+//! per-metre cost of a cell" ([`cost_per_m`]), so a change of the model
+//! (e.g. charging every cell a long move crosses) is made here.
 
 use crate::geom::{elevation_at, index_at, Point};
 use crate::grid::Cell;
@@ -51,13 +51,20 @@ pub fn climb_cost(k0: f64, rise_m: f64) -> f64 {
     }
 }
 
+/// D4 cost of a step of `d_m` metres charged on a cell of per-metre cost
+/// `per_m` and climb penalty `k0`, on ground rising by `rise_m`:
+/// `per_m·d + k0·max(0, rise)`. Every step cost of the crate has this form
+/// (the exact engine passes its cached per-metre factors).
+#[inline]
+pub fn charged_step_cost(per_m: f64, d_m: f64, k0: f64, rise_m: f64) -> f64 {
+    per_m * d_m + climb_cost(k0, rise_m)
+}
+
 /// D4 cost of a step of `d_m` metres charged on cell `b` (row-major) whose
-/// ground rises by `rise_m`: `surface_cost[b]·d·sec θ[b] + k0[b]·max(0, rise)`.
-/// Equal to `cost_per_m(b)·d` plus the climb up to the rounding of the
-/// products (this order is the one every planner's `g` and every re-sum use).
+/// ground rises by `rise_m`: `surface_cost[b]·sec θ[b]·d + k0[b]·max(0, rise)`.
 #[inline]
 pub fn step_cost(view: &TerrainView<'_>, b: usize, d_m: f64, rise_m: f64) -> f64 {
-    view.surface_cost[b] * d_m * sec(view.theta[b]) + climb_cost(view.slope_penalty[b], rise_m)
+    charged_step_cost(cost_per_m(view, b), d_m, view.slope_penalty[b], rise_m)
 }
 
 /// D4 cost of the grid move `a → b` (row-major indices) of `d_m` metres

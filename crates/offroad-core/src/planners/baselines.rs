@@ -6,7 +6,7 @@
 
 use super::moves::{cell_of, compile, is_interior, Move, EIGHT};
 use super::types::{PlanOptions, Searched};
-use crate::cost::{climb_cost, sec};
+use crate::cost::{charged_step_cost, sec};
 use crate::error::Result;
 use crate::grid::Cell;
 use crate::search::{best_first, SearchConfig};
@@ -78,8 +78,9 @@ pub(super) fn astar_3d(
     opts: &PlanOptions,
 ) -> Result<Searched> {
     let moves = compile(&EIGHT, view.shape, view.cell);
+    // D4 with a surface cost of 1: a metre costs sec θ.
     let step = |a: usize, b: usize, d: f64| {
-        d * sec(view.theta[b]) + climb_cost(view.slope_penalty[b], view.elevation[b] - view.elevation[a])
+        charged_step_cost(sec(view.theta[b]), d, view.slope_penalty[b], view.elevation[b] - view.elevation[a])
     };
     grid_astar(view, start, goal, &moves, step, opts)
 }

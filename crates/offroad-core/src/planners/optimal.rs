@@ -5,15 +5,15 @@
 //!
 //! The per-metre part of every cell, [`crate::cost::cost_per_m`]` +
 //! risk_weight·P`, is computed once (one `cos` per sloped cell instead of one
-//! per move) into the engine's nodes; the step model adds the length and the
-//! D4 climb term ([`crate::cost::climb_cost`]). The heuristic `(min
+//! per move) into the engine's nodes; the step model is
+//! [`crate::cost::charged_step_cost`] of that factor, the length and the climb. The heuristic `(min
 //! surface_cost + risk_weight·min P)·Euclid` is admissible and consistent:
 //! every move costs at least that slope times its length (`sec θ ≥ 1`, the
 //! climb is non-negative).
 
 use super::exact::{self, MoveTable, Padded, Problem, StepModel, STOP_TEST_EVERY};
 use super::types::{OptimalNeighbourhood, PlanOptions, Searched};
-use crate::cost::{climb_cost, cost_per_m};
+use crate::cost::{charged_step_cost, cost_per_m};
 use crate::error::Result;
 use crate::grid::Cell;
 use crate::terrain::TerrainView;
@@ -25,12 +25,13 @@ impl StepModel for Climbing {
     type X = [f64; 2];
     #[inline]
     fn step(&self, _wa: f64, wb: f64, [ha, _]: [f64; 2], [hb, kb]: [f64; 2], d: f64) -> f64 {
-        wb * d + climb_cost(kb, hb - ha)
+        charged_step_cost(wb, d, kb, hb - ha)
     }
 }
 
 /// `optimal`'s D4 step on a terrain that never climbs (all passable cells at
-/// one elevation, or every `k0` zero): the climb term is exactly 0.
+/// one elevation, or every `k0` zero): [`charged_step_cost`] without its
+/// climb term, which is exactly 0 there.
 struct Level;
 
 impl StepModel for Level {
