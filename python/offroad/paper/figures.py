@@ -67,6 +67,8 @@ _PLANNER_FIGURES = {"astar-2d": 0, "astar-3d": 1, "ta-astar": 2, "ta-bvns": 3, "
 _SMOOTHING_FIGURE, _EFFICIENCY_FIGURE, _CURVATURE_FIGURE = 5, 6, 7
 #: The raw paths of Fig. 12, beside the smoothed TA-BVNS-A* path.
 _CURVATURE_PLANNERS = ("astar-3d", "ta-astar", "ta-bvns")
+#: The rows of Fig. 11: the paper's planners, ours and the filtered row (no ablations).
+_EFFICIENCY_ROWS = (*_PLANNER_FIGURES, FILTERED)
 _COLOURS = {
     "astar-2d": "#7f7f7f",
     "astar-3d": "#d62728",
@@ -203,7 +205,9 @@ def write_figures(results: PaperResults, out_dir: str | os.PathLike[str]) -> lis
     plot_smoothing_panels(results, axes)
     written.append(save_png(fig, out / FIGURES[_SMOOTHING_FIGURE][0]))
     fig = new_figure((10, 6), constrained=True)
-    plot_efficiency(results.rows, fig.add_subplot())
+    plot_efficiency(
+        [r for r in results.rows if r["planner"] in _EFFICIENCY_ROWS], fig.add_subplot()
+    )
     written.append(save_png(fig, out / FIGURES[_EFFICIENCY_FIGURE][0]))
     fig, axes = _panels(n)
     plot_curvature_panels(results, axes)

@@ -1,18 +1,22 @@
-"""The paper's experiments (Sec. 7) on our maps: plan, time, and record the run.
+"""The paper's experiments (Sec. 7) on many maps: plan, time, and record the run.
 
 Measuring is separate from building tables (benchmark logs keep raw results
 and the machine they came from; tables are built later from those):
-:func:`measure_paper` plans every paper scenario (D14) with every planner, times
-``runs`` repetitions (D15: mean ± std over 30 runs; nodes, paths and costs are
-deterministic and are checked identical across the runs while they are timed)
-and keeps the plans for the figures; :func:`run_paper` returns only its rows;
-:func:`run_metadata` records seed, commit, host, CPU and load beside them.
+:func:`measure_paper` plans the paper scenario (D14) of every size for ``maps``
+seeds with every planner, the filtered TA-BVNS-A* and the ablations of
+TA-BVNS-A* (:data:`ABLATIONS`: each mechanism switched off on its own, then all
+three). The first seed's map is the paper's protocol: ``runs`` timed
+repetitions (D15: mean ± std over 30 runs) and the plans kept for the figures;
+every other map is timed ``map_runs`` times (:func:`default_map_runs`). Nodes,
+paths and costs are deterministic and are checked identical across the runs
+while they are timed. :func:`run_paper` returns only the first seed's rows;
+:func:`run_metadata` records seeds, runs, commit, host, CPU and load.
 
 >>> from offroad import paper
->>> rows = paper.run_paper(runs=2, sizes=(50,))
->>> [r["planner"] for r in rows][-1]
-'ta-bvns (filtered)'
->>> next(r for r in rows if r["planner"] == "optimal")["optimality_gap"]
+>>> res = paper.measure_paper(maps=2, runs=2, map_runs=1, sizes=(50,))
+>>> sorted({r["seed"] for r in res.map_rows}), [r["planner"] for r in res.rows][5]
+([0, 1], 'ta-bvns (filtered)')
+>>> next(r for r in res.rows if r["planner"] == "optimal")["optimality_gap"]
 0.0
 """
 
@@ -24,7 +28,7 @@ import os
 import platform
 import subprocess
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -42,12 +46,21 @@ from offroad.scenarios import Scenario
 from offroad.smoothing import SmoothedPath, smooth
 
 __all__ = [
+    "ABLATIONS",
+    "ALL_OFF",
+    "MECHANISMS",
+    "ROWS",
     "STEERING_TURN",
     "STEERING_WHEEL",
+    "TABLE_ROWS",
     "MapRun",
+    "MapRuns",
     "PaperResults",
     "ProgressFn",
+    "default_map_runs",
+    "label",
     "load_average_1m",
+    "map_runs_for",
     "measure_paper",
     "path_row",
     "run_metadata",
@@ -58,14 +71,84 @@ __all__ = [
 STEERING_TURN = "max turn angle at a grid corner"
 STEERING_WHEEL = "front wheel atan(L*kappa_max)"
 
+#: The three mechanisms of TA-BVNS-A* (D7, D9, D10), as `PlanOptions` fields.
+MECHANISMS: tuple[str, ...] = ("bidirectional", "variable_neighbourhood", "exponential_weighting")
+
+#: The row of TA-BVNS-A* with all three mechanisms off: the search of TA-A*.
+ALL_OFF = "ta-bvns w/o all three"
+
+#: The ablation rows: TA-BVNS-A* (`planner="ta-bvns"`) with these `PlanOptions`
+#: overrides, each mechanism switched off on its own, then all three.
+ABLATIONS: dict[str, dict[str, bool]] = {
+    "ta-bvns w/o bidirectional": {"bidirectional": False},
+    "ta-bvns w/o variable neighbourhood": {"variable_neighbourhood": False},
+    "ta-bvns w/o exponential weighting": {"exponential_weighting": False},
+    ALL_OFF: dict.fromkeys(MECHANISMS, False),
+}
+
+#: The rows of Tables 2-4: every planner, then the filtered TA-BVNS-A*.
+TABLE_ROWS: tuple[str, ...] = (*PLANNERS, FILTERED)
+#: Every row measured on each map, in this order.
+ROWS: tuple[str, ...] = (*TABLE_ROWS, *ABLATIONS)
+
+_ABLATION_LABELS = {
+    "ta-bvns w/o bidirectional": "TA-BVNS-A* without bidirectional search",
+    "ta-bvns w/o variable neighbourhood": "TA-BVNS-A* without variable neighbourhood",
+    "ta-bvns w/o exponential weighting": "TA-BVNS-A* without exponential weighting",
+    ALL_OFF: "TA-BVNS-A* without all three (= TA-A*)",
+}
+
 #: ``progress(done, total, label)``, called after each timed run.
 ProgressFn = Callable[[int, int, str], None]
+
+#: Timed runs per map: one count for every size, or a count per map size (metres).
+MapRuns = int | Mapping[int, int]
+
+
+def label(row: str) -> str:
+    """The display name of a row: the paper's name of a planner, or the ablation's."""
+    return LABELS.get(row) or _ABLATION_LABELS.get(row, row)
+
+
+def default_map_runs(size_m: int) -> int:
+    """Timed runs on each map but the first: 3 up to 100 m, 1 above.
+
+    The per-map time is the median of these runs, and the tables report the
+    median of it over the maps. Measured on 2 shared cores, 3 runs make the
+    per-size medians of the small maps repeat within a few per cent between two
+    complete runs; on the 200 m maps one run already does (searches of
+    milliseconds, not microseconds, so scheduling noise is relatively smaller),
+    and the 200 m maps dominate the runtime of ``make paper``.
+
+    >>> [default_map_runs(s) for s in (50, 100, 200)]
+    [3, 3, 1]
+    """
+    return 3 if size_m <= 100 else 1
+
+
+def map_runs_for(map_runs: MapRuns | None, size_m: int) -> int:
+    """The timed runs per map of `size_m` under `map_runs` (None: :func:`default_map_runs`)."""
+    if map_runs is None:
+        n = default_map_runs(size_m)
+    elif isinstance(map_runs, Mapping):
+        if size_m not in map_runs:
+            raise InvalidParameterError(
+                f"map_runs names no runs for the {size_m} m maps "
+                f"(it has {', '.join(f'{s} m' for s in sorted(map_runs))})"
+            )
+        n = map_runs[size_m]
+    else:
+        n = map_runs
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise InvalidParameterError(f"map_runs must be >= 1 per map, got {n!r} for {size_m} m")
+    return n
 
 
 @dataclass
 class MapRun:
-    """One map's measurements: the scenario, each planner's reference plan (with its
-    closed cells) and timings, and the filtered + smoothed TA-BVNS-A* path."""
+    """One map's measurements: the scenario, each row's reference plan (with its
+    closed cells; the filtered row shares TA-BVNS-A*'s) and timings, and the
+    filtered + smoothed TA-BVNS-A* path."""
 
     scenario: Scenario
     plans: dict[str, PlanResult]
@@ -76,12 +159,15 @@ class MapRun:
 
 @dataclass
 class PaperResults:
-    """Everything :func:`measure_paper` measured: table rows, metadata, and per map
-    size the plans the figures draw (see :func:`offroad.paper.figures.write_figures`)."""
+    """Everything :func:`measure_paper` measured: the first seed's rows (`rows`, the
+    paper's protocol), every map's rows (`map_rows`, the first seed's included),
+    metadata, and per map size the first seed's plans the figures draw (see
+    :func:`offroad.paper.figures.write_figures`)."""
 
     rows: list[dict[str, Any]]
     meta: dict[str, Any]
     maps: dict[int, MapRun] = field(default_factory=dict)
+    map_rows: list[dict[str, Any]] = field(default_factory=list)
 
 
 def _git_commit() -> str | None:
@@ -129,15 +215,24 @@ def load_average_1m() -> float | None:
 
 
 def run_metadata(
-    seed: int, runs: int, sizes: Sequence[int], vehicle: Vehicle | None = None
+    seed: int,
+    runs: int,
+    sizes: Sequence[int],
+    vehicle: Vehicle | None = None,
+    maps: int = 1,
+    map_runs: MapRuns | None = None,
 ) -> dict[str, Any]:
-    """Seed, runs, sizes, git commit, host, CPU, the load average now
-    (``load_avg_1m_start``), versions and the UTC date of a run."""
+    """Seeds, runs, sizes, git commit, host, CPU, the load average now
+    (``load_avg_1m_start``), versions and the UTC date of a run. `seed` is the
+    first seed; the maps of each size are seeds ``seed .. seed + maps - 1``."""
     v = Vehicle() if vehicle is None else vehicle
     return {
         "seed": int(seed),
         "runs": int(runs),
         "sizes_m": [int(s) for s in sizes],
+        "maps": int(maps),
+        "seeds": list(range(int(seed), int(seed) + int(maps))),
+        "map_runs": {str(int(s)): map_runs_for(map_runs, int(s)) for s in sizes},
         "git_commit": _git_commit(),
         "host": platform.node(),
         "cpu": _cpu_name(),
@@ -155,13 +250,24 @@ def run_metadata(
             "max_curvature_per_m": v.max_curvature_per_m,
         },
         "timing": "time_ms: the core's own search timer (+ filter + smooth for the filtered row); "
-        "wall_ms: the Python call; layers are built once per map and timed separately",
+        "wall_ms: the Python call; layers are built once per map and timed separately; "
+        "time_ms_median is a map's time in the distributions",
     }
 
 
 def _stats(xs: Sequence[float]) -> tuple[float, float]:
     a = np.asarray(xs, dtype=np.float64)
     return float(a.mean()), float(a.std(ddof=1)) if len(a) > 1 else 0.0
+
+
+def _mechanisms(result: PlanResult) -> dict[str, bool | None]:
+    """Which TA-BVNS-A* mechanisms the search of `result` used: TA-A* none of them,
+    TA-BVNS-A* those its options switch on, the other planners None (not theirs)."""
+    if result.planner == "ta-astar":
+        return dict.fromkeys(MECHANISMS, False)
+    if result.planner == "ta-bvns" and result.options is not None:
+        return {m: bool(getattr(result.options, m)) for m in MECHANISMS}
+    return dict.fromkeys(MECHANISMS, None)
 
 
 def path_row(
@@ -176,11 +282,12 @@ def path_row(
     wall_ms: Sequence[float] = (),
 ) -> dict[str, Any]:
     """One table row: the metrics of `result` (or of `smoothed`, the filtered row) and
-    its timing; `optimal_cost_j` is the exact optimum's J on the same map, the
+    its timing; `planner` names the row (a planner, the filtered row or an
+    ablation), `optimal_cost_j` is the exact optimum's J on the same map, the
     yardstick of `optimality_gap`. Raw grid rows report the max turn angle as
     `max_steering_deg` (the paper's reading: 45° or 90°), smoothed rows
     atan(L·κ_max) (D13); `steering_measure` says which, `front_wheel_steering_deg`
-    is atan(L·κ_max) for every row."""
+    is atan(L·κ_max) for every row. `time_ms_median` is the median of `times_ms`."""
     t = scenario.terrain
     m = evaluate(t, result if smoothed is None else smoothed, vehicle=vehicle)
     mean, std = _stats(times_ms) if len(times_ms) else (math.nan, math.nan)
@@ -192,13 +299,17 @@ def path_row(
         steering, measure, key_nodes = m.max_steering_deg, STEERING_WHEEL, len(smoothed.key_cells)
     return {
         "map_size_m": int(size_m),
+        "seed": int(scenario.seed),
         "planner": planner,
-        "label": LABELS.get(planner, planner),
+        "label": label(planner),
+        "base_planner": result.planner,
+        **_mechanisms(result),
         "smoother": None if smoothed is None else smoothed.smoother,
         "runs": len(times_ms),
         "time_ms_mean": mean,
         "time_ms_std": std,
         "time_ms_min": float(min(times_ms)) if len(times_ms) else math.nan,
+        "time_ms_median": float(np.median(times_ms)) if len(times_ms) else math.nan,
         "wall_ms_mean": float(np.mean(wall_ms)) if len(wall_ms) else math.nan,
         "layers_ms": float(t.build_time_ms),
         "search_nodes": int(result.search_nodes),
@@ -235,8 +346,30 @@ def _same_plan(ref: PlanResult, r: PlanResult) -> None:
         )
 
 
+@dataclass(frozen=True)
+class _Job:
+    """One row of a map: `planner` with the `PlanOptions` `overrides`, smoothed or not."""
+
+    row: str
+    planner: PlannerName
+    overrides: dict[str, Any]
+    smoothed: bool = False
+
+
+_JOBS: tuple[_Job, ...] = (
+    *(_Job(p, p, {}) for p in PLANNERS),
+    _Job(FILTERED, "ta-bvns", {}, smoothed=True),
+    *(_Job(name, "ta-bvns", o) for name, o in ABLATIONS.items()),
+)
+
+
 def _measure_map(
-    size_m: int, seed: int, runs: int, vehicle: Vehicle, tick: Callable[[str], None]
+    size_m: int,
+    seed: int,
+    runs: int,
+    vehicle: Vehicle,
+    tick: Callable[[str], None],
+    record_closed: bool,
 ) -> tuple[MapRun, list[dict[str, Any]]]:
     sc = scenarios.paper(size_m, seed=seed)
     t, a, b = sc.terrain, sc.start, sc.goal
@@ -244,44 +377,56 @@ def _measure_map(
     times: dict[str, list[float]] = {}
     wall: dict[str, list[float]] = {}
     ref_sp: SmoothedPath | None = None
-    # Each row's name and the planner it runs: the filtered row is TA-BVNS-A* + smoothing.
-    jobs: list[tuple[str, PlannerName]] = [*((p, p) for p in PLANNERS), (FILTERED, "ta-bvns")]
-    for planner, name in jobs:
-        # The reference run (closed cells recorded for the figures) also warms the caches.
-        ref = plans[name] if name in plans else plan(t, a, b, planner=name, vehicle=vehicle)
-        plans.setdefault(name, ref)
-        if planner == FILTERED:
+    for job in _JOBS:
+        # The filtered row smooths TA-BVNS-A*'s path: the same search, timed again with
+        # filter + smooth. Every other row's reference run (closed cells recorded for the
+        # figures on the first seed) also warms the caches.
+        key = "ta-bvns" if job.smoothed else job.row
+        if key not in plans:
+            plans[key] = plan(
+                t,
+                a,
+                b,
+                planner=job.planner,
+                vehicle=vehicle,
+                record_closed=record_closed,
+                **job.overrides,
+            )
+        ref = plans[key]
+        if job.smoothed:
             ref_sp = smooth(t, ref, vehicle=vehicle, smoother="bezier")
-        times[planner], wall[planner] = [], []
+        times[job.row], wall[job.row] = [], []
         for _ in range(runs):
             t0 = time.perf_counter()
-            r = plan(t, a, b, planner=name, vehicle=vehicle, record_closed=False)
+            r = plan(
+                t, a, b, planner=job.planner, vehicle=vehicle, record_closed=False, **job.overrides
+            )
             ms = r.search_time_ms
-            if ref_sp is not None and planner == FILTERED:
+            if ref_sp is not None and job.smoothed:
                 sp = smooth(t, r, vehicle=vehicle, smoother="bezier")
                 if not np.array_equal(sp.key_cells, ref_sp.key_cells) or len(sp.s) != len(ref_sp.s):
                     raise InternalError("smoothing is not deterministic")
                 ms += sp.filter_time_ms + sp.smooth_time_ms
-            wall[planner].append((time.perf_counter() - t0) * 1e3)
-            times[planner].append(ms)
+            wall[job.row].append((time.perf_counter() - t0) * 1e3)
+            times[job.row].append(ms)
             _same_plan(ref, r)
-            tick(f"{size_m} m {planner}")
-    if ref_sp is None:  # FILTERED is the last planner of the loop, so it ran
+            tick(f"{size_m} m seed {seed} {job.row}")
+    if ref_sp is None:  # the filtered job is one of _JOBS, so it ran
         raise InternalError("the filtered row was not measured")
     opt_j = evaluate(t, plans["optimal"], vehicle=vehicle).cost_j
     rows = [
         path_row(
             size_m,
-            p,
+            job.row,
             sc,
-            plans["ta-bvns" if p == FILTERED else p],
+            plans["ta-bvns" if job.smoothed else job.row],
             opt_j,
             vehicle,
-            smoothed=ref_sp if p == FILTERED else None,
-            times_ms=times[p],
-            wall_ms=wall[p],
+            smoothed=ref_sp if job.smoothed else None,
+            times_ms=times[job.row],
+            wall_ms=wall[job.row],
         )
-        for p in (*PLANNERS, FILTERED)
+        for job in _JOBS
     ]
     return MapRun(sc, plans, times, wall, ref_sp), rows
 
@@ -292,16 +437,26 @@ def measure_paper(
     seed: int = 0,
     progress: ProgressFn | None = None,
     vehicle: Vehicle | None = None,
+    *,
+    maps: int = 30,
+    map_runs: MapRuns | None = None,
 ) -> PaperResults:
-    """Measures every planner on every paper map (D14, D15); `progress(done, total,
+    """Measures every row of :data:`ROWS` on `maps` paper maps of each size (seeds
+    `seed` .. `seed + maps - 1`, D14, D15): `runs` timed runs on the first seed's map,
+    `map_runs` (:func:`map_runs_for`) on every other. `progress(done, total,
     label)` is called after each timed run. The metadata records the load average
     before (``load_avg_1m_start``) and after (``load_avg_1m_end``) measuring."""
-    if runs < 1:
+    if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
         raise InvalidParameterError(f"runs must be >= 1, got {runs}")
+    if isinstance(maps, bool) or not isinstance(maps, int) or maps < 1:
+        raise InvalidParameterError(f"maps must be >= 1, got {maps}")
     if not sizes:
         raise InvalidParameterError("sizes must name at least one map size")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InvalidParameterError(f"seed must be a non-negative integer, got {seed!r}")
+    per_map = {int(s): map_runs_for(map_runs, int(s)) for s in sizes}
     v = Vehicle() if vehicle is None else vehicle
-    total = runs * (len(PLANNERS) + 1) * len(sizes)
+    total = len(_JOBS) * sum(runs + (maps - 1) * per_map[int(s)] for s in sizes)
     done = 0
 
     def tick(label: str) -> None:
@@ -310,11 +465,16 @@ def measure_paper(
         if progress is not None:
             progress(done, total, label)
 
-    out = PaperResults(rows=[], meta=run_metadata(seed, runs, sizes, v))
+    out = PaperResults(rows=[], meta=run_metadata(seed, runs, sizes, v, maps, map_runs))
     for size in sizes:
-        m, rows = _measure_map(int(size), seed, runs, v, tick)
-        out.maps[int(size)] = m
-        out.rows.extend(rows)
+        for s in range(seed, seed + maps):
+            first = s == seed
+            n = runs if first else per_map[int(size)]
+            m, rows = _measure_map(int(size), s, n, v, tick, record_closed=first)
+            if first:
+                out.maps[int(size)] = m
+                out.rows.extend(rows)
+            out.map_rows.extend(rows)
     out.meta["load_avg_1m_end"] = load_average_1m()
     return out
 
@@ -324,7 +484,10 @@ def run_paper(
     sizes: Sequence[int] = (50, 100, 200),
     seed: int = 0,
     progress: ProgressFn | None = None,
+    *,
+    maps: int = 1,
 ) -> list[dict[str, Any]]:
-    """The table rows of :func:`measure_paper`: one per map and planner, plus the
-    filtered TA-BVNS-A* row (search + filter + smooth, as Table 4)."""
-    return measure_paper(runs=runs, sizes=sizes, seed=seed, progress=progress).rows
+    """The first seed's rows of :func:`measure_paper` (one map per size by default):
+    one per planner, the filtered TA-BVNS-A* row (search + filter + smooth, as
+    Table 4) and the ablation rows."""
+    return measure_paper(runs=runs, sizes=sizes, seed=seed, progress=progress, maps=maps).rows
