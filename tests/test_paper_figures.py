@@ -17,7 +17,7 @@ from .test_plot import png_size
 
 @pytest.fixture(scope="module")
 def results() -> PaperResults:
-    return paper.measure_paper(runs=1, sizes=(50,))
+    return paper.measure_paper(maps=1, runs=1, sizes=(50,))
 
 
 def test_write_figures_all_pngs(results: PaperResults, tmp_path: Path) -> None:
@@ -34,12 +34,28 @@ def test_write_figures_all_pngs(results: PaperResults, tmp_path: Path) -> None:
 
 
 def test_plot_efficiency_returns_ax(results: PaperResults) -> None:
+    rows = [r for r in results.rows if r["planner"] in paper.TABLE_ROWS]
     ax = Figure().add_subplot()
-    assert figures.plot_efficiency(results.rows, ax) is ax
-    assert len(ax.patches) == len(results.rows)  # one bar per row
+    assert figures.plot_efficiency(rows, ax) is ax
+    assert len(ax.patches) == len(rows) == len(paper.TABLE_ROWS)  # one bar per row
     assert [round(p.get_height(), 12) for p in ax.patches] == [  # type: ignore[attr-defined]
-        round(r["time_ms_mean"], 12) for r in results.rows
+        round(r["time_ms_mean"], 12) for r in rows
     ]
+
+
+def test_efficiency_figure_leaves_out_the_ablations(
+    results: PaperResults, monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    drawn: list[list[str]] = []
+    real = figures.plot_efficiency
+
+    def spy(rows, ax=None):  # type: ignore[no-untyped-def]
+        drawn.append([r["planner"] for r in rows])
+        return real(rows, ax)
+
+    monkeypatch.setattr(figures, "plot_efficiency", spy)
+    figures.write_figures(results, tmp_path)
+    assert drawn == [list(paper.TABLE_ROWS)]
 
 
 def test_planner_panels_show_each_map(results: PaperResults) -> None:

@@ -32,7 +32,8 @@ from offroad.paper.stats import summarize
 __all__ = ["CLAIMS", "Claim", "Relation", "evaluate_claims"]
 
 #: How a claim compares its subject row with its reference row (or a bound):
-#: ``less`` s < r; ``ratio_at_most`` s ≤ bound·r; ``ratio_within`` |s/r − 1| ≤ bound;
+#: ``less`` s < r; ``ratio_at_most`` s ≤ bound·r; ``ratio_within`` (1 − bound)·r ≤ s ≤
+#: (1 + bound)·r;
 #: ``at_most`` s ≤ bound (a number, or the vehicle limit named by ``limit``);
 #: ``true`` the subject's boolean metric is true.
 Relation = Literal["less", "ratio_at_most", "ratio_within", "at_most", "true"]
@@ -87,7 +88,8 @@ class Claim:
             return bool(s < r)
         if self.relation == "ratio_at_most":
             return bool(s <= float(self.bound or 0) * r)
-        return bool(r > 0 and abs(s / r - 1.0) <= float(self.bound or 0))
+        b = float(self.bound or 0)
+        return bool(r > 0 and (1.0 - b) * r <= s <= (1.0 + b) * r)
 
 
 _BIDIRECTIONAL = (
