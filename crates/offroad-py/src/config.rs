@@ -19,32 +19,59 @@ pub fn field<'py, T: pyo3::conversion::FromPyObjectOwned<'py>>(
     obj.getattr(name)?.extract::<T>().map_err(Into::into)
 }
 
+/// Reads a config field: a value the Rust field cannot hold (a negative
+/// count, a string for a number) is an `InvalidParameterError` naming the
+/// field; a missing attribute stays an `AttributeError`.
+fn param<'py, T: pyo3::conversion::FromPyObjectOwned<'py>>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<T> {
+    let value = obj.getattr(name)?;
+    value.extract::<T>().map_err(|e| {
+        let e: PyErr = e.into();
+        match value.repr() {
+            Ok(repr) => InvalidParameterError::new_err(format!("{name} cannot be {repr}: {e}")),
+            Err(repr_error) => repr_error,
+        }
+    })
+}
+
+/// Reads `max_expansions`: `None` or a count of at least 1 (0 is refused by
+/// the core's check, a negative or huge integer here, with the same rule).
+fn max_expansions(obj: &Bound<'_, PyAny>) -> PyResult<Option<u64>> {
+    let value = obj.getattr("max_expansions")?;
+    value.extract::<Option<u64>>().map_err(|_| match value.repr() {
+        Ok(repr) => InvalidParameterError::new_err(format!("max_expansions must be at least 1, got {repr}")),
+        Err(repr_error) => repr_error,
+    })
+}
+
 /// Reads an `offroad.CostParams` (or any object with its fields).
 pub fn cost_params(obj: &Bound<'_, PyAny>) -> PyResult<CostParams> {
     let mut surfaces = Vec::new();
     for s in obj.getattr("surfaces")?.try_iter()? {
         let s = s?;
         surfaces.push(SurfaceClass {
-            name: field(&s, "name")?,
-            code: field(&s, "code")?,
-            fr_min: field(&s, "fr_min")?,
-            fr_max: field(&s, "fr_max")?,
-            k0: field(&s, "k0")?,
+            name: param(&s, "name")?,
+            code: param(&s, "code")?,
+            fr_min: param(&s, "fr_min")?,
+            fr_max: param(&s, "fr_max")?,
+            k0: param(&s, "k0")?,
         });
     }
-    let slope: String = field(obj, "slope_method")?;
-    let und: String = field(obj, "undulation_method")?;
+    let slope: String = param(obj, "slope_method")?;
+    let und: String = param(obj, "undulation_method")?;
     let params = CostParams {
-        c: field(obj, "c")?,
-        k: field(obj, "k")?,
-        epsilon: field(obj, "epsilon")?,
-        rho_obs_m: field(obj, "rho_obs_m")?,
-        rho_und_m: field(obj, "rho_und_m")?,
-        undulation_threshold_m: field(obj, "undulation_threshold_m")?,
-        max_gradeability_percent: field(obj, "max_gradeability_percent")?,
-        water_level_m: field(obj, "water_level_m")?,
+        c: param(obj, "c")?,
+        k: param(obj, "k")?,
+        epsilon: param(obj, "epsilon")?,
+        rho_obs_m: param(obj, "rho_obs_m")?,
+        rho_und_m: param(obj, "rho_und_m")?,
+        undulation_threshold_m: param(obj, "undulation_threshold_m")?,
+        max_gradeability_percent: param(obj, "max_gradeability_percent")?,
+        water_level_m: param(obj, "water_level_m")?,
         surfaces,
-        default_surface: field(obj, "default_surface")?,
+        default_surface: param(obj, "default_surface")?,
         slope_method: SlopeMethod::parse(&slope).map_err(to_py)?,
         undulation_method: UndulationMethod::parse(&und).map_err(to_py)?,
     };
@@ -54,10 +81,10 @@ pub fn cost_params(obj: &Bound<'_, PyAny>) -> PyResult<CostParams> {
 /// Reads an `offroad.Vehicle`.
 pub fn vehicle(obj: &Bound<'_, PyAny>) -> PyResult<Vehicle> {
     Ok(Vehicle {
-        width_m: field(obj, "width_m")?,
-        wheelbase_m: field(obj, "wheelbase_m")?,
-        max_steering_deg: field(obj, "max_steering_deg")?,
-        max_curvature_per_m: field(obj, "max_curvature_per_m")?,
+        width_m: param(obj, "width_m")?,
+        wheelbase_m: param(obj, "wheelbase_m")?,
+        max_steering_deg: param(obj, "max_steering_deg")?,
+        max_curvature_per_m: param(obj, "max_curvature_per_m")?,
     })
 }
 
@@ -75,48 +102,48 @@ fn optimal_neighbourhood(obj: &Bound<'_, PyAny>) -> PyResult<OptimalNeighbourhoo
 
 /// Reads an `offroad.PlanOptions` (same field names as the Rust struct).
 pub fn plan_options(obj: &Bound<'_, PyAny>) -> PyResult<PlanOptions> {
-    let planner: String = field(obj, "planner")?;
+    let planner: String = param(obj, "planner")?;
     Ok(PlanOptions {
         planner: PlannerKind::parse(&planner).map_err(to_py)?,
-        alpha: field(obj, "alpha")?,
-        beta: field(obj, "beta")?,
-        gamma: field(obj, "gamma")?,
-        w: field(obj, "w")?,
-        g_balance: field(obj, "g_balance")?,
-        safety_distance_m: field(obj, "safety_distance_m")?,
-        bidirectional: field(obj, "bidirectional")?,
-        variable_neighbourhood: field(obj, "variable_neighbourhood")?,
-        exponential_weighting: field(obj, "exponential_weighting")?,
-        risk_weight: field(obj, "risk_weight")?,
-        max_expansions: field(obj, "max_expansions")?,
-        max_time_ms: field(obj, "max_time_ms")?,
-        record_closed: field(obj, "record_closed")?,
+        alpha: param(obj, "alpha")?,
+        beta: param(obj, "beta")?,
+        gamma: param(obj, "gamma")?,
+        w: param(obj, "w")?,
+        g_balance: param(obj, "g_balance")?,
+        safety_distance_m: param(obj, "safety_distance_m")?,
+        bidirectional: param(obj, "bidirectional")?,
+        variable_neighbourhood: param(obj, "variable_neighbourhood")?,
+        exponential_weighting: param(obj, "exponential_weighting")?,
+        risk_weight: param(obj, "risk_weight")?,
+        max_expansions: max_expansions(obj)?,
+        max_time_ms: param(obj, "max_time_ms")?,
+        record_closed: param(obj, "record_closed")?,
         optimal_neighbourhood: optimal_neighbourhood(obj)?,
-        parallel: field(obj, "parallel")?,
+        parallel: param(obj, "parallel")?,
     })
 }
 
 /// Reads an `offroad.FilterParams`.
 pub fn filter_params(obj: &Bound<'_, PyAny>) -> PyResult<FilterParams> {
     Ok(FilterParams {
-        clearance_cells: field(obj, "clearance_cells")?,
-        cost_ratio_max: field(obj, "cost_ratio_max")?,
-        max_turn_deg: field(obj, "max_turn_deg")?,
-        cost_step_cells: field(obj, "cost_step_cells")?,
+        clearance_cells: param(obj, "clearance_cells")?,
+        cost_ratio_max: param(obj, "cost_ratio_max")?,
+        max_turn_deg: param(obj, "max_turn_deg")?,
+        cost_step_cells: param(obj, "cost_step_cells")?,
     })
 }
 
 /// Reads an `offroad.SmoothParams`.
 pub fn smooth_params(obj: &Bound<'_, PyAny>) -> PyResult<SmoothParams> {
     Ok(SmoothParams {
-        sample_spacing_m: field(obj, "sample_spacing_m")?,
-        alpha_start: field(obj, "alpha_start")?,
-        alpha_step: field(obj, "alpha_step")?,
-        alpha_min: field(obj, "alpha_min")?,
-        clearance_cells: field(obj, "clearance_cells")?,
-        cost_ratio_max: field(obj, "cost_ratio_max")?,
-        g2_start_kappa_fraction: field(obj, "g2_start_kappa_fraction")?,
-        repair_corners: field(obj, "repair_corners")?,
+        sample_spacing_m: param(obj, "sample_spacing_m")?,
+        alpha_start: param(obj, "alpha_start")?,
+        alpha_step: param(obj, "alpha_step")?,
+        alpha_min: param(obj, "alpha_min")?,
+        clearance_cells: param(obj, "clearance_cells")?,
+        cost_ratio_max: param(obj, "cost_ratio_max")?,
+        g2_start_kappa_fraction: param(obj, "g2_start_kappa_fraction")?,
+        repair_corners: param(obj, "repair_corners")?,
     })
 }
 
