@@ -31,12 +31,49 @@ def _rust_fields(struct: str) -> dict[str, str]:
     return fields
 
 
-@pytest.mark.parametrize(
-    ("py_cls", "rust_name"), [(CostParams, "CostParams"), (Vehicle, "Vehicle")]
-)
+CONFIGS = [
+    (CostParams, "CostParams"),
+    (Vehicle, "Vehicle"),
+    (offroad.PlanOptions, "PlanOptions"),
+    (offroad.FilterParams, "FilterParams"),
+    (offroad.SmoothParams, "SmoothParams"),
+]
+#: Rust enum variants of the counts Python spells as numbers.
+_COUNT_VARIANTS = {"optimal_neighbourhood": {8: "Eight", 24: "TwentyFour"}}
+
+
+def _as_rust_debug(name: str, value: object) -> str:
+    """A Python default written as the Rust `Debug` text of the same default."""
+    if value is None:
+        return "None"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if name in _COUNT_VARIANTS:
+        return _COUNT_VARIANTS[name][value]  # type: ignore[index]
+    if isinstance(value, str):  # a name parsed into a Rust enum: "ta-bvns" -> TaBvns
+        return "".join(part.capitalize() for part in re.split(r"[-_]", value))
+    return repr(value)
+
+
+@pytest.mark.parametrize(("py_cls", "rust_name"), CONFIGS, ids=[c[1] for c in CONFIGS])
 def test_field_names_match_rust(py_cls, rust_name):
     py_names = [f.name for f in dataclasses.fields(py_cls)]
     assert py_names == list(_rust_fields(rust_name))
+
+
+@pytest.mark.parametrize(("py_cls", "rust_name"), CONFIGS, ids=[c[1] for c in CONFIGS])
+def test_every_default_matches_rust(py_cls, rust_name):
+    rust, py = _rust_fields(rust_name), py_cls()
+    for f in dataclasses.fields(py_cls):
+        if f.name == "surfaces":  # Table 1, compared row by row below
+            continue
+        value, text = getattr(py, f.name), rust[f.name]
+        if isinstance(value, float) and not isinstance(value, bool):
+            assert float(text) == value, f.name
+        elif text.startswith("Some(") and text.endswith(")"):
+            assert float(text[5:-1]) == value, f.name
+        else:
+            assert text == _as_rust_debug(f.name, value), f.name
 
 
 def test_defaults_match_rust():
@@ -127,3 +164,22 @@ def test_configs_are_frozen():
         CostParams().c = 1.0  # type: ignore[misc]
     with pytest.raises(dataclasses.FrozenInstanceError):
         Vehicle().width_m = 1.0  # type: ignore[misc]
+
+
+@pytest.mark.parametrize(
+    ("make", "needle"),
+    [
+        (lambda: offroad.PlanOptions(alpha=-1.0), "alpha"),
+        (lambda: offroad.PlanOptions(max_time_ms=0.0), "max_time_ms"),
+        (lambda: offroad.PlanOptions(max_expansions=0), "max_expansions"),
+        (lambda: offroad.PlanOptions(optimal_neighbourhood=12), "optimal_neighbourhood"),
+        (lambda: offroad.FilterParams(cost_ratio_max=0.5), "cost_ratio_max"),
+        (lambda: offroad.FilterParams(max_turn_deg=200.0), "max_turn_deg"),
+        (lambda: offroad.SmoothParams(sample_spacing_m=0.0), "sample_spacing_m"),
+        (lambda: offroad.SmoothParams(alpha_min=float("nan")), "alpha_min"),
+    ],
+)
+def test_plan_filter_and_smooth_params_validate_at_construction(make, needle):
+    # The core's own rules, before any planning or smoothing runs.
+    with pytest.raises(offroad.InvalidParameterError, match=needle):
+        make()

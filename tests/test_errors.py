@@ -167,7 +167,8 @@ OPTION_ROWS = [
     ("alpha < 0", {"alpha": -1.0}, offroad.InvalidParameterError, "alpha must be"),
     ("alpha NaN", {"alpha": float("nan")}, offroad.InvalidParameterError, "alpha must be"),
     ("risk_weight < 0", {"risk_weight": -1.0}, offroad.InvalidParameterError, "risk_weight"),
-    ("max_expansions < 0", {"max_expansions": -1}, offroad.InvalidParameterError, ">= 0"),
+    ("max_expansions < 1", {"max_expansions": -1}, offroad.InvalidParameterError, "at least 1"),
+    ("max_expansions = 0", {"max_expansions": 0}, offroad.InvalidParameterError, "at least 1"),
     ("max_time_ms <= 0", {"max_time_ms": 0.0}, offroad.InvalidParameterError, "max_time_ms"),
     ("max_expansions hit", {"max_expansions": 1}, offroad.PlannerTimeoutError, "max_expansions=1"),
     (

@@ -77,8 +77,7 @@ class PlanOptions:
             raise UnknownNameError(
                 f"unknown planner '{self.planner}'; choose one of: {', '.join(PLANNERS)}"
             )
-        if self.max_expansions is not None and self.max_expansions < 0:
-            raise InvalidParameterError(f"max_expansions must be >= 0, got {self.max_expansions}")
+        _core.validate_plan_options(self)
 
 
 @dataclass

@@ -40,6 +40,9 @@ class FilterParams:
     max_turn_deg: float | None = None
     cost_step_cells: float = 0.25
 
+    def __post_init__(self) -> None:
+        _core.validate_filter_params(self)
+
 
 @dataclass(frozen=True)
 class SmoothParams:
@@ -55,6 +58,9 @@ class SmoothParams:
     cost_ratio_max: float = 1.5
     g2_start_kappa_fraction: float = 0.5
     repair_corners: bool = True
+
+    def __post_init__(self) -> None:
+        _core.validate_smooth_params(self)
 
 
 @dataclass(frozen=True)
