@@ -1,4 +1,5 @@
-"""The Python config dataclasses mirror the Rust structs field for field (config is plain data, kept in step by this test)."""
+"""The Python config dataclasses mirror the Rust structs field for field and default for
+default: config is plain data, kept in step by this test."""
 
 import dataclasses
 import re
