@@ -248,6 +248,7 @@ def test_a_panic_in_the_core_becomes_internal_error() -> None:
 
     with pytest.raises(offroad.InternalError, match="please report this as a bug") as info:
         _core._panic_for_tests()
+    assert "_panic_for_tests" not in _core.__all__  # a test hook, not part of the API
     assert "deliberate panic" in str(info.value)
     assert isinstance(info.value, offroad.OffroadError)
 

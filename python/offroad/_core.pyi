@@ -93,7 +93,6 @@ __all__ = [
     "TooLargeError",
     "UnknownNameError",
     "__version__",
-    "_panic_for_tests",
     "build_terrain",
     "core_defaults_debug",
     "evaluate_cells",

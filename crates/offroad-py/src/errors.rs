@@ -83,6 +83,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PlannerTimeoutError", py.get_type::<PlannerTimeoutError>())?;
     m.add("TooLargeError", py.get_type::<TooLargeError>())?;
     m.add("InternalError", py.get_type::<InternalError>())?;
-    m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
+    // An attribute, not an export: `add_function` would list it in `__all__`.
+    m.setattr("_panic_for_tests", wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }
