@@ -103,7 +103,13 @@ def test_defaults_match_rust():
         (s.name, s.code, s.fr_min, s.fr_max, s.k0) for s in PAPER_SURFACES
     ]
     rv, pv = _rust_fields("Vehicle"), Vehicle()
-    for name in ("width_m", "wheelbase_m", "max_steering_deg", "max_curvature_per_m"):
+    for name in (
+        "width_m",
+        "wheelbase_m",
+        "max_steering_deg",
+        "max_curvature_per_m",
+        "safety_distance_m",
+    ):
         assert float(rv[name]) == getattr(pv, name), name
 
 
@@ -153,6 +159,8 @@ def test_cost_params_rejects_bad_values(kwargs, needle):
         ({"max_steering_deg": 95.0}, "max_steering_deg"),
         ({"max_curvature_per_m": 0.0}, "max_curvature_per_m"),
         ({"max_curvature_per_m": 1.0}, "exceeds what the steering allows"),
+        ({"safety_distance_m": -0.5}, "safety_distance_m"),
+        ({"safety_distance_m": float("inf")}, "safety_distance_m"),
     ],
 )
 def test_vehicle_rejects_bad_values(kwargs, needle):

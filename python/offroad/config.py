@@ -85,13 +85,26 @@ class Vehicle:
 
     The safety distance of the heuristic (D8) is half the width; the smoothed
     path's curvature must stay below `max_curvature_per_m` (1/R_min); the front-
-    wheel steering angle for curvature κ is `atan(wheelbase_m · κ)`.
+    wheel steering angle for curvature κ is `atan(wheelbase_m · κ)`. A feasible
+    path keeps `required_clearance_m = width_m / 2 + safety_distance_m` metres
+    from the edges of every impassable cell (the smoother's re-check; planners
+    keep it with `PlanOptions(inflate_by_vehicle=True)`).
     """
 
     width_m: float = 2.0
     wheelbase_m: float = 2.8
     max_steering_deg: float = 35.0
     max_curvature_per_m: float = 0.15
+    safety_distance_m: float = 0.0
 
     def __post_init__(self) -> None:
         _core.validate_vehicle(self)
+
+    @property
+    def required_clearance_m(self) -> float:
+        """Least distance (m) from a feasible path to any impassable cell's square.
+
+        >>> Vehicle(width_m=3.0, safety_distance_m=0.25).required_clearance_m
+        1.75
+        """
+        return self.width_m / 2.0 + self.safety_distance_m

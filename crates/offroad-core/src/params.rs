@@ -235,11 +235,20 @@ pub struct Vehicle {
     pub max_steering_deg: f64,
     /// Curvature limit `κ_max = 1/R_min`, 1/m.
     pub max_curvature_per_m: f64,
+    /// Extra margin, metres, beyond half the width: a feasible path keeps
+    /// [`Vehicle::required_clearance_m`] from every impassable cell's edges.
+    pub safety_distance_m: f64,
 }
 
 impl Default for Vehicle {
     fn default() -> Self {
-        Self { width_m: 2.0, wheelbase_m: 2.8, max_steering_deg: 35.0, max_curvature_per_m: 0.15 }
+        Self {
+            width_m: 2.0,
+            wheelbase_m: 2.8,
+            max_steering_deg: 35.0,
+            max_curvature_per_m: 0.15,
+            safety_distance_m: 0.0,
+        }
     }
 }
 
@@ -252,6 +261,7 @@ impl Vehicle {
         positive("width_m", self.width_m)?;
         positive("wheelbase_m", self.wheelbase_m)?;
         positive("max_curvature_per_m", self.max_curvature_per_m)?;
+        non_negative("safety_distance_m", self.safety_distance_m)?;
         if !(self.max_steering_deg.is_finite() && self.max_steering_deg > 0.0 && self.max_steering_deg < 90.0)
         {
             return Err(bad_param(format!(
@@ -267,6 +277,20 @@ impl Vehicle {
             )));
         }
         Ok(())
+    }
+
+    /// The footprint's clearance, metres: `width_m/2 + safety_distance_m`, the
+    /// least distance a feasible path keeps from the square of every
+    /// impassable cell (the smoother's re-check, `min_clearance_m` of the
+    /// metrics, and the hazard inflation of `PlanOptions::inflate_by_vehicle`).
+    ///
+    /// ```
+    /// use offroad_core::params::Vehicle;
+    /// let v = Vehicle { width_m: 3.0, safety_distance_m: 0.25, ..Vehicle::default() };
+    /// assert_eq!(v.required_clearance_m(), 1.75);
+    /// ```
+    pub fn required_clearance_m(&self) -> f64 {
+        0.5 * self.width_m + self.safety_distance_m
     }
 
     /// The front-wheel steering angle (degrees) needed for curvature `kappa`.
@@ -291,6 +315,8 @@ mod tests {
         assert!(p.validate().unwrap_err().to_string().contains("rho_obs_m"));
         let v = Vehicle { width_m: 0.0, ..Vehicle::default() };
         assert!(v.validate().unwrap_err().to_string().contains("width_m"));
+        let v = Vehicle { safety_distance_m: -0.1, ..Vehicle::default() };
+        assert!(v.validate().unwrap_err().to_string().contains("safety_distance_m"));
         let p = CostParams { default_surface: 9, ..CostParams::default() };
         assert!(p.validate().unwrap_err().to_string().contains("default_surface"));
     }

@@ -85,6 +85,7 @@ pub fn vehicle(obj: &Bound<'_, PyAny>) -> PyResult<Vehicle> {
         wheelbase_m: param(obj, "wheelbase_m")?,
         max_steering_deg: param(obj, "max_steering_deg")?,
         max_curvature_per_m: param(obj, "max_curvature_per_m")?,
+        safety_distance_m: param(obj, "safety_distance_m")?,
     })
 }
 
