@@ -40,9 +40,12 @@ bench: install ## Run the benchmarks (measure and print; results under benchmark
 	$(PYTHON) benchmarks/bench_layers.py
 	$(PYTHON) benchmarks/bench_planners.py
 
+# Maps (seeds) per size of `make paper`; the first is timed 30 times, every other 3 times.
+PAPER_MAPS ?= 30
+
 .PHONY: paper
-paper: install ## Regenerate docs/paper/ (Tables 2-4, Fig. 5-12; docs/paper-results.md links to it)
-	offroad paper --out docs/paper
+paper: install ## Regenerate docs/paper/ (Tables 2-4 and ablations over PAPER_MAPS maps per size, the paper's claims, Fig. 5-12)
+	offroad paper --maps $(PAPER_MAPS) --out docs/paper
 
 .PHONY: clean
 clean: ## Remove build artefacts

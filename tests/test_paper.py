@@ -220,8 +220,8 @@ def test_progress_counts_every_run():
 
 
 def test_map_runs_per_size():
-    assert [paper.default_map_runs(s) for s in (50, 100, 200)] == [3, 3, 1]
-    assert measure.map_runs_for(None, 200) == 1
+    assert [paper.default_map_runs(s) for s in (50, 100, 200)] == [3, 3, 3]
+    assert measure.map_runs_for(None, 200) == 3
     assert measure.map_runs_for(4, 200) == 4
     assert measure.map_runs_for({50: 2, 200: 5}, 200) == 5
     with pytest.raises(offroad.InvalidParameterError, match="no runs for the 100 m maps"):

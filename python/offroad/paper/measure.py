@@ -111,19 +111,24 @@ def label(row: str) -> str:
 
 
 def default_map_runs(size_m: int) -> int:
-    """Timed runs on each map but the first: 3 up to 100 m, 1 above.
+    """Timed runs on each map but the first: 3 at every size.
 
-    The per-map time is the median of these runs, and the tables report the
-    median of it over the maps. Measured on 2 shared cores, 3 runs make the
-    per-size medians of the small maps repeat within a few per cent between two
-    complete runs; on the 200 m maps one run already does (searches of
-    milliseconds, not microseconds, so scheduling noise is relatively smaller),
-    and the 200 m maps dominate the runtime of ``make paper``.
+    A map's time is the median of its runs (taken round the rows, so a change of
+    load touches them alike), and the tables report the median of it over the
+    maps. Measured on 2 cores shared with other work (load 1.2-2.9), two complete
+    runs of 30 maps per size: with 1 run per map the per-size medians of the time
+    moved by 33 % (50 m), 36 % (100 m) and 8 % (200 m) on average between the two,
+    and the six time claims' counts by 4, 8 and 7 maps in all; with 3 runs by 22 %,
+    11 % and 6 %, and 5, 2 and 3 maps; 5 runs did no better (7 %, 7 %, 11 %; 3, 6,
+    2 maps), the load of the machine dominating. The 90 maps take about 13 s to
+    measure with 3 runs (10 s with 1), most of it building the maps.
 
     >>> [default_map_runs(s) for s in (50, 100, 200)]
-    [3, 3, 1]
+    [3, 3, 3]
     """
-    return 3 if size_m <= 100 else 1
+    if size_m < 1:
+        raise InvalidParameterError(f"size_m must be >= 1, got {size_m}")
+    return 3
 
 
 def map_runs_for(map_runs: MapRuns | None, size_m: int) -> int:
@@ -392,11 +397,14 @@ def _measure_map(
                 record_closed=record_closed,
                 **job.overrides,
             )
-        ref = plans[key]
         if job.smoothed:
-            ref_sp = smooth(t, ref, vehicle=vehicle, smoother="bezier")
+            ref_sp = smooth(t, plans[key], vehicle=vehicle, smoother="bezier")
         times[job.row], wall[job.row] = [], []
-        for _ in range(runs):
+    # The timed runs go round the rows, so that a change in the machine's load during
+    # the map's runs touches every row alike and the rows of one map stay comparable.
+    for _ in range(runs):
+        for job in _JOBS:
+            ref = plans["ta-bvns" if job.smoothed else job.row]
             t0 = time.perf_counter()
             r = plan(
                 t, a, b, planner=job.planner, vehicle=vehicle, record_closed=False, **job.overrides
