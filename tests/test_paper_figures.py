@@ -96,3 +96,25 @@ def test_offroad_figures_is_a_deprecated_forward() -> None:
             assert getattr(old, name) is getattr(home, name)
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         _ = old.nope
+
+
+def test_distribution_boxes_span_the_quartiles() -> None:
+    values = {50: [10.0, 20.0, 30.0, 40.0, 100.0], 100: [1.0, 2.0, 4.0]}
+    rows = [
+        {"map_size_m": size, "seed": i, "planner": "ta-bvns", "search_nodes": v}
+        for size, vs in values.items()
+        for i, v in enumerate(vs)
+    ]
+    rows += [{"map_size_m": 50, "seed": 0, "planner": "not drawn", "search_nodes": 5.0}]
+    ax = Figure().add_subplot()
+    assert figures.plot_distributions(rows, "search_nodes", ax, rows=("ta-bvns", "optimal")) is ax
+    boxes = ax.patches
+    assert len(boxes) == 2  # one per size; "optimal" has no rows, "not drawn" is not asked for
+    for box, vs in zip(boxes, values.values(), strict=True):
+        ext = box.get_path().get_extents()  # type: ignore[attr-defined]
+        q1, q3 = np.quantile(vs, [0.25, 0.75])
+        assert (ext.y0, ext.y1) == pytest.approx((q1, q3))
+    labels = [h.get_label() for h in ax.get_legend_handles_labels()[0]]
+    assert labels == ["ta-bvns"]
+    whiskers = sorted(y for ln in ax.get_lines() for y in np.asarray(ln.get_ydata(), float))
+    assert whiskers[0] == 1.0 and whiskers[-1] == 100.0  # min and max, not 1.5 IQR

@@ -33,6 +33,7 @@ if TYPE_CHECKING:
 __all__ = [
     "FIGURES",
     "plot_curvature_panels",
+    "plot_distributions",
     "plot_efficiency",
     "plot_planner_panels",
     "plot_smoothing_panels",
@@ -61,10 +62,15 @@ FIGURES: tuple[tuple[str, str], ...] = (
         "fig12_curvature.png",
         "Fig. 12 style: curvature |κ|(s) of the raw grid paths and the smoothed path",
     ),
+    (
+        "fig13_distributions.png",
+        "Beyond the paper: search nodes (log) and J gap to the optimum over all maps of each "
+        "size, TA-BVNS-A* ablations included (boxes: quartiles and median, whiskers: min-max)",
+    ),
 )
 #: The planner each of the first five figures shows (its index in FIGURES).
 _PLANNER_FIGURES = {"astar-2d": 0, "astar-3d": 1, "ta-astar": 2, "ta-bvns": 3, "optimal": 4}
-_SMOOTHING_FIGURE, _EFFICIENCY_FIGURE, _CURVATURE_FIGURE = 5, 6, 7
+_SMOOTHING_FIGURE, _EFFICIENCY_FIGURE, _CURVATURE_FIGURE, _DISTRIBUTION_FIGURE = 5, 6, 7, 8
 #: The raw paths of Fig. 12, beside the smoothed TA-BVNS-A* path.
 _CURVATURE_PLANNERS = ("astar-3d", "ta-astar", "ta-bvns")
 #: The rows of Fig. 11: the paper's planners, ours and the filtered row (no ablations).
@@ -118,6 +124,66 @@ def plot_efficiency(rows: Sequence[dict[str, Any]], ax: Axes | None = None) -> A
         [*handles, nodes_line], [*labels, "search nodes (right axis)"], loc="upper left", fontsize=8
     )
     ax.set_title("Computational efficiency across map scales")
+    return ax
+
+
+#: The rows of Fig. 13 (the filtered row searches as TA-BVNS-A*; its nodes are the same).
+DISTRIBUTION_ROWS: tuple[str, ...] = (
+    "astar-3d",
+    "ta-astar",
+    "ta-bvns",
+    "ta-bvns w/o bidirectional",
+    "ta-bvns w/o variable neighbourhood",
+    "ta-bvns w/o exponential weighting",
+    "optimal",
+)
+_DISTRIBUTION_COLOURS = {
+    "ta-bvns w/o bidirectional": "#c5b0d5",
+    "ta-bvns w/o variable neighbourhood": "#8c564b",
+    "ta-bvns w/o exponential weighting": "#e377c2",
+}
+
+
+def plot_distributions(
+    map_rows: Sequence[dict[str, Any]],
+    key: str,
+    ax: Axes | None = None,
+    rows: Sequence[str] = DISTRIBUTION_ROWS,
+    log: bool = False,
+) -> Axes:
+    """Fig. 13: one box per row of `rows` and map size, of `key` over the maps in
+    `map_rows` (per-map rows); the box spans the quartiles with the median, the
+    whiskers the min and max (numpy's linear quantiles, as the tables)."""
+    ax = new_axes(ax, (9.0, 5.0))
+    sizes = sorted({r["map_size_m"] for r in map_rows})
+    present = [n for n in rows if any(r["planner"] == n for r in map_rows)]
+    width = 0.8 / max(len(present), 1)
+    for i, name in enumerate(present):
+        pos, data = [], []
+        for j, size in enumerate(sizes):
+            xs = [
+                float(r[key]) for r in map_rows if r["planner"] == name and r["map_size_m"] == size
+            ]
+            if xs:
+                pos.append(j + (i - (len(present) - 1) / 2) * width)
+                data.append(xs)
+        colour = _COLOURS.get(name) or _DISTRIBUTION_COLOURS.get(name, "#bbbbbb")
+        parts = ax.boxplot(
+            data,
+            positions=pos,
+            widths=width * 0.85,
+            whis=(0, 100),
+            patch_artist=True,
+            manage_ticks=False,
+            medianprops={"color": "k"},
+        )
+        for k, box in enumerate(parts["boxes"]):
+            box.set_facecolor(colour)
+            box.set_label(name if k == 0 else "_" + name)  # one legend entry per row
+    if log:
+        ax.set_yscale("log")
+    ax.set_xticks(range(len(sizes)), [f"{s} × {s}" for s in sizes])
+    ax.set_xlabel("map size (m)")
     return ax
 
 
@@ -212,4 +278,26 @@ def write_figures(results: PaperResults, out_dir: str | os.PathLike[str]) -> lis
     fig, axes = _panels(n)
     plot_curvature_panels(results, axes)
     written.append(save_png(fig, out / FIGURES[_CURVATURE_FIGURE][0]))
+    written.append(_write_distributions(results, out / FIGURES[_DISTRIBUTION_FIGURE][0]))
     return written
+
+
+def _write_distributions(results: PaperResults, path: Path) -> Path:
+    fig = new_figure((14, 5.6), constrained=True)
+    nodes, gap = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
+    rows = results.map_rows or results.rows
+    maps = len({r["seed"] for r in rows})
+    plot_distributions(rows, "search_nodes", nodes, log=True)
+    nodes.set_ylabel("search nodes (log)")
+    nodes.set_title(f"(a) search nodes over {maps} maps per size")
+    plot_distributions(rows, "optimality_gap", gap, rows=(*DISTRIBUTION_ROWS[:-1], FILTERED))
+    gap.set_ylabel("J / J_optimal - 1")
+    gap.set_title(f"(b) J gap to the exact optimum over {maps} maps per size")
+    handles, labels = nodes.get_legend_handles_labels()
+    h2, l2 = gap.get_legend_handles_labels()
+    for h, lab in zip(h2, l2, strict=True):
+        if lab not in labels:
+            handles.append(h)
+            labels.append(lab)
+    fig.legend(handles, labels, loc="outside lower center", ncols=4, fontsize=8)
+    return save_png(fig, path)
