@@ -397,3 +397,16 @@ def test_markdown_carries_the_machine_remark_of_its_run(results):
     old = {k: v for k, v in results.meta.items() if not k.startswith("load_avg")}
     text = paper.results_markdown(paper.paper_document(results.rows, old, results.map_rows))
     assert "recorded no load average" in text
+
+
+def test_markdown_states_the_spread_of_the_timed_runs(results, doc):
+    """The time bullet's spread is the median std/mean of the raw rows timed more than once
+    (here the first map's, timed twice; the other map once)."""
+    cv = [
+        r["time_ms_std"] / r["time_ms_mean"]
+        for r in results.map_rows
+        if r["runs"] > 1 and r["planner"] != paper.FILTERED
+    ]
+    assert len(cv) == len(paper.ROWS) - 1
+    text = paper.results_markdown(doc)
+    assert f"coefficient of variation (std / mean) of {float(np.median(cv)):.0%} at 50 m" in text

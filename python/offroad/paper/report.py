@@ -660,6 +660,32 @@ def _tradeoff_lines(doc: dict[str, Any]) -> list[str]:
     ]
 
 
+def _noise_lines(doc: dict[str, Any]) -> list[str]:
+    """How much one row's timed runs on one map spread (the std over the mean), against
+    which the time claims' differences are to be read."""
+    parts = []
+    for size in _sizes(doc):
+        cv = [
+            r["time_ms_std"] / r["time_ms_mean"]
+            for r in doc["map_rows"]
+            if r["map_size_m"] == size
+            and r["runs"] > 1
+            and r["smoother"] is None
+            and r["time_ms_mean"]
+            and r["time_ms_std"] is not None
+        ]
+        if cv:
+            parts.append(f"{float(np.median(cv)):.0%} at {size} m")
+    if not parts:
+        return ["- **Time.** Every map was timed once, so the spread of its runs is not known."]
+    return [
+        "- **Time.** The time claims compare per-map medians of the timed runs; within one "
+        "map the runs of one search spread by a median coefficient of variation (std / mean) "
+        f"of {', '.join(parts)}, so a time difference of that order is within the noise of "
+        "this machine."
+    ]
+
+
 def _protocol(doc: dict[str, Any]) -> str:
     meta = doc["meta"]
     maps = meta.get("maps", 1)
@@ -743,6 +769,7 @@ def results_markdown(doc: dict[str, Any], figure_prefix: str = "") -> str:
         *_first_map_lines(doc),
         *_mechanism_lines(doc),
         *_tradeoff_lines(doc),
+        *_noise_lines(doc),
         "",
         "## The first map against the published tables",
         "",
