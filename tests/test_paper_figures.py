@@ -20,11 +20,22 @@ def results() -> PaperResults:
     return paper.measure_paper(maps=1, runs=1, sizes=(50,))
 
 
-def test_write_figures_all_pngs(results: PaperResults, tmp_path: Path) -> None:
+def test_write_figures_all_pngs(
+    results: PaperResults, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     import matplotlib.pyplot as plt
 
+    drawn: list[list[str]] = []
+    real = figures.plot_efficiency
+
+    def spy(rows, ax=None):  # type: ignore[no-untyped-def]
+        drawn.append([r["planner"] for r in rows])
+        return real(rows, ax)
+
+    monkeypatch.setattr(figures, "plot_efficiency", spy)
     before = len(plt.get_fignums())
     paths = figures.write_figures(results, tmp_path)
+    assert drawn == [list(paper.TABLE_ROWS)]  # Fig. 11 leaves out the ablations
     assert len(plt.get_fignums()) == before  # standalone Figures, pyplot untouched
     assert [p.name for p in paths] == [name for name, _ in figures.FIGURES]
     for p in paths:
@@ -41,21 +52,6 @@ def test_plot_efficiency_returns_ax(results: PaperResults) -> None:
     assert [round(p.get_height(), 12) for p in ax.patches] == [  # type: ignore[attr-defined]
         round(r["time_ms_mean"], 12) for r in rows
     ]
-
-
-def test_efficiency_figure_leaves_out_the_ablations(
-    results: PaperResults, monkeypatch: pytest.MonkeyPatch, tmp_path: Path
-) -> None:
-    drawn: list[list[str]] = []
-    real = figures.plot_efficiency
-
-    def spy(rows, ax=None):  # type: ignore[no-untyped-def]
-        drawn.append([r["planner"] for r in rows])
-        return real(rows, ax)
-
-    monkeypatch.setattr(figures, "plot_efficiency", spy)
-    figures.write_figures(results, tmp_path)
-    assert drawn == [list(paper.TABLE_ROWS)]
 
 
 def test_planner_panels_show_each_map(results: PaperResults) -> None:
