@@ -9,8 +9,10 @@ three). The first seed's map is the paper's protocol: ``runs`` timed
 repetitions (D15: mean ± std over 30 runs) and the plans kept for the figures;
 every other map is timed ``map_runs`` times (:func:`default_map_runs`). Nodes,
 paths and costs are deterministic and are checked identical across the runs
-while they are timed. :func:`run_paper` returns only the first seed's rows;
-:func:`run_metadata` records seeds, runs, commit, host, CPU and load.
+while they are timed. :func:`run_paper` returns only the first seed's rows.
+The rows and their metrics are :mod:`offroad.paper.rows`; the timing protocol and
+the run's metadata (seeds, runs, commit, host, CPU and load) are
+:mod:`offroad.paper.meta`. Their names are re-exported here.
 
 >>> from offroad import paper
 >>> res = paper.measure_paper(maps=2, runs=2, map_runs=1, sizes=(50,))
@@ -22,25 +24,36 @@ while they are timed. :func:`run_paper` returns only the first seed's rows;
 
 from __future__ import annotations
 
-import datetime
-import math
-import os
-import platform
-import subprocess
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from offroad import scenarios
-from offroad._core import __version__
 from offroad.config import Vehicle
 from offroad.errors import InternalError, InvalidParameterError
 from offroad.metrics import evaluate
-from offroad.paper.published import FILTERED, LABELS
+from offroad.paper.meta import (
+    MapRuns,
+    default_map_runs,
+    load_average_1m,
+    map_runs_for,
+    run_metadata,
+)
+from offroad.paper.published import FILTERED
+from offroad.paper.rows import (
+    ABLATIONS,
+    ALL_OFF,
+    MECHANISMS,
+    ROWS,
+    STEERING_TURN,
+    STEERING_WHEEL,
+    TABLE_ROWS,
+    label,
+    path_row,
+)
 from offroad.planning import PLANNERS, PlannerName, PlanResult, plan
 from offroad.scenarios import Scenario
 from offroad.smoothing import SmoothedPath, smooth
@@ -67,86 +80,8 @@ __all__ = [
     "run_paper",
 ]
 
-#: What `max_steering_deg` measures in a row (D13).
-STEERING_TURN = "max turn angle at a grid corner"
-STEERING_WHEEL = "front wheel atan(L*kappa_max)"
-
-#: The three mechanisms of TA-BVNS-A* (D7, D9, D10), as `PlanOptions` fields.
-MECHANISMS: tuple[str, ...] = ("bidirectional", "variable_neighbourhood", "exponential_weighting")
-
-#: The row of TA-BVNS-A* with all three mechanisms off: the search of TA-A*.
-ALL_OFF = "ta-bvns w/o all three"
-
-#: The ablation rows: TA-BVNS-A* (`planner="ta-bvns"`) with these `PlanOptions`
-#: overrides, each mechanism switched off on its own, then all three.
-ABLATIONS: dict[str, dict[str, bool]] = {
-    "ta-bvns w/o bidirectional": {"bidirectional": False},
-    "ta-bvns w/o variable neighbourhood": {"variable_neighbourhood": False},
-    "ta-bvns w/o exponential weighting": {"exponential_weighting": False},
-    ALL_OFF: dict.fromkeys(MECHANISMS, False),
-}
-
-#: The rows of Tables 2-4: every planner, then the filtered TA-BVNS-A*.
-TABLE_ROWS: tuple[str, ...] = (*PLANNERS, FILTERED)
-#: Every row measured on each map, in this order.
-ROWS: tuple[str, ...] = (*TABLE_ROWS, *ABLATIONS)
-
-_ABLATION_LABELS = {
-    "ta-bvns w/o bidirectional": "TA-BVNS-A* without bidirectional search",
-    "ta-bvns w/o variable neighbourhood": "TA-BVNS-A* without variable neighbourhood",
-    "ta-bvns w/o exponential weighting": "TA-BVNS-A* without exponential weighting",
-    ALL_OFF: "TA-BVNS-A* without all three (= TA-A*)",
-}
-
 #: ``progress(done, total, label)``, called after each timed run.
 ProgressFn = Callable[[int, int, str], None]
-
-#: Timed runs per map: one count for every size, or a count per map size (metres).
-MapRuns = int | Mapping[int, int]
-
-
-def label(row: str) -> str:
-    """The display name of a row: the paper's name of a planner, or the ablation's."""
-    return LABELS.get(row) or _ABLATION_LABELS.get(row, row)
-
-
-def default_map_runs(size_m: int) -> int:
-    """Timed runs on each map but the first: 3 at every size.
-
-    A map's time is the median of its runs (taken round the rows, so a change of
-    load touches them alike), and the tables report the median of it over the
-    maps. Measured on 2 cores shared with other work (load 1.2-2.9), two complete
-    runs of 30 maps per size: with 1 run per map the per-size medians of the time
-    moved by 33 % (50 m), 36 % (100 m) and 8 % (200 m) on average between the two,
-    and the six time claims' counts by 4, 8 and 7 maps in all; with 3 runs by 22 %,
-    11 % and 6 %, and 5, 2 and 3 maps; 5 runs did no better (7 %, 7 %, 11 %; 3, 6,
-    2 maps), the load of the machine dominating. The 90 maps take about 13 s to
-    measure with 3 runs (10 s with 1), most of it building the maps.
-
-    >>> [default_map_runs(s) for s in (50, 100, 200)]
-    [3, 3, 3]
-    """
-    if size_m < 1:
-        raise InvalidParameterError(f"size_m must be >= 1, got {size_m}")
-    return 3
-
-
-def map_runs_for(map_runs: MapRuns | None, size_m: int) -> int:
-    """The timed runs per map of `size_m` under `map_runs` (None: :func:`default_map_runs`)."""
-    if map_runs is None:
-        n = default_map_runs(size_m)
-    elif isinstance(map_runs, Mapping):
-        if size_m not in map_runs:
-            raise InvalidParameterError(
-                f"map_runs names no runs for the {size_m} m maps "
-                f"(it has {', '.join(f'{s} m' for s in sorted(map_runs))})"
-            )
-        n = map_runs[size_m]
-    else:
-        n = map_runs
-    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-        raise InvalidParameterError(f"map_runs must be >= 1 per map, got {n!r} for {size_m} m")
-    return n
 
 
 @dataclass
@@ -173,171 +108,6 @@ class PaperResults:
     meta: dict[str, Any]
     maps: dict[int, MapRun] = field(default_factory=dict)
     map_rows: list[dict[str, Any]] = field(default_factory=list)
-
-
-def _git_commit() -> str | None:
-    try:
-        here = Path(__file__).resolve().parent
-        out = subprocess.run(
-            ["git", "rev-parse", "HEAD"],
-            cwd=here,
-            capture_output=True,
-            text=True,
-            timeout=5,
-            check=True,
-        )
-        dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"],
-            cwd=here,
-            capture_output=True,
-            text=True,
-            timeout=5,
-            check=True,
-        )
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return out.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
-
-
-def _cpu_name() -> str:
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as f:
-            for line in f:
-                if line.lower().startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
-
-
-def load_average_1m() -> float | None:
-    """The 1-minute load average of the machine (runnable processes, averaged), or
-    ``None`` where the OS does not report one (Windows)."""
-    try:
-        return float(os.getloadavg()[0])
-    except (AttributeError, OSError):
-        return None
-
-
-def run_metadata(
-    seed: int,
-    runs: int,
-    sizes: Sequence[int],
-    vehicle: Vehicle | None = None,
-    maps: int = 1,
-    map_runs: MapRuns | None = None,
-) -> dict[str, Any]:
-    """Seeds, runs, sizes, git commit, host, CPU, the load average now
-    (``load_avg_1m_start``), versions and the UTC date of a run. `seed` is the
-    first seed; the maps of each size are seeds ``seed .. seed + maps - 1``."""
-    v = Vehicle() if vehicle is None else vehicle
-    return {
-        "seed": int(seed),
-        "runs": int(runs),
-        "sizes_m": [int(s) for s in sizes],
-        "maps": int(maps),
-        "seeds": list(range(int(seed), int(seed) + int(maps))),
-        "map_runs": {str(int(s)): map_runs_for(map_runs, int(s)) for s in sizes},
-        "git_commit": _git_commit(),
-        "host": platform.node(),
-        "cpu": _cpu_name(),
-        "cpu_count": os.cpu_count(),
-        "load_avg_1m_start": load_average_1m(),
-        "platform": platform.platform(),
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "offroad": __version__,
-        "date_utc": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
-        "vehicle": {
-            "width_m": v.width_m,
-            "wheelbase_m": v.wheelbase_m,
-            "max_steering_deg": v.max_steering_deg,
-            "max_curvature_per_m": v.max_curvature_per_m,
-        },
-        "timing": "time_ms: the core's own search timer (+ filter + smooth for the filtered row); "
-        "wall_ms: the Python call; layers are built once per map and timed separately; "
-        "time_ms_median is a map's time in the distributions",
-    }
-
-
-def _stats(xs: Sequence[float]) -> tuple[float, float]:
-    a = np.asarray(xs, dtype=np.float64)
-    return float(a.mean()), float(a.std(ddof=1)) if len(a) > 1 else 0.0
-
-
-def _mechanisms(result: PlanResult) -> dict[str, bool | None]:
-    """Which TA-BVNS-A* mechanisms the search of `result` used: TA-A* none of them,
-    TA-BVNS-A* those its options switch on, the other planners None (not theirs)."""
-    if result.planner == "ta-astar":
-        return dict.fromkeys(MECHANISMS, False)
-    if result.planner == "ta-bvns" and result.options is not None:
-        return {m: bool(getattr(result.options, m)) for m in MECHANISMS}
-    return dict.fromkeys(MECHANISMS, None)
-
-
-def path_row(
-    size_m: int,
-    planner: str,
-    scenario: Scenario,
-    result: PlanResult,
-    optimal_cost_j: float,
-    vehicle: Vehicle,
-    smoothed: SmoothedPath | None = None,
-    times_ms: Sequence[float] = (),
-    wall_ms: Sequence[float] = (),
-) -> dict[str, Any]:
-    """One table row: the metrics of `result` (or of `smoothed`, the filtered row) and
-    its timing; `planner` names the row (a planner, the filtered row or an
-    ablation), `optimal_cost_j` is the exact optimum's J on the same map, the
-    yardstick of `optimality_gap`. Raw grid rows report the max turn angle as
-    `max_steering_deg` (the paper's reading: 45° or 90°), smoothed rows
-    atan(L·κ_max) (D13); `steering_measure` says which, `front_wheel_steering_deg`
-    is atan(L·κ_max) for every row. `time_ms_median` is the median of `times_ms`."""
-    t = scenario.terrain
-    m = evaluate(t, result if smoothed is None else smoothed, vehicle=vehicle)
-    mean, std = _stats(times_ms) if len(times_ms) else (math.nan, math.nan)
-    if smoothed is None:
-        feasible = bool(m.max_curvature <= vehicle.max_curvature_per_m)
-        steering, measure, key_nodes = m.max_turn_deg, STEERING_TURN, len(result.cells)
-    else:
-        feasible = bool(smoothed.feasible)
-        steering, measure, key_nodes = m.max_steering_deg, STEERING_WHEEL, len(smoothed.key_cells)
-    return {
-        "map_size_m": int(size_m),
-        "seed": int(scenario.seed),
-        "planner": planner,
-        "label": label(planner),
-        "base_planner": result.planner,
-        **_mechanisms(result),
-        "smoother": None if smoothed is None else smoothed.smoother,
-        "runs": len(times_ms),
-        "time_ms_mean": mean,
-        "time_ms_std": std,
-        "time_ms_min": float(min(times_ms)) if len(times_ms) else math.nan,
-        "time_ms_median": float(np.median(times_ms)) if len(times_ms) else math.nan,
-        "wall_ms_mean": float(np.mean(wall_ms)) if len(wall_ms) else math.nan,
-        "layers_ms": float(t.build_time_ms),
-        "search_nodes": int(result.search_nodes),
-        "forward_nodes": int(result.forward_nodes),
-        "backward_nodes": int(result.backward_nodes),
-        "path_cells": len(result.cells),
-        "key_nodes": int(key_nodes),
-        "path_length_m": float(m.length_2d_m),
-        "path_length_3d_m": float(m.length_3d_m),
-        "max_slope_percent": float(m.max_slope_percent),
-        "max_turn_deg": float(m.max_turn_deg),
-        "max_steering_deg": float(steering),
-        "steering_measure": measure,
-        "front_wheel_steering_deg": float(m.max_steering_deg),
-        "max_curvature": float(m.max_curvature),
-        "terrain_cost": float(m.terrain_cost),
-        "cost_j": float(m.cost_j),
-        "optimality_gap": float(m.cost_j / optimal_cost_j - 1.0),
-        "risk": float(m.risk),
-        "min_clearance_m": float(m.min_clearance_m),
-        "feasible": feasible,
-        "violations": None if smoothed is None else len(smoothed.violations),
-    }
 
 
 def _same_plan(ref: PlanResult, r: PlanResult) -> None:
