@@ -1,26 +1,40 @@
 //! The terrain cost model of D4, in one place. Every caller prices driving
 //! with these functions and none writes the formula out again: the planners
-//! (their `g`, the exact engine's per-cell factors), the re-sum of a planned
+//! (their `g`, the exact engine's per-move links), the re-sum of a planned
 //! path, the smoothers' cost checks (D11 test 3, D12) and the metrics (D13).
 //!
-//! The move `a → b` of `d` metres costs
-//! `surface_cost(b)·sec θ(b)·d + k0(b)·max(0, H(b) − H(a))` (Eq. 10 and 6):
-//! the *per-metre cost* of the cell the move is charged on (its surface
-//! resistance `C·f_r`, stretched by the slope into metres over the ground)
-//! times the length, plus the *climb term* (`k0` of that cell per metre of
-//! rise). A grid move is charged on its end cell; a sampled curve step by
-//! step on the cell under each step's end, with bilinear elevations. The
-//! risk term `P(b)·d` of `J = D4 + risk_weight·risk` (D6) is charged the same
-//! way.
+//! Driving one metre on cell `c` costs its *rate* `w(c) = surface_cost·sec θ`
+//! (the surface resistance `C·f_r`, stretched by the slope into metres over
+//! the ground) and carries the risk `P(c)` (D6); entering cell `b` from cell
+//! `a` adds the *climb* `k0(b)·max(0, H(b) − H(a))` (Eq. 10 and 6).
 //!
-//! The API is "the cost of a move `a → b`" ([`move_cost`], [`step_cost`],
-//! [`point_step_cost`], all of the form [`charged_step_cost`]) and "the
-//! per-metre cost of a cell" ([`cost_per_m`]), so a change of the model
-//! (e.g. charging every cell a long move crosses) is made here.
+//! - A grid move `a → b` (any offset) crosses the cells `c_0 = a, …, c_m = b`
+//!   with lengths `L_0 … L_m` ([`MoveCells`], an exact traversal in
+//!   `traverse`). It costs `(L_0 + L_m)·w(b) + Σ_{0<i<m} L_i·w(c_i) +
+//!   Σ_{i≥1} climb(c_{i−1} → c_i)` ([`move_cost`]): a unit move costs the
+//!   paper's D4 to the bit, a straight two-cell move exactly its two unit
+//!   moves, a knight move what it crosses.
+//! - A polyline or a curve ([`curve_costs`]) pays the same rule as one path
+//!   integral: at a point `p` driven with heading `u` the rate is that of the
+//!   cell containing the look-ahead point `p + h(u)·u`, `h(u) = 0.5 /
+//!   max(|u_x|/dx, |u_y|/dy)` (the distance from a cell's centre to its
+//!   boundary along `u`), or of the cell containing `p` where the look-ahead
+//!   point is off the map; each segment's shifted copy is integrated exactly
+//!   cell by cell, and the climb is summed over the sequence of rate cells
+//!   from the cell of the first point. On cell centres this is the grid rule,
+//!   and cutting a segment into collinear pieces does not change it.
+//!
+//! The risk term of `J = terrain + risk_weight·risk` is charged with the same
+//! lengths, at `P` instead of `w`.
 
-use crate::geom::{elevation_at, index_at, Point};
+mod traverse;
+
+pub use traverse::MoveCells;
+
+use crate::geom::Point;
 use crate::grid::Cell;
 use crate::terrain::TerrainView;
+use traverse::{first_cell, pieces, Line, Piece, TOL};
 
 /// `sec θ` (the 3D stretch of a metre of ground, Eq. 10); exactly 1 on level
 /// ground without calling `cos` (equal to `1 / cos θ` to the bit either way:
@@ -34,7 +48,7 @@ pub fn sec(theta: f64) -> f64 {
     }
 }
 
-/// The per-metre cost of driving on cell `i` (row-major): `surface_cost·sec θ`.
+/// The per-metre cost (rate) of driving on cell `i` (row-major): `surface_cost·sec θ`.
 #[inline]
 pub fn cost_per_m(view: &TerrainView<'_>, i: usize) -> f64 {
     view.surface_cost[i] * sec(view.theta[i])
@@ -51,109 +65,275 @@ pub fn climb_cost(k0: f64, rise_m: f64) -> f64 {
     }
 }
 
-/// D4 cost of a step of `d_m` metres charged on a cell of per-metre cost
+/// D4 cost of a one-cell step of `d_m` metres charged on a cell of rate
 /// `per_m` and climb penalty `k0`, on ground rising by `rise_m`:
-/// `per_m·d + k0·max(0, rise)`. Every step cost of the crate has this form
-/// (the exact engine passes its cached per-metre factors).
+/// `per_m·d + k0·max(0, rise)` (the unit-move form of [`move_cost`]; the
+/// baselines pass their own rate).
 #[inline]
 pub fn charged_step_cost(per_m: f64, d_m: f64, k0: f64, rise_m: f64) -> f64 {
     per_m * d_m + climb_cost(k0, rise_m)
 }
 
-/// D4 cost of a step of `d_m` metres charged on cell `b` (row-major) whose
-/// ground rises by `rise_m`: `surface_cost[b]·sec θ[b]·d + k0[b]·max(0, rise)`.
+/// The climb entering cell `b` from cell `a` (row-major): `k0(b)·max(0, H(b) − H(a))`.
 #[inline]
-pub fn step_cost(view: &TerrainView<'_>, b: usize, d_m: f64, rise_m: f64) -> f64 {
-    charged_step_cost(cost_per_m(view, b), d_m, view.slope_penalty[b], rise_m)
+fn climb_between(view: &TerrainView<'_>, a: usize, b: usize) -> f64 {
+    climb_cost(view.slope_penalty[b], view.elevation[b] - view.elevation[a])
 }
 
-/// D4 cost of the grid move `a → b` (row-major indices) of `d_m` metres
-/// between the cell centres: [`step_cost`] with the rise `H[b] − H[a]`.
-#[inline]
-pub fn move_cost(view: &TerrainView<'_>, a: usize, b: usize, d_m: f64) -> f64 {
-    step_cost(view, b, d_m, view.elevation[b] - view.elevation[a])
+/// A grid move compiled for one raster: its links `c_1 … c_m` as row-major
+/// index offsets from the start cell, each with the metres charged on it
+/// ([`MoveCells::charged`]: the end cell also pays the start cell's share).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Links {
+    /// `(index offset, charged metres)` of `c_1 … c_m`; the last is the end cell.
+    pub links: Vec<(isize, f64)>,
+    /// The move's length, metres.
+    pub dist_m: f64,
 }
 
-/// The risk term of a step of `d_m` metres charged on cell `b`: `P(b)·d` (D6).
-#[inline]
-pub fn risk_cost(view: &TerrainView<'_>, b: usize, d_m: f64) -> f64 {
-    view.potential[b] * d_m
-}
-
-/// [`step_cost`] of a step the vehicle drives: infinite when `b` is
-/// impassable or the cost is not a finite number (e.g. θ at π/2).
-#[inline]
-pub fn driven_step_cost(view: &TerrainView<'_>, b: usize, d_m: f64, rise_m: f64) -> f64 {
-    let cost = step_cost(view, b, d_m, rise_m);
-    if view.passable(b) && cost.is_finite() {
-        cost
-    } else {
-        f64::INFINITY
+impl Links {
+    /// The links of the move `(dr, dc)` on a raster of `cols` columns.
+    pub fn new(cells: &MoveCells, cols: usize) -> Self {
+        let cols = cols as isize;
+        Self {
+            links: cells.charged().into_iter().map(|((r, c), len)| (r * cols + c, len)).collect(),
+            dist_m: cells.dist_m,
+        }
     }
 }
 
-/// D4 cost of the straight step `p → q` of a curve (local metric frame, D1)
-/// with elevations `zp`, `zq`, charged on the cell under `q`
-/// ([`driven_step_cost`]; infinite off the map).
-pub fn point_step_cost(view: &TerrainView<'_>, p: Point, q: Point, zp: f64, zq: f64) -> f64 {
-    let Some(b) = index_at(view, q) else { return f64::INFINITY };
-    let d = ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt();
-    driven_step_cost(view, b, d, zq - zp)
+/// Rate metres and climb of a move from cell `a` along `links`, with the
+/// rate of each cell given by `rate`: `Σ charged·rate(c_i)` (the end cell
+/// first, so a unit move is `rate(b)·d + climb` to the bit) `+ Σ climb`.
+#[inline]
+fn links_cost(view: &TerrainView<'_>, a: usize, links: &[(isize, f64)], rate: impl Fn(usize) -> f64) -> f64 {
+    let at = |o: isize| a.wrapping_add_signed(o);
+    let Some((&(end, end_len), inner)) = links.split_last() else { return 0.0 };
+    let mut cost = rate(at(end)) * end_len;
+    for &(o, len) in inner {
+        cost += rate(at(o)) * len;
+    }
+    let mut prev = a;
+    for &(o, _) in links {
+        cost += climb_between(view, prev, at(o));
+        prev = at(o);
+    }
+    cost
 }
 
-/// The costs of a grid path, re-summed over its moves whatever planner made it.
+/// D4 terrain cost of the grid move from cell `a` (row-major) along its
+/// compiled `links` (D4: every crossed cell paid for the length inside it,
+/// the start cell's share at the end cell's rate, the climb over the
+/// crossed cells). The caller checks that the move is allowed.
+#[inline]
+pub fn move_cost(view: &TerrainView<'_>, a: usize, links: &Links) -> f64 {
+    links_cost(view, a, &links.links, |i| cost_per_m(view, i))
+}
+
+/// The risk of the same move: `Σ charged·P(c_i)` (D6).
+#[inline]
+pub fn move_risk(view: &TerrainView<'_>, a: usize, links: &Links) -> f64 {
+    let Some((&(end, end_len), inner)) = links.links.split_last() else { return 0.0 };
+    let mut risk = view.potential[a.wrapping_add_signed(end)] * end_len;
+    for &(o, len) in inner {
+        risk += view.potential[a.wrapping_add_signed(o)] * len;
+    }
+    risk
+}
+
+/// The costs of a path.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathCosts {
-    /// `Σ` D4 move cost.
+    /// `Σ` D4 terrain cost.
     pub terrain: f64,
-    /// `Σ P(b)·d`.
+    /// `∫ P ds` with the same lengths.
     pub risk: f64,
     /// `terrain + risk_weight·risk`.
     pub j: f64,
 }
 
-/// [`move_cost`] and [`risk_cost`] summed over the moves of `cells`, from the start.
+/// [`move_cost`] and [`move_risk`] summed over the moves of the grid path
+/// `cells` (any offsets, every cell on the map), whatever planner made it.
 pub fn path_costs(view: &TerrainView<'_>, cells: &[Cell], risk_weight: f64) -> PathCosts {
     let mut terrain = 0.0;
     let mut risk = 0.0;
     for w in cells.windows(2) {
-        let (a, b) = (view.shape.idx(w[0]), view.shape.idx(w[1]));
-        let d = view.cell.dist_m(w[0], w[1]);
-        terrain += move_cost(view, a, b, d);
-        risk += risk_cost(view, b, d);
+        let (dr, dc) = (w[1].0 as isize - w[0].0 as isize, w[1].1 as isize - w[0].1 as isize);
+        let links = Links::new(&MoveCells::new(dr, dc, view.cell), view.shape.cols);
+        let a = view.shape.idx(w[0]);
+        terrain += move_cost(view, a, &links);
+        risk += move_risk(view, a, &links);
     }
     PathCosts { terrain, risk, j: terrain + risk_weight * risk }
 }
 
-/// Most cost samples per cell an edge crosses in [`polyline_cost`].
-const MAX_STEPS_PER_CELL: f64 = 64.0;
+/// The costs and planar length of a curve (a polyline).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurveCosts {
+    /// The D4 terrain integral; infinite when a rate cell is impassable or
+    /// its cost is not a finite number.
+    pub terrain: f64,
+    /// The risk integral `∫ P ds` (same rate cells).
+    pub risk: f64,
+    /// Planar length, metres.
+    pub length_m: f64,
+}
 
-/// Sampled D4 cost and 2D length of the polyline through `pts`, each edge cut
-/// into equal steps of at most `step_m`, elevations bilinear (D11 test 3, D12
-/// cost check).
-pub(crate) fn polyline_cost(view: &TerrainView<'_>, pts: &[Point], step_m: f64) -> (f64, f64) {
-    let (mut cost, mut len) = (0.0, 0.0);
-    for w in pts.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let d = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
-        // At most MAX_STEPS_PER_CELL steps per cell crossed: a metre step on very
-        // large or anisotropic cells (the fuzzer's 1e53 m cell) must not run forever.
-        let cells_crossed = ((b.0 - a.0).abs() / view.cell.dx).max((b.1 - a.1).abs() / view.cell.dy);
-        let cap = (cells_crossed * MAX_STEPS_PER_CELL).ceil().max(1.0);
-        let n = ((d / step_m).ceil().min(cap) as usize).max(1);
-        let mut prev = a;
-        let mut zp = elevation_at(view, a);
-        for j in 1..=n {
-            let t = j as f64 / n as f64;
-            let q = if j == n { b } else { (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)) };
-            let zq = elevation_at(view, q);
-            cost += point_step_cost(view, prev, q, zp, zq);
-            prev = q;
-            zp = zq;
+/// The climb along the sequence of rate cells: the previous position is one
+/// cell, or the two sides of a run along a grid line (each side followed
+/// along the run, the two averaged).
+enum Prev {
+    One(usize),
+    Two(usize, usize, Line),
+}
+
+/// The climb of the position `next` after `prev` (half/half on runs).
+fn climb_step(view: &TerrainView<'_>, prev: &Prev, next: &Prev) -> f64 {
+    let c = |a: usize, b: usize| climb_between(view, a, b);
+    match (prev, next) {
+        (Prev::One(p), Prev::One(b)) => c(*p, *b),
+        (Prev::Two(a, b, _), Prev::One(n)) => 0.5 * (c(*a, *n) + c(*b, *n)),
+        (Prev::One(p), Prev::Two(a, b, _)) => 0.5 * (c(*p, *a) + c(*p, *b)),
+        (Prev::Two(pa, pb, pl), Prev::Two(a, b, l)) if pl == l => 0.5 * (c(*pa, *a) + c(*pb, *b)),
+        (Prev::Two(pa, pb, _), Prev::Two(a, b, _)) => {
+            0.25 * (c(*pa, *a) + c(*pa, *b) + c(*pb, *a) + c(*pb, *b))
         }
-        len += d;
     }
-    (cost, len)
+}
+
+/// The parameter interval `[t0, t1]` of `a + t·(b − a)`, `t ∈ [0, 1]`, inside
+/// the closed rectangle `[0, cols] × [0, rows]` (cell units), if it has a
+/// positive length.
+fn clip(a: (f64, f64), b: (f64, f64), rows: f64, cols: f64) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for (x0, x1, top) in [(a.0, b.0, cols), (a.1, b.1, rows)] {
+        let d = x1 - x0;
+        if d == 0.0 {
+            if !(0.0..=top).contains(&x0) {
+                return None;
+            }
+            continue;
+        }
+        let (ta, tb) = (-x0 / d, (top - x0) / d);
+        lo = lo.max(ta.min(tb));
+        hi = hi.min(ta.max(tb));
+    }
+    (hi - lo > TOL).then_some((lo, hi))
+}
+
+/// [`curve_costs`] with the rate of a cell for a heading given by `rate(i,
+/// (u_x, u_y))` (`inf` = not drivable).
+pub(crate) fn curve_costs_with(
+    view: &TerrainView<'_>,
+    pts: &[Point],
+    rate: impl Fn(usize, (f64, f64)) -> f64,
+) -> Option<CurveCosts> {
+    let (dx, dy) = (view.cell.dx, view.cell.dy);
+    let shape = view.shape;
+    let inside = |r: isize, c: isize| shape.contains(r, c);
+    let units = |p: Point| (p.0 / dx, -p.1 / dy);
+    let &p0 = pts.first()?;
+    // Every point on the closed map (so a segment crosses at most rows + cols lines).
+    let on_map = |(u, v): (f64, f64)| {
+        let tol = TOL * (shape.rows.max(shape.cols) as f64).max(1.0);
+        (-tol..=shape.cols as f64 + tol).contains(&u) && (-tol..=shape.rows as f64 + tol).contains(&v)
+    };
+    if !pts.iter().all(|&p| on_map(units(p))) {
+        return None;
+    }
+    let (u0, v0) = units(p0);
+    let mut prev = Prev::One(shape.idx(first_cell(u0, v0, inside)?));
+    let (mut terrain, mut risk, mut length_m) = (0.0, 0.0, 0.0);
+    let idx = |r: isize, c: isize| r as usize * shape.cols + c as usize;
+    for w in pts.windows(2) {
+        let (ex, ey) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
+        let len = (ex * ex + ey * ey).sqrt();
+        if len == 0.0 {
+            continue;
+        }
+        if !len.is_finite() {
+            return None;
+        }
+        let heading = (ex / len, ey / len);
+        let h = 0.5 / (heading.0.abs() / dx).max(heading.1.abs() / dy);
+        let (a, b) = (units(w[0]), units(w[1]));
+        let shift = (h * heading.0 / dx, -h * heading.1 / dy);
+        let (sa, sb) = ((a.0 + shift.0, a.1 + shift.1), (b.0 + shift.0, b.1 + shift.1));
+        // Parameter spans: look-ahead on the map (the shifted segment), else
+        // the point's own cell (the segment itself).
+        let mut spans = [(0.0, 1.0, false); 3];
+        let n = match clip(sa, sb, shape.rows as f64, shape.cols as f64) {
+            None => 1,
+            Some((t0, t1)) => {
+                let mut n = 0;
+                for span in [(0.0, t0, false), (t0, t1, true), (t1, 1.0, false)] {
+                    if span.1 - span.0 > TOL {
+                        spans[n] = span;
+                        n += 1;
+                    }
+                }
+                n
+            }
+        };
+        for &(ta, tb, shifted) in &spans[..n] {
+            let (p, q) = if shifted { (sa, sb) } else { (a, b) };
+            let at = |t: f64| (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1));
+            let ok = pieces(at(ta), at(tb), (tb - ta) * len, inside, |piece| {
+                let next = match piece {
+                    Piece::One(r, c, l) => {
+                        let i = idx(r, c);
+                        terrain += l * rate(i, heading);
+                        risk += l * view.potential[i];
+                        Prev::One(i)
+                    }
+                    Piece::Two((r0, c0), (r1, c1), l, line) => {
+                        let (i, j) = (idx(r0, c0), idx(r1, c1));
+                        terrain += 0.5 * l * (rate(i, heading) + rate(j, heading));
+                        risk += 0.5 * l * (view.potential[i] + view.potential[j]);
+                        Prev::Two(i, j, line)
+                    }
+                };
+                terrain += climb_step(view, &prev, &next);
+                prev = next;
+            });
+            if !ok {
+                return None;
+            }
+        }
+        length_m += len;
+    }
+    Some(CurveCosts { terrain, risk, length_m })
+}
+
+/// The rate of a cell the vehicle drives on: [`cost_per_m`], infinite on an
+/// impassable cell or when it is not a finite number.
+#[inline]
+fn driven_rate(view: &TerrainView<'_>, i: usize) -> f64 {
+    let w = cost_per_m(view, i);
+    if view.passable(i) && w.is_finite() {
+        w
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The D4 integral of the polyline through `pts` (local metric frame, D1)
+/// under the look-ahead reading (module docs); `None` when a point is off
+/// the map. The terrain cost is infinite when the path drives on an
+/// impassable cell.
+pub fn curve_costs(view: &TerrainView<'_>, pts: &[Point]) -> Option<CurveCosts> {
+    curve_costs_with(view, pts, |i, _| driven_rate(view, i))
+}
+
+/// D4 terrain cost and planar length of the polyline through `pts`
+/// ([`curve_costs`]; infinite cost off the map), for the smoothers' cost
+/// checks (D11 test 3, D12). `_step_m` is the former sampling step: the
+/// integral is exact, so it is not used.
+pub(crate) fn polyline_cost(view: &TerrainView<'_>, pts: &[Point], _step_m: f64) -> (f64, f64) {
+    match curve_costs(view, pts) {
+        Some(c) => (c.terrain, c.length_m),
+        None => (f64::INFINITY, pts.windows(2).map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1)).sum()),
+    }
 }
 
 /// Cost per metre of [`polyline_cost`] (0 for a zero-length polyline).
@@ -166,21 +346,10 @@ pub(crate) fn polyline_cost_per_m(view: &TerrainView<'_>, pts: &[Point], step_m:
     }
 }
 
-/// Cost per metre along consecutive dense samples (no further subdivision).
+/// Cost per metre of the polyline through consecutive dense samples (the
+/// same integral as [`polyline_cost_per_m`]).
 pub(crate) fn samples_cost_per_m(view: &TerrainView<'_>, pts: &[Point]) -> f64 {
-    let (mut cost, mut len) = (0.0, 0.0);
-    let mut zp = pts.first().map_or(0.0, |&p| elevation_at(view, p));
-    for w in pts.windows(2) {
-        let zq = elevation_at(view, w[1]);
-        cost += point_step_cost(view, w[0], w[1], zp, zq);
-        len += ((w[1].0 - w[0].0).powi(2) + (w[1].1 - w[0].1).powi(2)).sqrt();
-        zp = zq;
-    }
-    if len > 0.0 {
-        cost / len
-    } else {
-        0.0
-    }
+    polyline_cost_per_m(view, pts, 0.0)
 }
 
 #[cfg(test)]
@@ -189,33 +358,41 @@ mod tests {
     use super::*;
     use crate::geom::cell_center;
     use crate::grid::{CellSize, GridShape};
+    use crate::rng::SplitMix64;
 
-    /// A 1×2 map with 2 m × 1 m cells: heights 0 and 3, θ 0 and 0.5, surface
-    /// costs 4 and 5, `k0` 7 and 11, potentials 0.25 and 2.
-    struct Two {
-        elev: [f64; 2],
-        theta: [f64; 2],
-        imp: [bool; 2],
-        surf: [f64; 2],
-        k0: [f64; 2],
-        pot: [f64; 2],
+    /// Owned random layers of a small map.
+    struct Map {
+        shape: GridShape,
+        cell: CellSize,
+        elev: Vec<f64>,
+        theta: Vec<f64>,
+        imp: Vec<bool>,
+        surf: Vec<f64>,
+        k0: Vec<f64>,
+        pot: Vec<f64>,
     }
 
-    impl Two {
-        fn new() -> Self {
+    impl Map {
+        fn random(rows: usize, cols: usize, cell: CellSize, seed: u64) -> Self {
+            let mut rng = SplitMix64::new(seed);
+            let n = rows * cols;
+            let mut draw =
+                |lo: f64, hi: f64| -> Vec<f64> { (0..n).map(|_| lo + (hi - lo) * rng.next_f64()).collect() };
             Self {
-                elev: [0.0, 3.0],
-                theta: [0.0, 0.5],
-                imp: [false; 2],
-                surf: [4.0, 5.0],
-                k0: [7.0, 11.0],
-                pot: [0.25, 2.0],
+                shape: GridShape::new(rows, cols),
+                cell,
+                elev: draw(0.0, 5.0),
+                theta: draw(0.0, 0.4),
+                imp: vec![false; n],
+                surf: draw(1.0, 9.0),
+                k0: draw(0.0, 4.0),
+                pot: draw(0.0, 2.0),
             }
         }
         fn view(&self) -> TerrainView<'_> {
             TerrainView {
-                shape: GridShape::new(1, 2),
-                cell: CellSize::new(2.0, 1.0).unwrap(),
+                shape: self.shape,
+                cell: self.cell,
                 elevation: &self.elev,
                 theta: &self.theta,
                 impassable: &self.imp,
@@ -226,60 +403,169 @@ mod tests {
         }
     }
 
+    fn cost_of(v: &TerrainView<'_>, a: Cell, b: Cell) -> f64 {
+        path_costs(v, &[a, b], 0.0).terrain
+    }
+
+    fn w(v: &TerrainView<'_>, c: Cell) -> f64 {
+        cost_per_m(v, v.shape.idx(c))
+    }
+
+    fn climb(v: &TerrainView<'_>, a: Cell, b: Cell) -> f64 {
+        climb_between(v, v.shape.idx(a), v.shape.idx(b))
+    }
+
     #[test]
-    fn d4_pays_the_end_cell_and_climbs_only() {
-        let two = Two::new();
-        let v = two.view();
-        // Uphill 0 → 1 over 2 m: 5·2·sec(0.5) + 11·3.
-        let up = 5.0 * 2.0 / 0.5f64.cos() + 33.0;
-        assert!((move_cost(&v, 0, 1, 2.0) - up).abs() < 1e-12);
-        // Downhill 1 → 0: only the surface term at θ = 0.
-        assert_eq!(move_cost(&v, 1, 0, 2.0), 8.0);
-        assert_eq!((cost_per_m(&v, 0), sec(0.0), sec(-0.0)), (4.0, 1.0, 1.0));
+    fn a_unit_move_costs_the_papers_d4_to_the_bit() {
+        let map = Map::random(4, 5, CellSize::new(2.0, 1.5).unwrap(), 1);
+        let v = map.view();
+        for (a, b) in [((1, 1), (1, 2)), ((1, 1), (2, 2)), ((2, 3), (1, 2)), ((0, 0), (1, 0))] {
+            let (ia, ib) = (v.shape.idx(a), v.shape.idx(b));
+            let d = v.cell.dist_m(a, b);
+            let d4 = charged_step_cost(
+                cost_per_m(&v, ib),
+                d,
+                v.slope_penalty[ib],
+                v.elevation[ib] - v.elevation[ia],
+            );
+            assert_eq!(cost_of(&v, a, b).to_bits(), d4.to_bits(), "{a:?} -> {b:?}");
+            assert_eq!(path_costs(&v, &[a, b], 0.0).risk.to_bits(), (v.potential[ib] * d).to_bits());
+        }
+        assert_eq!((sec(0.0), sec(-0.0)), (1.0, 1.0));
         assert_eq!(sec(0.5).to_bits(), (1.0 / 0.5f64.cos()).to_bits());
         assert_eq!(
             (climb_cost(7.0, 2.0), climb_cost(7.0, -2.0), climb_cost(7.0, f64::NAN)),
             (14.0, 0.0, 0.0)
         );
-        assert_eq!(risk_cost(&v, 1, 2.0), 4.0);
-        // The path 0 → 1 → 0: D4 up and down, risk 2·2 + 0.25·2, J with weight 2.
-        let c = path_costs(&v, &[(0, 0), (0, 1), (0, 0)], 2.0);
-        assert_eq!((c.terrain, c.risk), (move_cost(&v, 0, 1, 2.0) + 8.0, 4.5));
-        assert_eq!(c.j, c.terrain + 9.0);
     }
 
     #[test]
-    fn driven_steps_are_infinite_on_impassable_cells_and_off_the_map() {
-        let mut two = Two::new();
-        two.imp[1] = true;
-        let v = two.view();
-        assert_eq!(driven_step_cost(&v, 0, 2.0, 1.0), 8.0 + 7.0);
-        assert_eq!(driven_step_cost(&v, 1, 2.0, 0.0), f64::INFINITY);
-        let (a, b) = (cell_center((0, 0), v.cell), cell_center((0, 1), v.cell));
-        assert_eq!(point_step_cost(&v, b, a, 3.0, 0.0), 8.0);
-        assert_eq!(point_step_cost(&v, a, b, 0.0, 3.0), f64::INFINITY);
-        assert_eq!(point_step_cost(&v, a, (-1.0, -0.5), 0.0, 0.0), f64::INFINITY);
+    fn a_straight_two_cell_move_costs_its_two_unit_moves() {
+        let map = Map::random(5, 5, CellSize::new(2.0, 1.5).unwrap(), 2);
+        let v = map.view();
+        for (a, m, b) in [((2, 0), (2, 1), (2, 2)), ((4, 3), (3, 3), (2, 3)), ((0, 0), (1, 1), (2, 2))] {
+            let two = cost_of(&v, a, b);
+            let units = cost_of(&v, a, m) + cost_of(&v, m, b);
+            assert!((two - units).abs() < 1e-12 * units, "{a:?} -> {b:?}: {two} vs {units}");
+        }
     }
 
-    /// On cell centres the sampled cost of a straight edge is the grid move's
-    /// D4 when the elevation is linear along it: the climb telescopes, and
-    /// every sample after the start lies on the cell it is charged on.
+    /// The knight move (2, 1) on unit cells: a quarter of its length in each
+    /// of (0,0), (1,0), (1,1), (2,1); the start's quarter at the end's rate.
     #[test]
-    fn a_sampled_edge_costs_what_the_move_costs() {
-        let mut two = Two::new();
-        two.surf = [5.0, 5.0];
-        two.theta = [0.5, 0.5];
-        two.k0 = [11.0, 11.0];
-        let v = two.view();
-        let (a, b) = (cell_center((0, 0), v.cell), cell_center((0, 1), v.cell));
-        // The steps ending before x = 2 m are charged on cell 0, which has the
-        // same factors here, so the sum is the move's own cost.
-        let (cost, len) = polyline_cost(&v, &[a, b], 0.25);
-        assert_eq!(len, 2.0);
-        assert!((cost - move_cost(&v, 0, 1, 2.0)).abs() < 1e-12, "{cost}");
-        assert!((polyline_cost_per_m(&v, &[a, b], 0.25) - cost / 2.0).abs() < 1e-15);
-        let dense: Vec<Point> = (0..=8).map(|k| (1.0 + 0.25 * f64::from(k), -0.5)).collect();
-        assert!((samples_cost_per_m(&v, &dense) - cost / 2.0).abs() < 1e-12);
-        assert_eq!((polyline_cost_per_m(&v, &[a], 0.25), samples_cost_per_m(&v, &[a])), (0.0, 0.0));
+    fn a_knight_move_pays_what_it_crosses() {
+        let map = Map::random(4, 4, CellSize::square(1.0).unwrap(), 3);
+        let v = map.view();
+        let (a, b) = ((0, 1), (2, 2));
+        let q = 5f64.sqrt() / 4.0;
+        let want = 2.0 * q * w(&v, b)
+            + q * w(&v, (1, 1))
+            + q * w(&v, (1, 2))
+            + climb(&v, a, (1, 1))
+            + climb(&v, (1, 1), (1, 2))
+            + climb(&v, (1, 2), b);
+        assert!((cost_of(&v, a, b) - want).abs() < 1e-12, "{} vs {want}", cost_of(&v, a, b));
+        // (2, 2) on 2 m × 1 m cells: half its length in (1, 1), half on the end.
+        let map = Map::random(3, 3, CellSize::new(2.0, 1.0).unwrap(), 4);
+        let v = map.view();
+        let d = 20f64.sqrt();
+        let want = 0.5 * d * w(&v, (2, 2))
+            + 0.5 * d * w(&v, (1, 1))
+            + climb(&v, (0, 0), (1, 1))
+            + climb(&v, (1, 1), (2, 2));
+        assert!((cost_of(&v, (0, 0), (2, 2)) - want).abs() < 1e-12);
+    }
+
+    /// On cell centres the curve integral is the grid rule, for any moves.
+    #[test]
+    fn the_curve_integral_on_centres_is_the_grid_rule() {
+        for seed in 0..20 {
+            let map = Map::random(7, 6, CellSize::new(1.5, 2.5).unwrap(), 10 + seed);
+            let v = map.view();
+            let mut rng = SplitMix64::new(seed);
+            let mut cells = vec![(3, 3)];
+            for _ in 0..12 {
+                let &(r, c) = cells.last().unwrap();
+                let (dr, dc) = ((rng.next_f64() * 5.0) as isize - 2, (rng.next_f64() * 5.0) as isize - 2);
+                if v.shape.contains(r as isize + dr, c as isize + dc) {
+                    cells.push(((r as isize + dr) as usize, (c as isize + dc) as usize));
+                }
+            }
+            let grid = path_costs(&v, &cells, 0.0);
+            let pts: Vec<Point> = cells.iter().map(|&c| cell_center(c, v.cell)).collect();
+            let curve = curve_costs(&v, &pts).unwrap();
+            assert!((grid.terrain - curve.terrain).abs() < 1e-9 * grid.terrain.max(1.0), "{cells:?}");
+            assert!((grid.risk - curve.risk).abs() < 1e-9 * grid.risk.max(1.0));
+        }
+    }
+
+    /// Cutting segments into collinear pieces changes nothing.
+    #[test]
+    fn the_curve_integral_is_subdivision_invariant() {
+        let map = Map::random(8, 9, CellSize::new(1.0, 1.7).unwrap(), 7);
+        let v = map.view();
+        let mut rng = SplitMix64::new(9);
+        for _ in 0..50 {
+            let mut pick = || (0.01 + rng.next_f64() * 8.98, -(0.01 + rng.next_f64() * 13.58));
+            let pts = [pick(), pick(), pick()];
+            let whole = curve_costs(&v, &pts).unwrap();
+            let mut cut = vec![pts[0]];
+            for w in pts.windows(2) {
+                for k in 1..=7 {
+                    let t = f64::from(k) / 7.0;
+                    cut.push((w[0].0 + t * (w[1].0 - w[0].0), w[0].1 + t * (w[1].1 - w[0].1)));
+                }
+            }
+            let pieces = curve_costs(&v, &cut).unwrap();
+            assert!((whole.terrain - pieces.terrain).abs() < 1e-9 * whole.terrain, "{pts:?}");
+            assert!((whole.risk - pieces.risk).abs() < 1e-9 * whole.risk.max(1.0));
+            assert!((whole.length_m - pieces.length_m).abs() < 1e-9 * whole.length_m);
+        }
+    }
+
+    /// A segment along a grid line pays half of each side, climbs half from
+    /// each side, and a point off the map has no cost.
+    #[test]
+    fn a_boundary_run_is_charged_half_and_half() {
+        let map = Map::random(3, 3, CellSize::new(2.0, 1.0).unwrap(), 5);
+        let v = map.view();
+        // Along x = 2 m (the line between columns 0 and 1) from y = −0.5 to
+        // −1.5, heading south: look-ahead h = 0.5 m, so the rate cells are the
+        // two sides of row 1 (the shifted segment runs y ∈ [−1, −2]).
+        let c = curve_costs(&v, &[(2.0, -0.5), (2.0, -1.5)]).unwrap();
+        let want = 0.5 * (w(&v, (1, 0)) + w(&v, (1, 1)))
+            + 0.5 * (climb(&v, (0, 0), (1, 0)) + climb(&v, (0, 0), (1, 1)));
+        assert!((c.terrain - want).abs() < 1e-12, "{} vs {want}", c.terrain);
+        let p = 0.5 * (v.potential[3] + v.potential[4]);
+        assert!((c.risk - p).abs() < 1e-12);
+        assert!(curve_costs(&v, &[(7.0, -0.5), (1.0, -0.5)]).is_none());
+        assert!(curve_costs(&v, &[(1.0, -0.5), (1e300, -0.5)]).is_none());
+        assert_eq!(polyline_cost(&v, &[(1.0, -0.5), (7.0, -0.5)], 0.25), (f64::INFINITY, 6.0));
+    }
+
+    /// The look-ahead leaves the map at the last cell of a path heading out:
+    /// that part is charged on the point's own cell.
+    #[test]
+    fn off_map_look_ahead_uses_the_points_cell() {
+        let map = Map::random(1, 3, CellSize::square(1.0).unwrap(), 6);
+        let v = map.view();
+        // From the centre of (0, 1) to the east edge: 0.5 m, look-ahead off
+        // the map after the first 0 m … the shifted segment starts at x = 2.
+        let c = curve_costs(&v, &[(1.5, -0.5), (3.0, -0.5)]).unwrap();
+        let want = 1.0 * w(&v, (0, 2)) + 0.5 * w(&v, (0, 2)) + climb(&v, (0, 1), (0, 2));
+        assert!((c.terrain - want).abs() < 1e-12, "{} vs {want}", c.terrain);
+    }
+
+    #[test]
+    fn impassable_rate_cells_are_infinite() {
+        let mut map = Map::random(1, 3, CellSize::square(1.0).unwrap(), 8);
+        map.imp[2] = true;
+        let v = map.view();
+        let pts = [cell_center((0, 0), v.cell), cell_center((0, 1), v.cell)];
+        assert!(curve_costs(&v, &pts).unwrap().terrain.is_finite());
+        let pts = [cell_center((0, 1), v.cell), cell_center((0, 2), v.cell)];
+        assert_eq!(curve_costs(&v, &pts).unwrap().terrain, f64::INFINITY);
+        assert_eq!(samples_cost_per_m(&v, &pts), f64::INFINITY);
+        assert_eq!(polyline_cost_per_m(&v, &pts[..1], 1.0), 0.0);
     }
 }

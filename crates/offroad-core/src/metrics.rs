@@ -3,10 +3,12 @@
 //! step cost per move ([`crate::cost`]).
 //!
 //! Conventions, chosen here and used by every table:
-//! - A step `p_{i−1} → p_i` is charged on the cell under its end `p_i`:
-//!   `P_surface·d·sec θ + k0·max(0, z_i − z_{i−1})` (D4) and risk `P·d` (D6).
-//!   For a grid path this is exactly the sum of D4 over its moves. A path that
-//!   enters an impassable cell has infinite terrain cost.
+//! - The terrain cost and risk are the D4 integral of [`crate::cost`]: for a
+//!   polyline [`crate::cost::curve_costs`] (every cell paid for the length
+//!   the path drives on it, exactly, not sampled), for a grid path the sum of
+//!   [`crate::cost::move_cost`] over its moves, which is the same integral on
+//!   cell centres. A path that drives on an impassable cell has infinite
+//!   terrain cost.
 //! - Curvature at an interior vertex is the signed turn angle divided by the
 //!   mean length of its two segments (positive = left); 0 at both ends. For a
 //!   raw grid path this discrete κ is large (a 45° turn over 1 m gives
@@ -18,7 +20,7 @@
 //!   square of the nearest impassable cell (0 on such a cell, `∞` when the map
 //!   has none).
 
-use crate::cost::{driven_step_cost, risk_cost};
+use crate::cost::{curve_costs, path_costs, MoveCells, PathCosts};
 use crate::error::{invalid, Result};
 use crate::geom::{cell_center, distance_to_cell, elevation_at, point_to_cell};
 use crate::grid::Cell;
@@ -133,21 +135,18 @@ fn metrics_of(
     cells: &[Cell],
     z: &[f64],
     vehicle: &Vehicle,
-    risk_weight: f64,
+    costs: PathCosts,
 ) -> PathMetrics {
     let n = pts.len();
     let seg: Vec<(f64, f64)> = pts.windows(2).map(|w| (w[1].0 - w[0].0, w[1].1 - w[0].1)).collect();
     let len: Vec<f64> = seg.iter().map(|v| (v.0 * v.0 + v.1 * v.1).sqrt()).collect();
-    let (mut l2, mut l3, mut terrain, mut risk) = (0.0, 0.0, 0.0, 0.0);
+    let (mut l2, mut l3) = (0.0, 0.0);
     let mut profile_s = vec![0.0; n];
     for i in 1..n {
         let (d, dz) = (len[i - 1], z[i] - z[i - 1]);
         l2 += d;
         l3 += d.hypot(if dz.is_finite() { dz } else { 0.0 });
         profile_s[i] = l2;
-        let b = view.shape.idx(cells[i]);
-        terrain += driven_step_cost(view, b, d, dz);
-        risk += risk_cost(view, b, d);
     }
     let mut profile_kappa = vec![0.0; n];
     let mut max_turn = 0.0f64;
@@ -168,9 +167,9 @@ fn metrics_of(
         max_turn_deg: max_turn,
         max_curvature,
         max_steering_deg: vehicle.steering_deg(max_curvature),
-        terrain_cost: terrain,
-        risk,
-        cost_j: terrain + risk_weight * risk,
+        terrain_cost: costs.terrain,
+        risk: costs.risk,
+        cost_j: costs.j,
         min_clearance_m: min_clearance(view, pts, cells),
         profile_s,
         profile_kappa,
@@ -189,8 +188,9 @@ fn check_common(view: &TerrainView<'_>, vehicle: &Vehicle, risk_weight: f64, n: 
     Ok(())
 }
 
-/// Metrics (D13) of a polyline of points in local metres; `z` is bilinear on
-/// the DEM and each step is charged on the cell under its end.
+/// Metrics (D13) of a polyline of points in local metres: the costs are the
+/// D4 integral along it ([`crate::cost::curve_costs`]), `z` (for the 3D
+/// length) is bilinear on the DEM.
 ///
 /// # Errors
 /// [`crate::OffroadError::InvalidInput`] for an empty path or a point off the
@@ -210,11 +210,15 @@ pub fn evaluate(
         })
         .collect::<Result<Vec<_>>>()?;
     let z: Vec<f64> = points.iter().map(|&p| elevation_at(view, p)).collect();
-    Ok(metrics_of(view, points, &cells, &z, vehicle, risk_weight))
+    let c = curve_costs(view, points).ok_or_else(|| invalid("the path leaves the map"))?;
+    let costs = PathCosts { terrain: c.terrain, risk: c.risk, j: c.terrain + risk_weight * c.risk };
+    Ok(metrics_of(view, points, &cells, &z, vehicle, costs))
 }
 
-/// Metrics (D13) of a grid path, with the exact D4 cost of each move
-/// (`H` of the cells, not interpolated); geometry through cell centres.
+/// Metrics (D13) of a grid path, with the D4 cost of each move
+/// ([`crate::cost::path_costs`]: every crossed cell paid, `H` of the cells);
+/// geometry through cell centres. Infinite terrain cost when a move crosses
+/// an impassable cell.
 ///
 /// # Errors
 /// [`crate::OffroadError::InvalidInput`] for an empty path, a cell outside the
@@ -236,5 +240,22 @@ pub fn evaluate_cells(
     }
     let pts: Vec<(f64, f64)> = cells.iter().map(|&c| cell_center(c, view.cell)).collect();
     let z: Vec<f64> = cells.iter().map(|&c| view.elevation[view.shape.idx(c)]).collect();
-    Ok(metrics_of(view, &pts, cells, &z, vehicle, risk_weight))
+    let mut costs = path_costs(view, cells, risk_weight);
+    if !drives_passable(view, cells) {
+        (costs.terrain, costs.j) = (f64::INFINITY, f64::INFINITY);
+    }
+    Ok(metrics_of(view, &pts, cells, &z, vehicle, costs))
+}
+
+/// True when every cell each move of `cells` crosses (start and end
+/// included) is passable and its rate finite.
+fn drives_passable(view: &TerrainView<'_>, cells: &[Cell]) -> bool {
+    let ok = |i: usize| view.passable(i) && crate::cost::cost_per_m(view, i).is_finite();
+    cells.first().is_none_or(|&c| ok(view.shape.idx(c)))
+        && cells.windows(2).all(|w| {
+            let (dr, dc) = (w[1].0 as isize - w[0].0 as isize, w[1].1 as isize - w[0].1 as isize);
+            MoveCells::new(dr, dc, view.cell).cells.iter().all(|&(r, c)| {
+                ok(view.shape.idx(((w[0].0 as isize + r) as usize, (w[0].1 as isize + c) as usize)))
+            })
+        })
 }

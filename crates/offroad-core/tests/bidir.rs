@@ -135,11 +135,17 @@ fn optimal_on_two_threads_finds_the_unidirectional_cost() {
         assert!(bi.backward_nodes > 0 && uni.backward_nodes == 0, "{neigh:?}");
         let rel = (bi.search_cost - uni.search_cost).abs() / uni.search_cost;
         assert!(rel <= 1e-12, "{neigh:?}: {} vs {}", bi.search_cost, uni.search_cost);
-        assert_eq!(
-            (&bi.cells, bi.search_cost.to_bits()),
-            (&uni.cells, uni.search_cost.to_bits()),
-            "{neigh:?}"
-        );
+        if neigh == OptimalNeighbourhood::Eight {
+            // A unique optimum: the same path, its cost to the bit.
+            assert_eq!(
+                (&bi.cells, bi.search_cost.to_bits()),
+                (&uni.cells, uni.search_cost.to_bits()),
+                "{neigh:?}"
+            );
+        }
+        // With 24 moves the optimum is not unique: a straight two-cell move
+        // costs what its two unit moves cost (D4), up to rounding, so the two
+        // searches may return different optimal paths (checked above: same cost).
         // J re-evaluated on the path by the planner equals the search's own sum.
         assert!((bi.cost_j - bi.search_cost).abs() <= 1e-9 * bi.search_cost, "{neigh:?}");
         assert_eq!((bi.cells[0], *bi.cells.last().unwrap()), (start, goal));

@@ -78,10 +78,17 @@ fn staircases_turn_exactly_45_and_90_degrees() {
 fn long_moves_blocked_cells_and_single_points() {
     let mut m = Map::open(6, 6);
     let v = Vehicle::default();
-    // A D10 knight move costs d = √5 on its end cell.
+    // A D10 knight move (d = √5) crosses (0,0), (1,0), (1,1), (2,1), d/4
+    // in each (D4); the start's quarter is charged on the end cell, cost 2:
+    // 2·(d/2) + 1·(d/4) + 1·(d/4).
     m.set((2, 1), 0.0, 0.0, 2.0, 0.0, 0.0);
     let r = evaluate_cells(&m.view(), &[(0, 0), (2, 1)], &v, 0.0).unwrap();
-    assert!(close(r.terrain_cost, 2.0 * 5f64.sqrt()));
+    assert!(close(r.terrain_cost, 1.5 * 5f64.sqrt()), "{}", r.terrain_cost);
+    // A crossed cell that is impassable makes the move infinite.
+    m.blocked[m.shape.idx((1, 1))] = true;
+    let r = evaluate_cells(&m.view(), &[(0, 0), (2, 1)], &v, 0.0).unwrap();
+    assert_eq!(r.terrain_cost, f64::INFINITY);
+    m.blocked[m.shape.idx((1, 1))] = false;
     // Entering an impassable cell: infinite cost, zero clearance.
     m.blocked[m.shape.idx((0, 1))] = true;
     let r = evaluate_cells(&m.view(), &[(0, 0), (0, 1)], &v, 0.0).unwrap();

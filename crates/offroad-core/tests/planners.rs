@@ -2,6 +2,7 @@
 //! Dijkstra, path validity of every planner, the D9/D10 mechanisms, golden
 //! numbers on a hand-made map, errors and limits.
 
+use offroad_core::cost::MoveCells;
 use offroad_core::planners::moves::{compile, crossed_cells, move_allowed, EIGHT};
 use offroad_core::planners::{
     plan, plan_on_costmap, OptimalNeighbourhood, PlanOptions, PlanResult, PlannerKind,
@@ -77,11 +78,59 @@ impl Map {
         self.shape.idx(c)
     }
 
-    /// D4 of `a → b`, written out independently of the crate.
-    fn d4(&self, a: Cell, b: Cell) -> f64 {
-        let (ia, ib) = (self.i(a), self.i(b));
-        let d = self.cell.dist_m(a, b);
-        self.surf[ib] * d / self.theta[ib].cos() + self.k0[ib] * (self.elev[ib] - self.elev[ia]).max(0.0)
+    /// The cells the centre-to-centre segment `a → b` crosses with a
+    /// positive length, each with that length, in driving order: the segment
+    /// clipped to every cell of its bounding box (Liang–Barsky), written
+    /// independently of the crate's traversal.
+    fn crossed(&self, a: Cell, b: Cell) -> Vec<(Cell, f64)> {
+        let (dx, dy) = (self.cell.dx, self.cell.dy);
+        let centre = |c: Cell| ((c.1 as f64 + 0.5) * dx, (c.0 as f64 + 0.5) * dy);
+        let (p, q) = (centre(a), centre(b));
+        let d = (q.0 - p.0).hypot(q.1 - p.1);
+        let mut out = Vec::new();
+        for r in a.0.min(b.0)..=a.0.max(b.0) {
+            for c in a.1.min(b.1)..=a.1.max(b.1) {
+                let (mut t0, mut t1) = (0.0f64, 1.0f64);
+                for (p0, dp, lo, hi) in [
+                    (p.0, q.0 - p.0, c as f64 * dx, (c + 1) as f64 * dx),
+                    (p.1, q.1 - p.1, r as f64 * dy, (r + 1) as f64 * dy),
+                ] {
+                    if dp == 0.0 {
+                        if p0 < lo || p0 > hi {
+                            t1 = -1.0;
+                        }
+                    } else {
+                        let (ta, tb) = ((lo - p0) / dp, (hi - p0) / dp);
+                        t0 = t0.max(ta.min(tb));
+                        t1 = t1.min(ta.max(tb));
+                    }
+                }
+                if (t1 - t0) * d > 1e-12 {
+                    out.push((t0, (r, c), (t1 - t0) * d));
+                }
+            }
+        }
+        out.sort_by(|x, y| x.0.total_cmp(&y.0));
+        out.into_iter().map(|(_, c, l)| (c, l)).collect()
+    }
+
+    /// The D4 terrain cost and risk of the grid move `a → b`, from
+    /// [`Map::crossed`]: `(L_0 + L_m)·w(b) + Σ L_i·w(c_i) + Σ k0·max(0, ΔH)`
+    /// over consecutive crossed cells, and the same lengths on `P`.
+    fn d4(&self, a: Cell, b: Cell) -> (f64, f64) {
+        let cells = self.crossed(a, b);
+        let m = cells.len() - 1;
+        assert_eq!((cells[0].0, cells[m].0), (a, b));
+        let rate = |c: Cell| self.surf[self.i(c)] / self.theta[self.i(c)].cos();
+        let charged = |k: usize| if k == m { cells[0].1 + cells[m].1 } else { cells[k].1 };
+        let (mut terrain, mut risk) = (0.0, 0.0);
+        for (k, &(c, _)) in cells.iter().enumerate().skip(1) {
+            terrain += charged(k) * rate(c);
+            risk += charged(k) * self.pot[self.i(c)];
+            let prev = cells[k - 1].0;
+            terrain += self.k0[self.i(c)] * (self.elev[self.i(c)] - self.elev[self.i(prev)]).max(0.0);
+        }
+        (terrain, risk)
     }
 }
 
@@ -108,7 +157,8 @@ const ALL: [PlannerKind; 5] = [
 ];
 
 /// Plain Dijkstra (O(n²) selection) over `moves` with the directed cost
-/// `D4 + risk_weight·P(b)·d`: the reference `optimal` must match.
+/// `D4 + risk_weight·risk` of every crossed cell ([`Map::d4`]): the
+/// reference `optimal` must match.
 fn dijkstra_j(m: &Map, start: Cell, goal: Cell, moves: &[(isize, isize)], rw: f64) -> Option<f64> {
     let n = m.shape.len();
     let mut dist = vec![f64::INFINITY; n];
@@ -132,7 +182,8 @@ fn dijkstra_j(m: &Map, start: Cell, goal: Cell, moves: &[(isize, isize)], rw: f6
             if !move_allowed(m.shape, &m.imp, a, b) {
                 continue;
             }
-            let w = m.d4(a, b) + rw * m.pot[m.i(b)] * m.cell.dist_m(a, b);
+            let (terrain, risk) = m.d4(a, b);
+            let w = terrain + rw * risk;
             if dist[u] + w < dist[m.i(b)] {
                 dist[m.i(b)] = dist[u] + w;
             }
@@ -180,17 +231,34 @@ fn generic_search(
     Some((path, out.frontier.g(g), out.frontier.counters.closed, out.frontier.counters.pushes))
 }
 
-/// The old `optimal`: per-metre factors `surface·sec θ + rw·P`, D4 climbs,
-/// heuristic `(min surface + rw·min P)·Euclid`.
+/// `optimal` on the generic search: per-metre factors `surface·sec θ +
+/// rw·P` charged along each move's crossed cells (the crate's
+/// [`MoveCells::charged`], in the engine's order: end cell first, then the
+/// others, then the climbs), heuristic `(min surface + rw·min P)·Euclid`.
 fn generic_optimal(m: &Map, start: Cell, goal: Cell, neigh: OptimalNeighbourhood, rw: f64) -> Found {
     let per_m: Vec<f64> =
         (0..m.shape.len()).map(|i| m.surf[i] * (1.0 / m.theta[i].cos()) + rw * m.pot[i]).collect();
     let passable = || (0..m.shape.len()).filter(|&i| !m.imp[i]);
     let h_per_m = passable().map(|i| m.surf[i]).fold(f64::INFINITY, f64::min)
         + rw * passable().map(|i| m.pot[i]).fold(f64::INFINITY, f64::min);
-    let step = |a: usize, b: usize, d: f64| {
-        let dh = m.elev[b] - m.elev[a];
-        per_m[b] * d + if dh > 0.0 { m.k0[b] * dh } else { 0.0 }
+    let step = |a: usize, b: usize, _d: f64| {
+        let ((ar, ac), (br, bc)) = (m.shape.cell(a), m.shape.cell(b));
+        let links = MoveCells::new(br as isize - ar as isize, bc as isize - ac as isize, m.cell).charged();
+        let at = |(dr, dc): (isize, isize)| m.i(((ar as isize + dr) as usize, (ac as isize + dc) as usize));
+        let (&(end, end_len), inner) = links.split_last().unwrap();
+        let mut cost = per_m[at(end)] * end_len;
+        for &(c, len) in inner {
+            cost += per_m[at(c)] * len;
+        }
+        let mut prev = a;
+        for &(c, _) in &links {
+            let dh = m.elev[at(c)] - m.elev[prev];
+            if dh > 0.0 {
+                cost += m.k0[at(c)] * dh;
+            }
+            prev = at(c);
+        }
+        cost
     };
     let h = |c: Cell| h_per_m * m.cell.dist_m(c, goal);
     generic_search(m, (start, goal), &neigh.moves(), m.cell, &m.imp, step, h)
@@ -261,8 +329,9 @@ fn check_path(m: &Map, res: &PlanResult, start: Cell, goal: Cell, moves: &[(isiz
             let x = ((a.0 as isize + r) as usize, (a.1 as isize + c) as usize);
             assert!(!m.imp[m.i(x)], "move {a:?} -> {b:?} crosses blocked {x:?}");
         }
-        terrain += m.d4(a, b);
-        risk += m.pot[m.i(b)] * m.cell.dist_m(a, b);
+        let (t, r) = m.d4(a, b);
+        terrain += t;
+        risk += r;
     }
     let close = |x: f64, y: f64| (x - y).abs() <= 1e-9 * y.abs().max(1.0);
     assert!(close(res.terrain_cost, terrain), "{} vs {terrain}", res.terrain_cost);
@@ -456,7 +525,10 @@ fn golden_map() -> Map {
 
 /// Pinned: any change to a search (order, ties, moves, costs) shows here.
 /// `astar-2d` is hand-checkable: around the wall's west end, 10 straight
-/// moves and one diagonal, 10 + √2 m.
+/// moves and one diagonal, 10 + √2 m. With every crossed cell paid (D4),
+/// `optimal` (32.43) is below every other planner, `astar-2d`'s 32.50
+/// included (before, charging only the end cell of a long move, it reported
+/// 28.29 for a path that hopped over cells).
 #[test]
 fn golden_numbers_on_the_hand_made_map() {
     let m = golden_map();
@@ -466,8 +538,8 @@ fn golden_numbers_on_the_hand_made_map() {
         (PlannerKind::Astar2d, 30, 30, 0, 12, 10.0 + 2f64.sqrt(), 32.498_030),
         (PlannerKind::Astar3d, 36, 36, 0, 12, 10.0 + 2f64.sqrt(), 32.898_480),
         (PlannerKind::TaAstar, 23, 23, 0, 12, 10.0 + 2f64.sqrt(), 32.898_480),
-        (PlannerKind::TaBvns, 21, 11, 10, 12, 14.307_136, 45.180_723),
-        (PlannerKind::Optimal, 36, 36, 0, 8, 11.236_068, 28.290_541),
+        (PlannerKind::TaBvns, 21, 11, 10, 12, 14.307_136, 46.321_496),
+        (PlannerKind::Optimal, 36, 36, 0, 7, 11.236_068, 32.431_111),
     ];
     if std::env::var("OFFROAD_PRINT_GOLDEN").is_ok() {
         for p in ALL {
@@ -493,7 +565,7 @@ fn golden_numbers_on_the_hand_made_map() {
         vec![(6, 0), (5, 0), (4, 0), (3, 0), (2, 0), (1, 0), (1, 1), (1, 2), (1, 3), (1, 4), (1, 5), (0, 6)]
     );
     let best = plan(&m.view(), start, goal, &opts(PlannerKind::Optimal)).unwrap();
-    assert_eq!(best.cells, vec![(6, 0), (4, 0), (2, 0), (1, 0), (1, 1), (0, 3), (0, 4), (0, 6)]);
+    assert_eq!(best.cells, vec![(6, 0), (5, 0), (3, 0), (1, 0), (1, 2), (0, 4), (0, 6)]);
 }
 
 /// D9 on a 1×9 corridor: the searches alternate one expansion each and meet

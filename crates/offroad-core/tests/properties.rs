@@ -400,7 +400,7 @@ fn fuzz_regression_too_many_samples_is_refused_not_a_hang() {
 
 /// Fuzz regression (`smooth_polyline`, timeout): a 16 m × 1.9e53 m cell made the
 /// filter's cost integral take ~1e52 metre steps before the sample-count check;
-/// the integral now takes at most 64 steps per cell crossed, so the call returns
+/// the integral is now exact (one piece per cell crossed, D4), so the call returns
 /// at once (the smoother then refuses the path as too long to sample).
 #[test]
 fn fuzz_regression_huge_anisotropic_cells_do_not_hang_the_filter() {

@@ -5,7 +5,7 @@
 //! of `exact` with the heuristic `min finite cost × octile distance`.
 
 use super::checks::check_endpoints;
-use super::exact::{self, MoveTable, Padded, Problem, StepModel, STOP_TEST_EVERY};
+use super::exact::{self, Link, MoveTable, Padded, Problem, StepModel, STOP_TEST_EVERY};
 use super::moves::EIGHT;
 use super::types::{validate_options, PlanOptions, PlanResult};
 use crate::error::{invalid, Result};
@@ -23,14 +23,15 @@ pub(super) fn octile_m(a: Cell, b: Cell, cell: CellSize, diagonal_m: f64) -> f64
     (dc - diag) * cell.dx + (dr - diag) * cell.dy + diag * diagonal_m
 }
 
-/// `MCP_Geometric`'s step `d·(c_a + c_b)/2`, from the stored halves.
+/// `MCP_Geometric`'s step `d·(c_a + c_b)/2`, from the stored halves of the
+/// move's start and end cells (8 moves: no other cell has a length).
 struct HalfSum;
 
 impl StepModel for HalfSum {
     type X = ();
     #[inline]
-    fn step(&self, wa: f64, wb: f64, (): (), (): (), d: f64) -> f64 {
-        d * (wa + wb)
+    fn step(&self, link: &Link, at: impl Fn(u8) -> (f64, ())) -> f64 {
+        link.dist * (at(link.cells[0]).0 + at(link.cells[usize::from(link.m)]).0)
     }
 }
 
@@ -85,7 +86,7 @@ pub(super) fn run(
     let clock = std::time::Instant::now();
     // D4's corner rule (a diagonal needs both orthogonals) unless cutting.
     let grid = Padded::new(shape, 1)?;
-    let moves = MoveTable::<8>::new(&EIGHT, grid.width, |dr, dc| cell.step_m(dr, dc), corner_cutting);
+    let moves = MoveTable::<8>::new(&EIGHT, grid.width, cell, corner_cutting);
     let diagonal_m = cell.step_m(1, 1);
     let h = if min_cost.is_finite() { min_cost } else { 0.0 };
     let problem = Problem {

@@ -8,6 +8,7 @@
 //! all cells touching that corner, so a diagonal `(1, 1)` needs both
 //! orthogonal cells (no corner cutting, D4) and `(2, 2)` needs five cells.
 
+use crate::cost::{Links, MoveCells};
 use crate::grid::{CellSize, GridShape};
 
 /// The 8 neighbours, clockwise from north (row − 1).
@@ -105,6 +106,11 @@ pub struct Move {
     pub offset: isize,
     /// Index offsets of the crossed cells ([`crossed_cells`]).
     pub crossed: Vec<isize>,
+    /// The D4 links of the move from its start ([`crate::cost::move_cost`]).
+    pub links: Links,
+    /// The D4 links of the reverse move, from the end cell back to the start
+    /// (what a backward search charges: the vehicle drives end → start).
+    pub back_links: Links,
 }
 
 impl Move {
@@ -117,6 +123,8 @@ impl Move {
             dist_m: cell.step_m(dr, dc),
             offset: dr * cols + dc,
             crossed: crossed_cells(dr, dc).into_iter().map(|(r, c)| r * cols + c).collect(),
+            links: Links::new(&MoveCells::new(dr, dc, cell), shape.cols),
+            back_links: Links::new(&MoveCells::new(-dr, -dc, cell), shape.cols),
         }
     }
 

@@ -5,40 +5,63 @@
 //!
 //! The per-metre part of every cell, [`crate::cost::cost_per_m`]` +
 //! risk_weight·P`, is computed once (one `cos` per sloped cell instead of one
-//! per move) into the engine's nodes; the step model is
-//! [`crate::cost::charged_step_cost`] of that factor, the length and the climb. The heuristic `(min
+//! per move) into the engine's nodes; the step model charges it along each
+//! move's link, every crossed cell for its length and the start cell's share
+//! on the end cell, plus the climb over the crossed cells (D4, the rule of
+//! [`crate::cost::move_cost`]; a one-cell move is
+//! [`crate::cost::charged_step_cost`] to the bit). The heuristic `(min
 //! surface_cost + risk_weight·min P)·Euclid` is admissible and consistent:
-//! every move costs at least that slope times its length (`sec θ ≥ 1`, the
-//! climb is non-negative).
+//! every move costs at least that rate times its length (its charged metres
+//! sum to its length, `sec θ ≥ 1`, the climb is non-negative).
 
-use super::exact::{self, MoveTable, Padded, Problem, StepModel, STOP_TEST_EVERY};
+use super::exact::{self, Link, MoveTable, Padded, Problem, StepModel, STOP_TEST_EVERY};
 use super::types::{OptimalNeighbourhood, PlanOptions, Searched};
-use crate::cost::{charged_step_cost, cost_per_m};
+use crate::cost::{climb_cost, cost_per_m};
 use crate::error::Result;
 use crate::grid::Cell;
 use crate::terrain::TerrainView;
 
-/// `optimal`'s D4 step with the climb term: `(H, k0)` in every node.
+/// The rate part of a move's D4 cost: `Σ charged_i·w_i` over its link, the
+/// end cell first (so a one-cell move is `w_b·d`, as [`charged_step_cost`]).
+#[inline]
+fn rate_part<X>(link: &Link, at: &impl Fn(u8) -> (f64, X)) -> f64 {
+    let m = usize::from(link.m);
+    let mut cost = at(link.cells[m]).0 * link.charged[m];
+    for i in 1..m {
+        cost += at(link.cells[i]).0 * link.charged[i];
+    }
+    cost
+}
+
+/// `optimal`'s D4 step with the climb term: `(H, k0)` in every node; the
+/// climb is summed over the consecutive cells of the link (D4).
 struct Climbing;
 
 impl StepModel for Climbing {
     type X = [f64; 2];
     #[inline]
-    fn step(&self, _wa: f64, wb: f64, [ha, _]: [f64; 2], [hb, kb]: [f64; 2], d: f64) -> f64 {
-        charged_step_cost(wb, d, kb, hb - ha)
+    fn step(&self, link: &Link, at: impl Fn(u8) -> (f64, [f64; 2])) -> f64 {
+        let mut cost = rate_part(link, &at);
+        let mut prev_h = at(link.cells[0]).1[0];
+        for i in 1..=usize::from(link.m) {
+            let [h, k0] = at(link.cells[i]).1;
+            cost += climb_cost(k0, h - prev_h);
+            prev_h = h;
+        }
+        cost
     }
 }
 
 /// `optimal`'s D4 step on a terrain that never climbs (all passable cells at
-/// one elevation, or every `k0` zero): [`charged_step_cost`] without its
-/// climb term, which is exactly 0 there.
+/// one elevation, or every `k0` zero): the rate part alone, the climb being
+/// exactly 0 there.
 struct Level;
 
 impl StepModel for Level {
     type X = ();
     #[inline]
-    fn step(&self, _wa: f64, wb: f64, (): (), (): (), d: f64) -> f64 {
-        wb * d
+    fn step(&self, link: &Link, at: impl Fn(u8) -> (f64, ())) -> f64 {
+        rate_part(link, &at)
     }
 }
 
@@ -75,12 +98,7 @@ fn optimal_n<const N: usize>(
     let rw = opts.risk_weight;
     let cell = view.cell;
     let grid = Padded::new(view.shape, if N == 24 { 2 } else { 1 })?;
-    let moves = MoveTable::<N>::new(
-        &opts.optimal_neighbourhood.moves(),
-        grid.width,
-        |dr, dc| cell.step_m(dr, dc),
-        false,
-    );
+    let moves = MoveTable::<N>::new(&opts.optimal_neighbourhood.moves(), grid.width, cell, false);
     let factor = |i: usize| {
         if view.impassable[i] {
             f64::INFINITY

@@ -9,7 +9,7 @@
 //!   search's current target;
 //! - `exponential_weighting` (D7): `h` is multiplied by `e^{h·G}`.
 //!
-//! `g` is the D4 cost ([`crate::cost::move_cost`]); the priority is D7,
+//! `g` is the D4 cost of every crossed cell ([`crate::cost::move_cost`]); the priority is D7,
 //! `f = α·g + β·[e^{h·G}]·h + γ·P(n)`, with the D8 heuristic
 //! `h = Euclid(n, target) + w·r(parent → n)` ([`hazards_near_segment`]).
 //! Closed nodes are never re-opened (Algorithm 1: "M ∉ Closed").
@@ -93,16 +93,16 @@ struct Ta<'v, 'a> {
 
 impl Ta<'_, '_> {
     /// The allowed moves from `i` toward `target`: the 8 neighbours, plus the
-    /// D10 extras when all 8 are inside and passable. Calls `visit(j, d_m)`.
+    /// D10 extras when all 8 are inside and passable. Calls `visit(j, move)`.
     #[inline]
-    fn moves_from(&self, i: usize, target: usize, mut visit: impl FnMut(usize, f64)) {
+    fn moves_from(&self, i: usize, target: usize, mut visit: impl FnMut(usize, &Move)) {
         let shape = self.view.shape;
         let blocked = self.view.impassable;
         let (r, c) = (i / shape.cols, i % shape.cols);
         let mut all_open = true;
         for mv in &self.eight {
             match mv.apply(shape, r, c, blocked) {
-                Some(j) => visit(j, mv.dist_m),
+                Some(j) => visit(j, mv),
                 None => all_open = false,
             }
         }
@@ -116,7 +116,7 @@ impl Ta<'_, '_> {
         for &(dr, dc) in extras {
             if let Some(mv) = self.ring.iter().find(|m| m.dr == dr && m.dc == dc) {
                 if let Some(j) = mv.apply(shape, r, c, blocked) {
-                    visit(j, mv.dist_m);
+                    visit(j, mv);
                 }
             }
         }
@@ -163,7 +163,7 @@ pub(super) fn run(
         let out = best_first(
             shape.len(),
             s,
-            |i, buf| ta.moves_from(i, t, |j, d| buf.push((j, move_cost(view, i, j, d)))),
+            |i, buf| ta.moves_from(i, t, |j, mv| buf.push((j, move_cost(view, i, &mv.links)))),
             |m, g, p| ta.priority(m, g, p, t),
             |i| i == t,
             // D7/D8 priorities are not monotone: the binary heap, no re-opening.
@@ -174,14 +174,14 @@ pub(super) fn run(
     }
     let forward = Side {
         successors: |i, target, buf: &mut Vec<(usize, f64)>| {
-            ta.moves_from(i, target, |j, d| buf.push((j, move_cost(view, i, j, d))));
+            ta.moves_from(i, target, |j, mv| buf.push((j, move_cost(view, i, &mv.links))));
         },
         priority: |m, g, p, target| ta.priority(m, g, p, target),
     };
     let backward = Side {
         // The vehicle drives j → i, so the edge pays D4 of j → i.
         successors: |i, target, buf: &mut Vec<(usize, f64)>| {
-            ta.moves_from(i, target, |j, d| buf.push((j, move_cost(view, j, i, d))));
+            ta.moves_from(i, target, |j, mv| buf.push((j, move_cost(view, j, &mv.back_links))));
         },
         priority: |m, g, p, target| ta.priority(m, g, p, target),
     };

@@ -47,8 +47,9 @@ pub(super) use two_threads::STOP_TEST_EVERY;
 
 use super::moves::crossed_cells;
 use super::types::Searched;
+use crate::cost::MoveCells;
 use crate::error::{OffroadError, Result};
-use crate::grid::{Cell, GridShape};
+use crate::grid::{Cell, CellSize, GridShape};
 use crate::search::Limits;
 
 /// Parent of a root (or unreached) cell.
@@ -67,13 +68,41 @@ pub(super) struct Node<X> {
     pub x: X,
 }
 
-/// The step cost of the move `a → b` of length `d`, from the step factors
-/// `wa`, `wb` and the extra data `xa`, `xb` of both cells.
+/// The slot of the expanding cell itself in a [`Link`] (the other slots
+/// are move indices: the end cells of the move set around it).
+pub(super) const SELF: u8 = u8::MAX;
+
+/// The cells a move drives through, as slots around the expanding cell
+/// (move indices, or [`SELF`]): `cells[0]` the cell it starts from, `cells[1
+/// ..= m]` the cells its segment crosses with a positive length, in driving
+/// order, `cells[m]` the cell it ends in; `charged[i]` the metres charged on
+/// `cells[i]` (D4: its own length, and on the end cell also the start cell's
+/// share; `charged[0]` is 0). For a forward move `cells[0]` is [`SELF`]; for
+/// a move of the backward search (which the vehicle drives toward the
+/// expanding cell) `cells[m]` is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Link {
+    /// Slots of `c_0 … c_m` (unused entries [`SELF`]).
+    pub cells: [u8; MAX_LINKS + 1],
+    /// Metres charged on each.
+    pub charged: [f64; MAX_LINKS + 1],
+    /// `m`: the number of cells after the start (1 for a one-cell move).
+    pub m: u8,
+    /// The move's length, metres.
+    pub dist: f64,
+}
+
+/// The most cells after the start a move of the 5×5 ring crosses (3, for
+/// the knight moves).
+pub(super) const MAX_LINKS: usize = 3;
+
+/// The step cost of a move along its [`Link`], reading the step factor and
+/// the extra data of each of its cells through `at(slot)`.
 pub(super) trait StepModel {
     /// Extra per-cell data of the model (`()` when the factors suffice).
     type X: Copy;
-    /// Cost of the move; `inf` when `wb` is (a blocked end cell).
-    fn step(&self, wa: f64, wb: f64, xa: Self::X, xb: Self::X, d: f64) -> f64;
+    /// Cost of the move; `inf` when its end cell is blocked (`w = inf`).
+    fn step(&self, link: &Link, at: impl Fn(u8) -> (f64, Self::X)) -> f64;
 }
 
 /// A move set of `N` moves compiled for a padded raster (fixed-size arrays,
@@ -88,29 +117,45 @@ pub(super) struct MoveTable<const N: usize> {
     pub dist: [f64; N],
     /// Bits of the move end cells that must be passable for each move.
     pub need: [u32; N],
+    /// The cells each move drives through, with their charged metres (D4).
+    pub link: [Link; N],
 }
 
 impl<const N: usize> MoveTable<N> {
     /// Compiles `steps` (at most 32, each crossed cell itself a step) for a
-    /// padded width; `corner_cutting` drops the crossed-cell tests.
-    pub fn new(
-        steps: &[(isize, isize)],
-        width: usize,
-        dist: impl Fn(isize, isize) -> f64,
-        corner_cutting: bool,
-    ) -> Self {
+    /// padded width and cells of `cell` metres (the lengths and the D4
+    /// traversal of each move, [`MoveCells`]); `corner_cutting` drops the
+    /// crossed-cell tests.
+    pub fn new(steps: &[(isize, isize)], width: usize, cell: CellSize, corner_cutting: bool) -> Self {
         assert!(steps.len() == N && N <= 32, "N moves, at most 32 for the passability mask");
-        let slot = |cell: (isize, isize)| {
-            steps.iter().position(|&s| s == cell).expect("every crossed cell is a move end cell")
+        let slot = |c: (isize, isize)| -> u8 {
+            steps.iter().position(|&s| s == c).expect("every crossed cell is a move end cell") as u8
         };
         Self {
             steps: std::array::from_fn(|k| steps[k]),
             offset: std::array::from_fn(|k| steps[k].0 * width as isize + steps[k].1),
-            dist: std::array::from_fn(|k| dist(steps[k].0, steps[k].1)),
+            dist: std::array::from_fn(|k| cell.step_m(steps[k].0, steps[k].1)),
             need: std::array::from_fn(|k| {
                 let (dr, dc) = steps[k];
                 let crossed = if corner_cutting { Vec::new() } else { crossed_cells(dr, dc) };
                 crossed.into_iter().fold(1u32 << k, |m, c| m | (1u32 << slot(c)))
+            }),
+            link: std::array::from_fn(|k| {
+                let (dr, dc) = steps[k];
+                let mc = MoveCells::new(dr, dc, cell);
+                let mut link = Link {
+                    cells: [SELF; MAX_LINKS + 1],
+                    charged: [0.0; MAX_LINKS + 1],
+                    m: 1,
+                    dist: mc.dist_m,
+                };
+                let charged = mc.charged();
+                assert!(charged.len() <= MAX_LINKS, "a move of the 5×5 ring");
+                link.m = charged.len() as u8;
+                for (i, (c, len)) in charged.into_iter().enumerate() {
+                    (link.cells[i + 1], link.charged[i + 1]) = (slot(c), len);
+                }
+                link
             }),
         }
     }
@@ -311,20 +356,22 @@ mod tests {
     use super::*;
     use crate::planners::moves::{EIGHT, RING16};
 
+    const UNIT: CellSize = CellSize { dx: 1.0, dy: 1.0 };
+
     /// The passability masks, by hand: a diagonal needs its two orthogonals
     /// (D4), `(2, 1)` the cells `(1, 0)`, `(1, 1)`, `(2, 2)` five cells (D10).
     #[test]
     fn move_masks_of_the_corner_rule_and_the_ring() {
-        let eight = MoveTable::<8>::new(&EIGHT, 10, |_, _| 1.0, false);
+        let eight = MoveTable::<8>::new(&EIGHT, 10, UNIT, false);
         // N, NE, E, SE, S, SW, W, NW: a diagonal = itself + both neighbours in the list.
         let want = [0b1, 0b111, 0b100, 0b1_1100, 0b1_0000, 0b111_0000, 0b100_0000, 0b1100_0001];
         assert_eq!(eight.need, want);
         assert_eq!(eight.offset, [-10, -9, 1, 11, 10, 9, -1, -11]);
-        let cut = MoveTable::<8>::new(&EIGHT, 10, |_, _| 1.0, true);
+        let cut = MoveTable::<8>::new(&EIGHT, 10, UNIT, true);
         assert_eq!(cut.need, std::array::from_fn(|k| 1 << k));
         let mut all = EIGHT.to_vec();
         all.extend_from_slice(&RING16);
-        let ring = MoveTable::<24>::new(&all, 10, |dr, dc| ((dr * dr + dc * dc) as f64).sqrt(), false);
+        let ring = MoveTable::<24>::new(&all, 10, UNIT, false);
         let bit = |cell| 1u32 << all.iter().position(|&m| m == cell).unwrap();
         // (2, 1) = move 15: crosses (1, 0) and (1, 1).
         assert_eq!(ring.need[15], bit((2, 1)) | bit((1, 0)) | bit((1, 1)));
@@ -369,7 +416,7 @@ mod tests {
     /// The walk back undoes each parent move: root, then east, then south-east.
     #[test]
     fn walk_back_by_parent_moves() {
-        let moves = MoveTable::<8>::new(&EIGHT, 10, |_, _| 1.0, false);
+        let moves = MoveTable::<8>::new(&EIGHT, 10, UNIT, false);
         let mut parent = vec![ROOT; 100];
         parent[23] = 2; // 22 → 23 east (+1)
         parent[34] = 3; // 23 → 34 south-east (+11)

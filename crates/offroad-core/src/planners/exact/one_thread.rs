@@ -73,7 +73,7 @@ where
         if i == t {
             break true;
         }
-        front.expand::<true>(i, gi);
+        front.expand(i, gi);
     };
     let nodes = &front.labels.nodes;
     let path = found.then(|| walk_back(&front.parent, &problem.moves, t));
@@ -92,18 +92,20 @@ where
 #[cfg(test)]
 #[allow(clippy::float_cmp)] // exact values on hand-checkable inputs
 mod tests {
-    use super::super::{MoveTable, Padded, STOP_TEST_EVERY};
+    use super::super::{Link, MoveTable, Padded, STOP_TEST_EVERY};
     use super::*;
-    use crate::grid::GridShape;
+    use crate::grid::{CellSize, GridShape};
     use crate::planners::moves::EIGHT;
     use crate::search::Limits;
+
+    const UNIT: CellSize = CellSize { dx: 1.0, dy: 1.0 };
 
     /// Pays the end cell's factor per unit of length.
     struct Dest;
     impl StepModel for Dest {
         type X = ();
-        fn step(&self, _wa: f64, wb: f64, (): (), (): (), d: f64) -> f64 {
-            wb * d
+        fn step(&self, link: &Link, at: impl Fn(u8) -> (f64, ())) -> f64 {
+            at(link.cells[usize::from(link.m)]).0 * link.dist
         }
     }
 
@@ -117,7 +119,7 @@ mod tests {
     ) -> Problem<8, Dest, impl Fn(Cell, Cell) -> f64, impl Fn(f64) -> f64> {
         Problem {
             grid,
-            moves: MoveTable::new(&EIGHT, grid.width, |dr, dc| ((dr * dr + dc * dc) as f64).sqrt(), false),
+            moves: MoveTable::new(&EIGHT, grid.width, UNIT, false),
             model: Dest,
             start,
             goal,

@@ -2,14 +2,16 @@
 //! search and both sides of the two-thread search: a [`Wavefront`] (one
 //! search from one root: its labels, parents, bucket queue and counters)
 //! pops the next open cell, closes it and relaxes its allowed moves with
-//! [`Wavefront::expand`]. The direction is a const generic: forward, a move
-//! from `i` to `j` costs `model.step(w_i, w_j, x_i, x_j, d)`; backward (a
-//! search from the goal over the reversed moves) the vehicle drives `j → i`,
-//! so it costs `model.step(w_j, w_i, x_j, x_i, d)`. Where the labels live is
+//! [`Wavefront::expand`]. The direction is in the move table: each move's
+//! [`super::Link`] lists the cells the vehicle drives through, in driving
+//! order, as slots around the expanding cell, so a forward move starts at
+//! the expanding cell and a move of the backward search (over the reversed
+//! table) ends there, and both charge what the vehicle pays driving from
+//! start to goal. Where the labels live is
 //! the [`Labels`] trait: in the nodes themselves (one thread) or in a shared
 //! array of pairs (two threads).
 
-use super::{MoveTable, Padded, StepModel, ROOT};
+use super::{MoveTable, Padded, StepModel, ROOT, SELF};
 use crate::grid::Cell;
 use crate::search::bucket::BucketQueue;
 use crate::search::Counters;
@@ -105,9 +107,9 @@ where
     /// re-opened, and counted, when rounding makes a consistent heuristic
     /// very slightly inconsistent, so the result stays exact).
     #[inline]
-    pub fn expand<const FORWARD: bool>(&mut self, i: usize, gi: f64) {
+    pub fn expand(&mut self, i: usize, gi: f64) {
         let (moves, model) = (self.moves, self.model);
-        let (wi, xi) = self.labels.node(i);
+        let me = self.labels.node(i);
         let from = self.grid.cell(i);
         // Read the neighbours once: passable end cells, then the moves whose
         // every needed cell is passable.
@@ -121,14 +123,10 @@ where
         for k in 0..N {
             allowed |= u32::from(open & moves.need[k] == moves.need[k]) << k;
         }
-        let step = |k: usize| {
-            let (wj, xj) = near[k];
-            if FORWARD {
-                model.step(wi, wj, xi, xj, moves.dist[k])
-            } else {
-                model.step(wj, wi, xj, xi, moves.dist[k])
-            }
-        };
+        // The cells of a move: the expanding cell, or a neighbour read above
+        // (every crossed cell is the end cell of another move).
+        let at = |s: u8| if s == SELF { me } else { near[usize::from(s)] };
+        let step = |k: usize| model.step(&moves.link[k], at);
         if N <= 8 {
             // Few moves, most of them allowed: relax every move without a
             // branch on the outcome (an improvement is unpredictable; a

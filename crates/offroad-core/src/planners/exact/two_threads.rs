@@ -36,7 +36,7 @@ use std::sync::atomic::{
 use std::sync::OnceLock;
 
 use super::relax::{Labels, Wavefront};
-use super::{walk_back, MoveTable, Node, Padded, Problem, StepModel};
+use super::{walk_back, Link, MoveTable, Node, Padded, Problem, StepModel, SELF};
 use crate::grid::Cell;
 use crate::planners::types::Searched;
 use crate::search::Counters;
@@ -111,7 +111,9 @@ struct Side {
 
 /// The moves of the backward search: move `k` goes from `v` to its
 /// predecessor `u = v − step_k`, allowed when the forward move `k` from `u`
-/// is (its needed cells `u + step_b`, i.e. `step_b − step_k` from `v`).
+/// is (its needed cells `u + step_b`, i.e. `step_b − step_k` from `v`), and
+/// charged what the forward move costs: its link lists the same cells, in
+/// the same driving order, as slots around `v` (`u` first, `v` itself last).
 fn reversed<const N: usize>(moves: &MoveTable<N>) -> MoveTable<N> {
     let steps: [(isize, isize); N] = std::array::from_fn(|k| (-moves.steps[k].0, -moves.steps[k].1));
     let slot = |c: (isize, isize)| steps.iter().position(|&s| s == c).expect("a symmetric move set");
@@ -126,7 +128,18 @@ fn reversed<const N: usize>(moves: &MoveTable<N>) -> MoveTable<N> {
             }
         })
     });
-    MoveTable { steps, offset: std::array::from_fn(|k| -moves.offset[k]), dist: moves.dist, need }
+    let link = std::array::from_fn(|k| {
+        let (sr, sc) = moves.steps[k];
+        let fwd = moves.link[k];
+        let mut back: Link = fwd;
+        for i in 0..=usize::from(fwd.m) {
+            let (br, bc) = if fwd.cells[i] == SELF { (0, 0) } else { moves.steps[usize::from(fwd.cells[i])] };
+            let rel = (br - sr, bc - sc);
+            back.cells[i] = if rel == (0, 0) { SELF } else { slot(rel) as u8 };
+        }
+        back
+    });
+    MoveTable { steps, offset: std::array::from_fn(|k| -moves.offset[k]), dist: moves.dist, need, link }
 }
 
 /// Everything one side reads: the problem, its moves, the shared state and
@@ -183,7 +196,7 @@ where
         }
         countdown -= 1;
         front.close(i, gi);
-        front.expand::<FORWARD>(i, gi);
+        front.expand(i, gi);
     }
     Side { parent: front.parent, counters: front.counters, best: front.labels.best }
 }
@@ -257,7 +270,11 @@ where
         for w in path.windows(2) {
             let (a, b) = (w[0], w[1]);
             let k = (0..N).find(|&k| a.wrapping_add_signed(moves.offset[k]) == b).expect("a move");
-            cost += problem.model.step(nodes[a].w, nodes[b].w, nodes[a].x, nodes[b].x, moves.dist[k]);
+            let at = |s: u8| {
+                let p = if s == SELF { a } else { a.wrapping_add_signed(moves.offset[usize::from(s)]) };
+                (nodes[p].w, nodes[p].x)
+            };
+            cost += problem.model.step(&moves.link[k], at);
         }
         (Some(path.into_iter().map(|p| grid.unpad_index(p)).collect::<Vec<_>>()), cost)
     } else {
@@ -283,18 +300,29 @@ where
 mod tests {
     use super::super::one_thread;
     use super::*;
-    use crate::grid::GridShape;
+    use crate::grid::{CellSize, GridShape};
     use crate::planners::moves::{EIGHT, RING16};
     use crate::search::Limits;
     use proptest::prelude::*;
 
-    /// An asymmetric step (climbing costs extra, descending does not), so the
-    /// backward search must really use the reversed moves.
+    const UNIT: CellSize = CellSize { dx: 1.0, dy: 1.0 };
+
+    /// An asymmetric step along the whole link (each crossed cell's factor
+    /// times its charged length; climbing between consecutive cells costs
+    /// extra, descending does not), so the backward search must really use
+    /// the reversed moves and their reversed links.
     struct Uphill;
     impl StepModel for Uphill {
         type X = f64;
-        fn step(&self, _wa: f64, wb: f64, xa: f64, xb: f64, d: f64) -> f64 {
-            d * wb + 3.0 * (xb - xa).max(0.0)
+        fn step(&self, link: &Link, at: impl Fn(u8) -> (f64, f64)) -> f64 {
+            let mut cost = 0.0;
+            let mut prev = at(link.cells[0]).1;
+            for i in 1..=usize::from(link.m) {
+                let (w, x) = at(link.cells[i]);
+                cost += link.charged[i] * w + 3.0 * (x - prev).max(0.0);
+                prev = x;
+            }
+            cost
         }
     }
 
@@ -313,7 +341,7 @@ mod tests {
         cut: bool,
     ) -> (Searched, Searched, MoveTable<N>, Padded) {
         let grid = Padded::new(shape, if N == 24 { 2 } else { 1 }).unwrap();
-        let moves = MoveTable::<N>::new(steps, grid.width, |dr, dc| ((dr * dr + dc * dc) as f64).sqrt(), cut);
+        let moves = MoveTable::<N>::new(steps, grid.width, UNIT, cut);
         let build = || {
             grid.nodes(0.0, |i| {
                 let (blocked, w, x) = cells[i];
@@ -429,7 +457,7 @@ mod tests {
     /// to `u = v − (−1, 1)` needs `u` and the two cells beside the diagonal.
     #[test]
     fn reversed_masks() {
-        let eight = MoveTable::<8>::new(&EIGHT, 10, |_, _| 1.0, false);
+        let eight = MoveTable::<8>::new(&EIGHT, 10, UNIT, false);
         let back = reversed(&eight);
         assert_eq!(back.steps[1], (1, -1));
         assert_eq!(back.offset, [10, 9, -1, -11, -10, -9, 1, 11]);
