@@ -97,6 +97,7 @@ __all__ = [
     "core_defaults_debug",
     "evaluate_cells",
     "evaluate_points",
+    "inflated_mask",
     "parse_asc",
     "plan",
     "plan_on_costmap",
@@ -146,7 +147,9 @@ def plan(
     start: tuple[int, int],
     goal: tuple[int, int],
     options: Any,
+    vehicle: Any = ...,
 ) -> RawPlan: ...
+def inflated_mask(terrain: Any, vehicle: Any) -> npt.NDArray[np.bool_]: ...
 def plan_on_costmap(
     cost: npt.NDArray[np.float64],
     start: tuple[int, int],

@@ -52,6 +52,11 @@ class PlanOptions:
     search from both ends on two threads on rasters of at least 2^18 cells
     (about 1.6-2x faster on 2 cores): the same exact cost, but node counts and, on
     exact ties, the path may vary from run to run, so it is off by default.
+    `inflate_by_vehicle=True` makes every planner treat as impassable each cell
+    whose centre lies closer than the vehicle's footprint clearance
+    (`Vehicle.required_clearance_m`) to an impassable cell's edge
+    (`inflated_mask`), so the route keeps the clearance the smoother checks
+    (docs/planners.md); off by default and in the paper scenarios.
     """
 
     planner: PlannerName = "ta-bvns"
@@ -70,6 +75,7 @@ class PlanOptions:
     record_closed: bool = True
     optimal_neighbourhood: int = 24
     parallel: bool = False
+    inflate_by_vehicle: bool = False
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -212,7 +218,7 @@ def plan(
     vehicle = Vehicle() if vehicle is None else vehicle
     opts = options_from(planner, vehicle, overrides, base=options)
     t = terrain
-    raw = _core.plan(t, _cell("start", start), _cell("goal", goal), opts)
+    raw = _core.plan(t, _cell("start", start), _cell("goal", goal), opts, vehicle)
     cells = raw["cells"]
     result = _result(raw, opts, t.dem.cell_to_xy(cells), path_length_m(cells, t.cell_size_m))
     result.times_ms["search"] = result.search_time_ms
@@ -224,6 +230,22 @@ def plan(
         result.times_ms["filter"] = sp.filter_time_ms
         result.times_ms["smooth"] = sp.smooth_time_ms
     return result
+
+
+def inflated_mask(terrain: Terrain, vehicle: Vehicle | None = None) -> np.ndarray:
+    """The impassable mask every planner searches with `inflate_by_vehicle=True`:
+    the terrain's impassable cells and each cell whose centre lies closer than
+    `vehicle.required_clearance_m` (width_m / 2 + safety_distance_m) to an
+    impassable cell's square, in metres (non-square cells included).
+
+    >>> import offroad
+    >>> sc = offroad.scenarios.paper(50)
+    >>> m = inflated_mask(sc.terrain, offroad.Vehicle(width_m=1.0))
+    >>> bool((m >= sc.terrain.impassable).all())
+    True
+    """
+    vehicle = Vehicle() if vehicle is None else vehicle
+    return _core.inflated_mask(terrain, vehicle)
 
 
 def _result(

@@ -11,6 +11,7 @@ True
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal, get_args
 
@@ -29,11 +30,28 @@ SmootherName = Literal["bezier", "g2"]
 SMOOTHERS: tuple[SmootherName, ...] = get_args(SmootherName)
 
 
+#: The default of the deprecated `clearance_cells` (0.1 had it; it has no effect).
+_CLEARANCE_CELLS = 1.0
+
+
+def _warn_clearance_cells(owner: str, value: float) -> None:
+    if value != _CLEARANCE_CELLS:
+        warnings.warn(
+            f"{owner}.clearance_cells is deprecated and has no effect: the clearance is the "
+            "vehicle's footprint, Vehicle.width_m / 2 + Vehicle.safety_distance_m metres "
+            "from the edges of impassable cells",
+            DeprecationWarning,
+            stacklevel=4,
+        )
+
+
 @dataclass(frozen=True)
 class FilterParams:
-    """Node filtering (D11): clearance in cells, cost ratio, an optional extra hard
-    turn limit in degrees (None = off; the turn test itself is kinematic, see
-    docs/smoothing.md) and the sampling step of the cost integral."""
+    """Node filtering (D11): cost ratio, an optional extra hard turn limit in degrees
+    (None = off; the turn test itself is kinematic, see docs/smoothing.md) and the
+    sampling step of the cost integral. The clearance of test 2 is the vehicle's
+    footprint (`Vehicle.required_clearance_m`); `clearance_cells` is deprecated and
+    has no effect (a non-default value warns)."""
 
     clearance_cells: float = 1.0
     cost_ratio_max: float = 1.5
@@ -42,13 +60,16 @@ class FilterParams:
 
     def __post_init__(self) -> None:
         _core.validate_filter_params(self)
+        _warn_clearance_cells("FilterParams", self.clearance_cells)
 
 
 @dataclass(frozen=True)
 class SmoothParams:
     """Smoothing (D12): sample spacing, the schedule of α0 = β0 (start, step, minimum),
-    clearance in cells, the allowed cost ratio against the polyline, the first G2 blend's
-    curvature fraction, and whether to repair corners no smoother could blend."""
+    the allowed cost ratio against the polyline, the first G2 blend's curvature
+    fraction, and whether to repair corners no smoother could blend. Every sample
+    keeps the vehicle's footprint clearance (`Vehicle.required_clearance_m`);
+    `clearance_cells` is deprecated and has no effect (a non-default value warns)."""
 
     sample_spacing_m: float = 0.1
     alpha_start: float = 0.4
@@ -61,6 +82,7 @@ class SmoothParams:
 
     def __post_init__(self) -> None:
         _core.validate_smooth_params(self)
+        _warn_clearance_cells("SmoothParams", self.clearance_cells)
 
 
 @dataclass(frozen=True)

@@ -35,6 +35,34 @@ pub enum OffroadError {
     /// The goal cell is impassable.
     #[error("goal {0:?} is on an impassable cell")]
     GoalBlocked(Cell),
+    /// With `inflate_by_vehicle`: the start cell's centre lies closer to an
+    /// impassable cell than the vehicle's footprint clearance.
+    #[error(
+        "start {cell:?} is {clearance_m:.3} m from an impassable cell, inside the vehicle's footprint \
+         (width_m/2 + safety_distance_m = {required_m} m, inflate_by_vehicle)"
+    )]
+    StartInFootprint {
+        /// The start cell.
+        cell: Cell,
+        /// Distance from its centre to the nearest impassable cell's square, metres.
+        clearance_m: f64,
+        /// The vehicle's footprint clearance, metres.
+        required_m: f64,
+    },
+    /// With `inflate_by_vehicle`: the goal cell's centre lies closer to an
+    /// impassable cell than the vehicle's footprint clearance.
+    #[error(
+        "goal {cell:?} is {clearance_m:.3} m from an impassable cell, inside the vehicle's footprint \
+         (width_m/2 + safety_distance_m = {required_m} m, inflate_by_vehicle)"
+    )]
+    GoalInFootprint {
+        /// The goal cell.
+        cell: Cell,
+        /// Distance from its centre to the nearest impassable cell's square, metres.
+        clearance_m: f64,
+        /// The vehicle's footprint clearance, metres.
+        required_m: f64,
+    },
     /// The search exhausted every reachable cell without reaching the goal.
     #[error("no path from {0:?} to {1:?}: the search exhausted every reachable cell")]
     NoPath(Cell, Cell),

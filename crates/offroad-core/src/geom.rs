@@ -1,7 +1,7 @@
 //! Geometry of the raster in the local metric frame of D1 (origin 0), beside
 //! [`crate::grid`]: cell centres, the cell under a point, bilinear elevation,
 //! and the collision geometry of a segment (the supercover of the cells it
-//! crosses, clearance to impassable cell centres). Smoothing, the corner
+//! crosses; the clearance to impassable cells' edges is [`crate::clearance`]). Smoothing, the corner
 //! repair, the cost model and the metrics all read the map through these.
 //!
 //! Frame: the centre of cell `(r, c)` is `x = (c + 0.5)·dx`, `y = −(r + 0.5)·dy`
@@ -146,38 +146,6 @@ pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     ((p.0 - qx).powi(2) + (p.1 - qy).powi(2)).sqrt()
 }
 
-/// True when no impassable cell centre lies strictly closer than
-/// `clearance_m` to the segment `a → b` (D11 test 2; a centre at exactly the
-/// clearance passes, so a path along a wall of a one-cell corridor is clear).
-/// Only the cells whose centres can be that close are visited.
-pub(crate) fn segment_clear(view: &TerrainView<'_>, a: Point, b: Point, clearance_m: f64) -> bool {
-    if clearance_m <= 0.0 {
-        return true;
-    }
-    let (ua, ub) = (to_units(view, a), to_units(view, b));
-    let (ru, rv) = (clearance_m / view.cell.dx, clearance_m / view.cell.dy);
-    let (umin, umax) = (ua.0.min(ub.0), ua.0.max(ub.0));
-    let c_first = ((umin - ru - 0.5).floor() as isize).max(0);
-    let c_last = ((umax + ru - 0.5).ceil() as isize).min(view.shape.cols as isize - 1);
-    for c in c_first..=c_last {
-        let uc = c as f64 + 0.5;
-        let Some((vlo, vhi)) = v_range(ua, ub, uc - ru, uc + ru) else {
-            continue;
-        };
-        let r_first = ((vlo - rv - 0.5).floor() as isize).max(0);
-        let r_last = ((vhi + rv - 0.5).ceil() as isize).min(view.shape.rows as isize - 1);
-        for r in r_first..=r_last {
-            let cell = (r as usize, c as usize);
-            if view.impassable[view.shape.idx(cell)]
-                && point_segment_distance(cell_center(cell, view.cell), a, b) < clearance_m - 1e-9
-            {
-                return false;
-            }
-        }
-    }
-    true
-}
-
 /// Distance in metres from `p` to the closed square of `cell` (0 inside it).
 pub(crate) fn distance_to_cell(p: Point, cell: Cell, cell_size: CellSize) -> f64 {
     let c = cell_center(cell, cell_size);
@@ -189,31 +157,6 @@ pub(crate) fn distance_to_cell(p: Point, cell: Cell, cell_size: CellSize) -> f64
 /// True when the point lies on a passable cell of the map (no collision).
 pub(crate) fn point_passable(view: &TerrainView<'_>, p: Point) -> bool {
     index_at(view, p).is_some_and(|i| view.passable(i))
-}
-
-/// Distance from `p` to the nearest impassable cell centre within `radius_m`,
-/// or `None` when there is none that close.
-pub(crate) fn nearest_blocked_centre(view: &TerrainView<'_>, p: Point, radius_m: f64) -> Option<f64> {
-    let (u, v) = to_units(view, p);
-    let (ru, rv) = (radius_m / view.cell.dx, radius_m / view.cell.dy);
-    let c_first = ((u - ru - 0.5).floor() as isize).max(0);
-    let c_last = ((u + ru - 0.5).ceil() as isize).min(view.shape.cols as isize - 1);
-    let r_first = ((v - rv - 0.5).floor() as isize).max(0);
-    let r_last = ((v + rv - 0.5).ceil() as isize).min(view.shape.rows as isize - 1);
-    let mut best: Option<f64> = None;
-    for r in r_first..=r_last {
-        for c in c_first..=c_last {
-            let cell = (r as usize, c as usize);
-            if view.impassable[view.shape.idx(cell)] {
-                let q = cell_center(cell, view.cell);
-                let d = ((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt();
-                if d <= radius_m && best.is_none_or(|b| d < b) {
-                    best = Some(d);
-                }
-            }
-        }
-    }
-    best
 }
 
 #[cfg(test)]
@@ -254,7 +197,7 @@ mod tests {
     }
 
     #[test]
-    fn supercover_and_clearance_match_brute_force() {
+    fn supercover_matches_brute_force() {
         let shape = GridShape::new(9, 9);
         let cs = CellSize::square(1.0).unwrap();
         let z = vec![0.0; 81];
@@ -267,11 +210,6 @@ mod tests {
             let (a, b) = (cell_center(pick(&mut rng), cs), cell_center(pick(&mut rng), cs));
             let hit = (0..81).any(|i| blocked[i] && touches(a, b, i / 9, i % 9));
             assert_eq!(segment_passable(&view, a, b), !hit, "{a:?} -> {b:?}");
-            let clr = 0.5 + rng.next_f64();
-            let near = (0..81).any(|i| {
-                blocked[i] && point_segment_distance(cell_center((i / 9, i % 9), cs), a, b) < clr - 1e-9
-            });
-            assert_eq!(segment_clear(&view, a, b, clr), !near);
         }
     }
 

@@ -14,6 +14,8 @@
 //!   frame, cell centres, bilinear elevation and segment collision geometry;
 //! - [`terrain`]: slope (D2), surface (D3), undulation (D5), potential (D6),
 //!   and the borrowed [`TerrainView`] every later stage reads;
+//! - [`clearance`]: the vehicle's footprint, distances to impassable cells'
+//!   edges (feasibility, `min_clearance_m`, hazard inflation);
 //! - [`cost`]: the D4 cost of a move (per-metre cost, climb, risk), used by
 //!   every planner, the smoothers and the metrics;
 //! - [`search`]: the generic best-first search and the paper's alternating
@@ -26,6 +28,7 @@
 //! This crate has no Python, no I/O and prints nothing.
 
 pub mod asc;
+pub mod clearance;
 pub mod cost;
 pub mod error;
 pub mod geom;

@@ -254,7 +254,8 @@ proptest! {
         };
         let vehicle = Vehicle::default();
         let blocked: Vec<Cell> = (0..t.shape.len()).filter(|&i| t.impassable[i]).map(|i| t.shape.cell(i)).collect();
-        let clearance = dx.max(dy);
+        // The footprint: width/2 from every impassable cell's square (issue #10 item 6).
+        let clearance = vehicle.required_clearance_m();
         for smoother in [Smoother::Bezier, Smoother::G2] {
             let sp = smooth_path(&t.view(), &r.cells, &vehicle, smoother, &FilterParams::default(), &SmoothParams::default()).unwrap();
             prop_assert_eq!(sp.feasible, sp.violations.is_empty());
@@ -269,7 +270,9 @@ proptest! {
                 prop_assert!(!t.impassable[t.shape.idx((r as usize, c as usize))], "sample {k} on a blocked cell");
                 for &(br, bc) in &blocked {
                     let (cx, cy) = ((bc as f64 + 0.5) * dx, -(br as f64 + 0.5) * dy);
-                    prop_assert!((sp.x[k] - cx).hypot(sp.y[k] - cy) >= clearance - 1e-9, "sample {k} too close");
+                    let ex = ((sp.x[k] - cx).abs() - 0.5 * dx).max(0.0);
+                    let ey = ((sp.y[k] - cy).abs() - 0.5 * dy).max(0.0);
+                    prop_assert!(ex.hypot(ey) >= clearance - 1e-9, "sample {k} too close");
                 }
                 if k > 0 {
                     prop_assert!((sp.x[k] - sp.x[k - 1]).hypot(sp.y[k] - sp.y[k - 1]) <= 0.1 + 1e-9);

@@ -34,6 +34,13 @@ fn polyline(points: &[Cell]) -> Vec<Cell> {
     p
 }
 
+/// A vehicle 1 m wide: its footprint clearance, 0.5 m from impassable
+/// cells' edges, lets a path run along the centres of the cells beside a wall
+/// of 1 m cells (exactly 0.5 m away).
+fn narrow() -> Vehicle {
+    Vehicle { width_m: 1.0, ..Vehicle::default() }
+}
+
 fn no_turn_limit() -> FilterParams {
     FilterParams { max_turn_deg: Some(180.0), ..FilterParams::default() }
 }
@@ -147,7 +154,7 @@ fn cell_centre_and_point_to_cell_agree() {
 #[test]
 fn filtering_straightens_open_paths_and_keeps_forced_corners() {
     let map = Map::open(20, 20);
-    let v = Vehicle::default();
+    let v = narrow();
     let line: Vec<Cell> = (2..15).map(|c| (3, c)).collect();
     assert_eq!(filter_nodes(&map.view(), &line, &v, &FilterParams::default()).unwrap(), vec![0, 12]);
     // A staircase (2, 2) → (8, 14) in open space is one straight key segment.
@@ -188,13 +195,21 @@ fn filtering_respects_cost_and_clearance() {
     let path = polyline(&[(3, 1), (3, 10), (5, 12), (5, 18)]);
     let keys = filter_nodes(&map.view(), &path, &v, &no_turn_limit()).unwrap();
     assert_eq!(path[keys[1]], (3, 10), "the cheap row is kept");
-    // An obstacle centre exactly one cell from the segment passes; closer fails.
+    // The footprint: an impassable cell's edge exactly width/2 + safety
+    // distance from the segment passes; closer fails.
     let mut map = Map::open(10, 20);
     map.block(4, 8);
     let line: Vec<Cell> = (1..15).map(|c| (3, c)).collect();
-    assert_eq!(filter_nodes(&map.view(), &line, &v, &FilterParams::default()).unwrap(), vec![0, 13]);
-    let wide = FilterParams { clearance_cells: 1.5, ..FilterParams::default() };
-    assert!(filter_nodes(&map.view(), &line, &v, &wide).unwrap().len() > 2);
+    let fp = FilterParams::default();
+    assert_eq!(filter_nodes(&map.view(), &line, &narrow(), &fp).unwrap(), vec![0, 13]);
+    let wide = Vehicle { width_m: 1.2, ..Vehicle::default() };
+    assert!(filter_nodes(&map.view(), &line, &wide, &fp).unwrap().len() > 2);
+    let margin = Vehicle { safety_distance_m: 0.1, ..narrow() };
+    assert!(filter_nodes(&map.view(), &line, &margin, &fp).unwrap().len() > 2);
+    // The deprecated clearance_cells has no effect: the footprint is the rule.
+    #[allow(deprecated)]
+    let cells = FilterParams { clearance_cells: 3.0, ..FilterParams::default() };
+    assert_eq!(filter_nodes(&map.view(), &line, &narrow(), &cells).unwrap(), vec![0, 13]);
 }
 
 /// A random map and an 8-connected shortest path (no corner cutting).
@@ -351,7 +366,7 @@ fn a_wall_forced_corner_through_the_whole_pipeline() {
         map.block(6, c);
     }
     let path = polyline(&[(5, 5), (5, 60), (65, 60)]);
-    let (v, sp) = (Vehicle::default(), SmoothParams::default());
+    let (v, sp) = (narrow(), SmoothParams::default());
     // Paper cubic bulges outward, away from the wall: feasible.
     let r = smooth_path(&map.view(), &path, &v, Smoother::Bezier, &no_turn_limit(), &sp).unwrap();
     assert_eq!(r.key_cells, vec![(5, 5), (5, 60), (65, 60)]);
@@ -367,20 +382,29 @@ fn a_wall_forced_corner_through_the_whole_pipeline() {
     assert!(r.feasible);
 }
 
-/// Brute force: distance from `p` to every impassable cell centre.
-fn brute_clearance(map: &Map, p: (f64, f64)) -> f64 {
-    (0..map.shape.len())
-        .filter(|&i| map.blocked[i])
-        .map(|i| {
-            let q = cell_center(map.shape.cell(i), map.cell);
-            (p.0 - q.0).hypot(p.1 - q.1)
-        })
-        .fold(f64::INFINITY, f64::min)
+/// Brute force: distance from the segment `a → b`, sampled at 1 mm, to the
+/// squares of the impassable cells (a point's distance to a square is the
+/// length of its excess over the square's half sides).
+fn brute_clearance(map: &Map, a: (f64, f64), b: (f64, f64)) -> f64 {
+    let n = (((b.0 - a.0).hypot(b.1 - a.1) / 1e-3).ceil() as usize).max(1);
+    let mut best = f64::INFINITY;
+    for i in (0..map.shape.len()).filter(|&i| map.blocked[i]) {
+        let q = cell_center(map.shape.cell(i), map.cell);
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            let p = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+            let ex = ((p.0 - q.0).abs() - 0.5 * map.cell.dx).max(0.0);
+            let ey = ((p.1 - q.1).abs() - 0.5 * map.cell.dy).max(0.0);
+            best = best.min(ex.hypot(ey));
+        }
+    }
+    best
 }
 
 #[test]
 fn on_random_maps_the_verdict_matches_a_brute_force_check() {
-    let v = Vehicle::default();
+    let v = narrow();
+    let need = v.required_clearance_m();
     let sp = SmoothParams { sample_spacing_m: 0.25, ..SmoothParams::default() };
     let mut feasible = 0;
     for seed in 0..30 {
@@ -390,17 +414,21 @@ fn on_random_maps_the_verdict_matches_a_brute_force_check() {
             assert_well_formed(&map, &r, path[0], *path.last().unwrap(), 0.25);
             for i in 0..r.x.len() {
                 let p = (r.x[i], r.y[i]);
+                let q = if i == 0 { p } else { (r.x[i - 1], r.y[i - 1]) };
                 let cell = point_to_cell(p.0, p.1, &map.view());
                 let collides = cell.is_none_or(|c| map.blocked[map.shape.idx(c)]);
                 let listed = |k| r.violations.iter().any(|x| x.sample == i && x.kind == k);
                 assert_eq!(collides, listed(ViolationKind::Collision), "seed {seed} sample {i}");
-                if !collides {
-                    assert_eq!(brute_clearance(&map, p) < 1.0 - 1e-9, listed(ViolationKind::Clearance));
+                // The segment from the previous sample keeps the footprint
+                // clearance (1 mm of sampling error, so not within 1 mm of it).
+                let d = brute_clearance(&map, q, p);
+                if !collides && (d - need).abs() > 1e-3 {
+                    assert_eq!(d < need, listed(ViolationKind::Clearance), "seed {seed} sample {i}: {d}");
                 }
                 let steep = r.curvature[i].abs() > v.max_curvature_per_m * (1.0 + 1e-9);
                 assert_eq!(steep, listed(ViolationKind::Curvature));
                 if r.feasible {
-                    assert!(!collides && brute_clearance(&map, p) >= 1.0 - 1e-9 && !steep);
+                    assert!(!collides && d >= need - 1e-3 && !steep);
                 }
             }
             feasible += usize::from(r.feasible);
@@ -461,16 +489,24 @@ fn bezier_lowers_alpha_until_the_clearance_check_passes() {
 
 #[test]
 fn g2_shrinks_the_blend_when_it_cuts_too_close_to_an_obstacle() {
-    // The first blend is sized for κ_max/2; its apex lies e·sin ψ = 6.79 m
-    // inside the corner, 0.28 m from the obstacle centre (10, 55) at 7.07 m.
+    // The first blend is sized for κ_max/2; its apex lies 6.79 m from the
+    // corner (60.5, −5.5) along the bisector, one shrink (× 0.8) 5.43 m. The
+    // obstacle (11, 54) has its nearest corner (55, −11) on the bisector,
+    // 7.78 m from the corner: 0.99 m from the first apex, 2.35 m from the
+    // second. A 2.4 m vehicle needs 1.2 m: one shrink.
     let keys = [(5, 5), (5, 60), (65, 60)];
-    let (v, sp) = (Vehicle::default(), SmoothParams::default());
+    let (v, sp) = (Vehicle { width_m: 2.4, ..Vehicle::default() }, SmoothParams::default());
     let open = Map::open(70, 85);
     let r = smooth_keys(&open.view(), &keys, &v, Smoother::G2, &sp).unwrap();
     assert!(r.feasible && (max_abs_kappa(&r) - 0.075).abs() < 1e-9, "{}", max_abs_kappa(&r));
     let mut map = Map::open(70, 85);
-    map.block(10, 55);
+    map.block(11, 54);
     let r = smooth_keys(&map.view(), &keys, &v, Smoother::G2, &sp).unwrap();
-    // One shrink step (× 0.8) suffices: the peak curvature grows by 1/0.8.
+    // One shrink step suffices: the peak curvature grows by 1/0.8.
     assert!(r.feasible && (max_abs_kappa(&r) - 0.075 / 0.8).abs() < 1e-9, "{}", max_abs_kappa(&r));
+    // A 2.5 m clearance (width 5 m) is broken by the second blend too; the
+    // third, 4.34 m deep, keeps 3.44 m.
+    let wide = Vehicle { width_m: 5.0, ..Vehicle::default() };
+    let r = smooth_keys(&map.view(), &keys, &wide, Smoother::G2, &sp).unwrap();
+    assert!(r.feasible && (max_abs_kappa(&r) - 0.075 / 0.64).abs() < 1e-9, "{}", max_abs_kappa(&r));
 }

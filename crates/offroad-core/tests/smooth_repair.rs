@@ -196,7 +196,8 @@ fn random_case(seed: u64) -> Option<(Map, Vec<Cell>)> {
 
 #[test]
 fn on_random_maps_the_repair_keeps_segments_free_and_never_hurts() {
-    let v = Vehicle::default();
+    // 1 m wide (0.5 m from impassable edges): the BFS paths run beside obstacles.
+    let v = Vehicle { width_m: 1.0, ..Vehicle::default() };
     let f = FilterParams::default();
     let on = SmoothParams { sample_spacing_m: 0.25, ..SmoothParams::default() };
     let off = SmoothParams { repair_corners: false, ..on.clone() };

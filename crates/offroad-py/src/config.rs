@@ -121,10 +121,13 @@ pub fn plan_options(obj: &Bound<'_, PyAny>) -> PyResult<PlanOptions> {
         record_closed: param(obj, "record_closed")?,
         optimal_neighbourhood: optimal_neighbourhood(obj)?,
         parallel: param(obj, "parallel")?,
+        inflate_by_vehicle: param(obj, "inflate_by_vehicle")?,
     })
 }
 
-/// Reads an `offroad.FilterParams`.
+/// Reads an `offroad.FilterParams` (the deprecated `clearance_cells` too: it
+/// is still accepted and validated).
+#[allow(deprecated)]
 pub fn filter_params(obj: &Bound<'_, PyAny>) -> PyResult<FilterParams> {
     Ok(FilterParams {
         clearance_cells: param(obj, "clearance_cells")?,
@@ -134,7 +137,8 @@ pub fn filter_params(obj: &Bound<'_, PyAny>) -> PyResult<FilterParams> {
     })
 }
 
-/// Reads an `offroad.SmoothParams`.
+/// Reads an `offroad.SmoothParams` (the deprecated `clearance_cells` too).
+#[allow(deprecated)]
 pub fn smooth_params(obj: &Bound<'_, PyAny>) -> PyResult<SmoothParams> {
     Ok(SmoothParams {
         sample_spacing_m: param(obj, "sample_spacing_m")?,

@@ -31,6 +31,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(terrain::build_terrain, m)?)?;
     m.add_function(wrap_pyfunction!(terrain::terrain_bytes_estimate, m)?)?;
     m.add_function(wrap_pyfunction!(planning::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(planning::inflated_mask, m)?)?;
     m.add_function(wrap_pyfunction!(planning::plan_on_costmap, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::smooth_path, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::evaluate_cells, m)?)?;

@@ -8,9 +8,10 @@ use offroad_core::planners::{self, PlanResult};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::config::{cell_size, plan_options};
+use crate::config::{cell_size, plan_options, vehicle as read_vehicle};
 use crate::errors::{guard, GoalOutsideMapError, InvalidInputError, StartOutsideMapError};
-use crate::view::{cells_array, shape_of, slice2, Layers};
+use crate::view::{cells_array, shape_of, slice2, to_2d, Layers};
+use offroad_core::params::Vehicle;
 
 fn cell_arg(what: &str, c: (i64, i64), shape: GridShape) -> PyResult<Cell> {
     let inside = |v: i64, n: usize| usize::try_from(v).ok().filter(|&u| u < n);
@@ -50,23 +51,46 @@ fn result_dict(py: Python<'_>, r: PlanResult, shape: GridShape) -> PyResult<Boun
     Ok(d)
 }
 
-/// Plans on the terrain layers. Returns a dict (see `offroad.planning`).
+/// Plans on the terrain layers for `vehicle` (`None`: the default vehicle;
+/// it matters with `inflate_by_vehicle`). Returns a dict (see `offroad.planning`).
 #[pyfunction]
-#[pyo3(signature = (terrain, start, goal, options))]
+#[pyo3(signature = (terrain, start, goal, options, vehicle=None))]
 pub fn plan<'py>(
     py: Python<'py>,
     terrain: &Bound<'py, PyAny>,
     start: (i64, i64),
     goal: (i64, i64),
     options: &Bound<'py, PyAny>,
+    vehicle: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let opts = plan_options(options)?;
+    let vehicle = vehicle.map(read_vehicle).transpose()?.unwrap_or_default();
     let layers = Layers::from_terrain(terrain)?;
     let view = layers.view()?;
     let shape = view.shape;
     let (start, goal) = (cell_arg("start", start, shape)?, cell_arg("goal", goal, shape)?);
-    let r = py.detach(|| guard(|| planners::plan(&view, start, goal, &opts)))?;
+    let r = py.detach(|| guard(|| planners::plan_for_vehicle(&view, start, goal, &opts, &vehicle)))?;
     result_dict(py, r, shape)
+}
+
+/// The impassable mask the planners search with `inflate_by_vehicle` for
+/// `vehicle` (rows × cols booleans).
+#[pyfunction]
+pub fn inflated_mask<'py>(
+    py: Python<'py>,
+    terrain: &Bound<'py, PyAny>,
+    vehicle: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let vehicle: Vehicle = read_vehicle(vehicle)?;
+    let layers = Layers::from_terrain(terrain)?;
+    let view = layers.view()?;
+    let mask = py.detach(|| {
+        guard(|| {
+            vehicle.validate()?;
+            Ok(planners::inflated_mask(&view, vehicle.required_clearance_m()))
+        })
+    })?;
+    to_2d(py, mask, view.shape)
 }
 
 /// Exact search on a user's cost raster of cells `cell_size_m = (dx, dy)`

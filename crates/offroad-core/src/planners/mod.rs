@@ -7,6 +7,7 @@
 //! - `types`: [`PlannerKind`], [`PlanOptions`], [`OptimalNeighbourhood`],
 //!   [`PlanResult`] and the search outcome every planner returns;
 //! - `checks`: endpoint and layer checks run before any search;
+//! - `footprint`: the hazard inflation of `inflate_by_vehicle` ([`inflated_mask`]);
 //! - [`moves`]: the move sets, crossed cells and D10 extras;
 //! - `baselines`: `astar-2d`, `astar-3d` on the generic search;
 //! - `ta`: `ta-astar` / `ta-bvns` (D7–D10);
@@ -19,6 +20,7 @@ mod baselines;
 mod checks;
 mod costmap;
 mod exact;
+mod footprint;
 pub mod moves;
 mod optimal;
 mod ta;
@@ -26,11 +28,13 @@ mod types;
 
 use std::time::Instant;
 
+pub use footprint::inflated_mask;
 pub use types::{validate_options, OptimalNeighbourhood, PlanOptions, PlanResult, PlannerKind};
 
 use crate::cost::path_costs;
-use crate::error::Result;
+use crate::error::{bad_param, Result};
 use crate::grid::{Cell, CellSize, GridShape};
+use crate::params::Vehicle;
 use crate::terrain::TerrainView;
 use types::Searched;
 
@@ -65,8 +69,63 @@ use types::Searched;
 /// `StartOutsideMap` / `GoalOutsideMap`, `StartBlocked` / `GoalBlocked`,
 /// `NoPath`, `Timeout` (a limit hit first), `InvalidParameter` (bad options),
 /// `InvalidInput` (a layer of the wrong length, or a passable cell with a
-/// non-finite or negative layer value).
+/// non-finite or negative layer value); with `inflate_by_vehicle` (the
+/// default [`Vehicle`]) as [`plan_for_vehicle`].
 pub fn plan(view: &TerrainView<'_>, start: Cell, goal: Cell, opts: &PlanOptions) -> Result<PlanResult> {
+    plan_for_vehicle(view, start, goal, opts, &Vehicle::default())
+}
+
+/// [`plan`] for `vehicle`: with `opts.inflate_by_vehicle`, every planner
+/// searches the map with each cell whose centre lies closer than
+/// `vehicle.required_clearance_m()` to an impassable cell's edge treated as
+/// impassable ([`inflated_mask`]); without it, exactly [`plan`].
+///
+/// ```
+/// use offroad_core::planners::{plan_for_vehicle, PlanOptions, PlannerKind};
+/// use offroad_core::{CellSize, GridShape, TerrainView, Vehicle, OffroadError};
+/// // A 5×9 open map with a wall across row 2 except a gap at column 4.
+/// let (zero, one) = (vec![0.0; 45], vec![1.0; 45]);
+/// let blocked: Vec<bool> = (0..45).map(|i| i / 9 == 2 && i % 9 != 4).collect();
+/// let view = TerrainView {
+///     shape: GridShape::new(5, 9),
+///     cell: CellSize::square(1.0).unwrap(),
+///     elevation: &zero, theta: &zero, impassable: &blocked,
+///     surface_cost: &one, slope_penalty: &zero, potential: &zero,
+/// };
+/// let opts = PlanOptions { planner: PlannerKind::Optimal, ..PlanOptions::default() };
+/// let narrow = Vehicle { width_m: 1.0, ..Vehicle::default() };
+/// assert!(plan_for_vehicle(&view, (0, 4), (4, 4), &opts, &narrow).is_ok());
+/// // Inflated by a 1 m half width the one-cell gap closes.
+/// let inflate = PlanOptions { inflate_by_vehicle: true, ..opts };
+/// assert!(plan_for_vehicle(&view, (0, 4), (4, 4), &inflate, &narrow).is_ok());
+/// let e = plan_for_vehicle(&view, (0, 4), (4, 4), &inflate, &Vehicle::default()).unwrap_err();
+/// assert!(matches!(e, OffroadError::NoPath(..)));
+/// ```
+///
+/// # Errors
+/// As [`plan`]; `InvalidParameter` for a bad vehicle; with
+/// `inflate_by_vehicle`, `StartInFootprint` / `GoalInFootprint` for a
+/// passable start or goal inside the footprint of an impassable cell.
+pub fn plan_for_vehicle(
+    view: &TerrainView<'_>,
+    start: Cell,
+    goal: Cell,
+    opts: &PlanOptions,
+    vehicle: &Vehicle,
+) -> Result<PlanResult> {
+    vehicle.validate()?;
+    if !opts.inflate_by_vehicle {
+        return search(view, start, goal, opts);
+    }
+    validate_options(opts)?;
+    view.validate()?;
+    checks::check_endpoints(view.shape, start, goal, |i| view.impassable[i])?;
+    let mask = footprint::inflate_for(view, vehicle, start, goal)?;
+    search(&TerrainView { impassable: &mask, ..*view }, start, goal, opts)
+}
+
+/// The search of [`plan`] on the view as given.
+fn search(view: &TerrainView<'_>, start: Cell, goal: Cell, opts: &PlanOptions) -> Result<PlanResult> {
     validate_options(opts)?;
     view.validate()?;
     let shape = view.shape;
@@ -124,7 +183,9 @@ pub fn plan(view: &TerrainView<'_>, start: Cell, goal: Cell, opts: &PlanOptions)
 /// ```
 ///
 /// # Errors
-/// As [`plan`]; `InvalidInput` for a negative cost or a wrong length.
+/// As [`plan`]; `InvalidInput` for a negative cost or a wrong length;
+/// `InvalidParameter` for `inflate_by_vehicle` (a cost raster has no vehicle
+/// and no impassable layer to inflate: block the cells in `cost` instead).
 pub fn plan_on_costmap(
     cost: &[f64],
     shape: GridShape,
@@ -134,5 +195,10 @@ pub fn plan_on_costmap(
     corner_cutting: bool,
     opts: &PlanOptions,
 ) -> Result<PlanResult> {
+    if opts.inflate_by_vehicle {
+        return Err(bad_param(
+            "inflate_by_vehicle is for plan on a terrain; plan_on_costmap has no vehicle: block the cells in cost",
+        ));
+    }
     costmap::run(cost, shape, (start, goal), cell, corner_cutting, opts)
 }

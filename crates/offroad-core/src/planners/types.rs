@@ -155,6 +155,12 @@ pub struct PlanOptions {
     /// and, on exact ties, the path may differ from run to run; off by
     /// default, so identical inputs give bit-identical results.
     pub parallel: bool,
+    /// Treat as impassable, for every planner, each cell whose centre lies
+    /// closer than the vehicle's footprint clearance (`width_m/2 +
+    /// safety_distance_m`) to an impassable cell's edge
+    /// ([`super::inflated_mask`]), so the path keeps the clearance the
+    /// smoother checks. Off by default (and in the paper scenarios).
+    pub inflate_by_vehicle: bool,
 }
 
 impl Default for PlanOptions {
@@ -176,6 +182,7 @@ impl Default for PlanOptions {
             record_closed: true,
             optimal_neighbourhood: OptimalNeighbourhood::TwentyFour,
             parallel: false,
+            inflate_by_vehicle: false,
         }
     }
 }

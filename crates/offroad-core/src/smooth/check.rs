@@ -1,11 +1,14 @@
 //! Feasibility checks of smoothed samples (D12, task item 3): curvature, cell
-//! passability, clearance to impassable cell centres, and terrain cost per
-//! metre against the polyline a piece replaces. The same predicates decide
+//! passability, the vehicle's footprint clearance (`width_m/2 +
+//! safety_distance_m` from the edges of every impassable cell, measured on
+//! the segment from the previous sample, [`crate::clearance`]), and terrain
+//! cost against the polyline a piece replaces. The same predicates decide
 //! whether a candidate curve is accepted and re-check the final path.
 
 use super::cubic::{Sample, Track};
+use crate::clearance::{segment_clearance_within, too_close};
 use crate::cost::samples_cost_per_m;
-use crate::geom::{nearest_blocked_centre, point_passable};
+use crate::geom::{point_passable, Point};
 use crate::terrain::TerrainView;
 
 /// What a violation is about.
@@ -13,7 +16,8 @@ use crate::terrain::TerrainView;
 pub enum ViolationKind {
     /// `|κ|` above the vehicle's `max_curvature_per_m` (`±∞` at a sharp corner).
     Curvature,
-    /// An impassable cell centre closer than the clearance.
+    /// An impassable cell's square closer than the vehicle's footprint
+    /// clearance (`width_m/2 + safety_distance_m`).
     Clearance,
     /// The piece's terrain cost per metre exceeds `cost_ratio_max` × the
     /// polyline's it replaces.
@@ -30,8 +34,9 @@ pub struct Violation {
     pub sample: usize,
     /// Which check failed.
     pub kind: ViolationKind,
-    /// The measured value: `|κ|` (1/m), distance to the nearest impassable
-    /// centre (m), cost per metre, or 1 for a collision.
+    /// The measured value: `|κ|` (1/m), distance from the sample (the segment
+    /// from the previous sample) to the nearest impassable cell's square (m),
+    /// cost, or 1 for a collision.
     pub value: f64,
     /// The limit it was held against (for a collision, 0).
     pub limit: f64,
@@ -42,7 +47,8 @@ pub struct Violation {
 pub(crate) struct Limits {
     /// `κ_max`, 1/m.
     pub max_curvature: f64,
-    /// Clearance, metres (strict: a centre at exactly this distance passes).
+    /// Footprint clearance, metres, from impassable cells' edges (strict: a
+    /// path at exactly this distance passes).
     pub clearance_m: f64,
     /// Allowed ratio of a piece's cost per metre to its polyline's.
     pub cost_ratio_max: f64,
@@ -51,15 +57,24 @@ pub(crate) struct Limits {
 /// Relative slack on the curvature limit against rounding.
 const KAPPA_SLACK: f64 = 1e-9;
 
-/// The violation of sample `i`, by the first failing check in the order
-/// collision, clearance, curvature (a sample can carry up to two: a geometric
-/// one and a curvature one).
-fn sample_violations(view: &TerrainView<'_>, s: &Sample, i: usize, lim: &Limits, out: &mut Vec<Violation>) {
+/// The violation of sample `i` (reached from the sample `prev`, `None` for
+/// the first), by the first failing check in the order collision, clearance,
+/// curvature (a sample can carry up to two: a geometric one and a curvature
+/// one). The clearance is that of the segment `prev → s`, so the whole sampled
+/// polyline is checked, not only its points.
+fn sample_violations(
+    view: &TerrainView<'_>,
+    prev: Option<Point>,
+    s: &Sample,
+    i: usize,
+    lim: &Limits,
+    out: &mut Vec<Violation>,
+) {
     if !point_passable(view, s.p) {
         out.push(Violation { sample: i, kind: ViolationKind::Collision, value: 1.0, limit: 0.0 });
     } else if lim.clearance_m > 0.0 {
-        if let Some(d) = nearest_blocked_centre(view, s.p, lim.clearance_m) {
-            if d < lim.clearance_m - 1e-9 {
+        if let Some(d) = segment_clearance_within(view, prev.unwrap_or(s.p), s.p, lim.clearance_m) {
+            if too_close(d, lim.clearance_m) {
                 out.push(Violation {
                     sample: i,
                     kind: ViolationKind::Clearance,
@@ -83,7 +98,8 @@ fn sample_violations(view: &TerrainView<'_>, s: &Sample, i: usize, lim: &Limits,
 pub(crate) fn piece_ok(view: &TerrainView<'_>, piece: &[Sample], ref_cost_per_m: f64, lim: &Limits) -> bool {
     let mut v = Vec::new();
     for (i, s) in piece.iter().enumerate() {
-        sample_violations(view, s, i, lim, &mut v);
+        let prev = i.checked_sub(1).map(|j| piece[j].p);
+        sample_violations(view, prev, s, i, lim, &mut v);
         if !v.is_empty() {
             return false;
         }
@@ -101,7 +117,8 @@ fn cost_ok(cost: f64, reference: f64, lim: &Limits) -> bool {
 pub(crate) fn recheck(view: &TerrainView<'_>, track: &Track, lim: &Limits) -> Vec<Violation> {
     let mut out = Vec::new();
     for (i, s) in track.samples.iter().enumerate() {
-        sample_violations(view, s, i, lim, &mut out);
+        let prev = i.checked_sub(1).map(|j| track.samples[j].p);
+        sample_violations(view, prev, s, i, lim, &mut out);
     }
     for span in &track.spans {
         let cost = samples_cost_per_m(view, &track.points(span.first, span.last));

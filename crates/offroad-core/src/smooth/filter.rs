@@ -26,9 +26,10 @@
 //! ([`super::repair_keys`]).
 
 use super::g2::blend_need;
+use crate::clearance::segment_clear;
 use crate::cost::polyline_cost;
 use crate::error::{bad_param, Result};
-use crate::geom::{cell_center, segment_clear, segment_passable, Point};
+use crate::geom::{cell_center, segment_passable, Point};
 use crate::grid::Cell;
 use crate::params::Vehicle;
 use crate::terrain::TerrainView;
@@ -36,8 +37,14 @@ use crate::terrain::TerrainView;
 /// Parameters of node filtering (D11), with the paper's defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FilterParams {
-    /// Clearance of test 2 in cells: no impassable cell centre strictly closer
-    /// than `clearance_cells·max(dx, dy)` metres to the segment.
+    /// Deprecated since 0.2.0, without effect: test 2 keeps the vehicle's
+    /// footprint, [`Vehicle::required_clearance_m`] from impassable cells'
+    /// edges. Still accepted (and validated, `>= 0`) for compatibility; the
+    /// Python dataclass warns on a non-default value.
+    #[deprecated(
+        since = "0.2.0",
+        note = "the clearance is the vehicle's footprint, Vehicle::required_clearance_m"
+    )]
     pub clearance_cells: f64,
     /// Test 3: the segment's mean D4 cost per metre may be at most this many
     /// times that of the path it replaces.
@@ -49,6 +56,7 @@ pub struct FilterParams {
     pub cost_step_cells: f64,
 }
 
+#[allow(deprecated)] // the deprecated field still has its default
 impl Default for FilterParams {
     fn default() -> Self {
         Self { clearance_cells: 1.0, cost_ratio_max: 1.5, max_turn_deg: None, cost_step_cells: 0.25 }
@@ -61,8 +69,10 @@ impl FilterParams {
     /// # Errors
     /// [`crate::OffroadError::InvalidParameter`] naming the field.
     pub fn validate(&self) -> Result<()> {
-        if !(self.clearance_cells.is_finite() && self.clearance_cells >= 0.0) {
-            return Err(bad_param(format!("clearance_cells must be >= 0, got {}", self.clearance_cells)));
+        #[allow(deprecated)] // accepted values stay those of 0.1
+        let clearance_cells = self.clearance_cells;
+        if !(clearance_cells.is_finite() && clearance_cells >= 0.0) {
+            return Err(bad_param(format!("clearance_cells must be >= 0, got {clearance_cells}")));
         }
         if !(self.cost_ratio_max.is_finite() && self.cost_ratio_max >= 1.0) {
             return Err(bad_param(format!("cost_ratio_max must be >= 1, got {}", self.cost_ratio_max)));
@@ -121,7 +131,7 @@ impl<'v, 'a> Pass<'v, 'a> {
     pub(crate) fn new(view: &'a TerrainView<'v>, params: &FilterParams, vehicle: &Vehicle) -> Self {
         Pass {
             view,
-            clearance_m: params.clearance_cells * view.cell.dx.max(view.cell.dy),
+            clearance_m: vehicle.required_clearance_m(),
             ratio: params.cost_ratio_max,
             max_turn_deg: params.max_turn_deg,
             max_curvature: vehicle.max_curvature_per_m,

@@ -190,7 +190,7 @@ pub fn smooth_keys(
     let keys: Vec<Point> = key_cells.iter().map(|&c| cell_center(c, view.cell)).collect();
     let lim = check::Limits {
         max_curvature: vehicle.max_curvature_per_m,
-        clearance_m: params.clearance_cells * view.cell.dx.max(view.cell.dy),
+        clearance_m: vehicle.required_clearance_m(),
         cost_ratio_max: params.cost_ratio_max,
     };
     let track = match smoother {

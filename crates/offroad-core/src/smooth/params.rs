@@ -60,8 +60,14 @@ pub struct SmoothParams {
     pub alpha_step: f64,
     /// Smallest `α0` tried.
     pub alpha_min: f64,
-    /// Clearance in cells: no impassable cell centre strictly closer than
-    /// `clearance_cells·max(dx, dy)` metres to any sample.
+    /// Deprecated since 0.2.0, without effect: every sample keeps the
+    /// vehicle's footprint, `Vehicle::required_clearance_m`, from impassable
+    /// cells' edges. Still accepted (and validated, `>= 0`) for
+    /// compatibility; the Python dataclass warns on a non-default value.
+    #[deprecated(
+        since = "0.2.0",
+        note = "the clearance is the vehicle's footprint, Vehicle::required_clearance_m"
+    )]
     pub clearance_cells: f64,
     /// A piece's terrain cost per metre may be at most this many times that
     /// of the polyline it replaces.
@@ -75,6 +81,7 @@ pub struct SmoothParams {
     pub repair_corners: bool,
 }
 
+#[allow(deprecated)] // the deprecated field still has its default
 impl Default for SmoothParams {
     fn default() -> Self {
         Self {
@@ -113,8 +120,10 @@ impl SmoothParams {
                 self.alpha_min, self.alpha_start
             )));
         }
-        if !(self.clearance_cells.is_finite() && self.clearance_cells >= 0.0) {
-            return Err(bad_param(format!("clearance_cells must be >= 0, got {}", self.clearance_cells)));
+        #[allow(deprecated)] // accepted values stay those of 0.1
+        let clearance_cells = self.clearance_cells;
+        if !(clearance_cells.is_finite() && clearance_cells >= 0.0) {
+            return Err(bad_param(format!("clearance_cells must be >= 0, got {clearance_cells}")));
         }
         if !(self.cost_ratio_max.is_finite() && self.cost_ratio_max >= 1.0) {
             return Err(bad_param(format!("cost_ratio_max must be >= 1, got {}", self.cost_ratio_max)));

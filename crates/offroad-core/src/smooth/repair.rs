@@ -24,8 +24,9 @@ use super::check::Limits;
 use super::filter::{FilterParams, Pass};
 use super::g2::{fit_corner, kinematic_corner_ok};
 use super::params::{SmoothParams, Smoother};
+use crate::clearance::segment_clear;
 use crate::error::Result;
-use crate::geom::{cell_center, segment_clear, segment_passable, Point};
+use crate::geom::{cell_center, segment_passable, Point};
 use crate::grid::Cell;
 use crate::params::Vehicle;
 use crate::terrain::TerrainView;
@@ -262,7 +263,7 @@ pub fn repair_keys(
     let pts: Vec<Point> = cells.iter().map(|&c| cell_center(c, view.cell)).collect();
     let pass = Pass::new(view, filter, vehicle);
     let (pc, pl) = pass.prefix(&pts);
-    let clearance_m = params.clearance_cells * view.cell.dx.max(view.cell.dy);
+    let clearance_m = vehicle.required_clearance_m();
     let mut ctx = Ctx {
         view,
         pts,
