@@ -146,14 +146,6 @@ pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     ((p.0 - qx).powi(2) + (p.1 - qy).powi(2)).sqrt()
 }
 
-/// Distance in metres from `p` to the closed square of `cell` (0 inside it).
-pub(crate) fn distance_to_cell(p: Point, cell: Cell, cell_size: CellSize) -> f64 {
-    let c = cell_center(cell, cell_size);
-    let ex = ((p.0 - c.0).abs() - 0.5 * cell_size.dx).max(0.0);
-    let ey = ((p.1 - c.1).abs() - 0.5 * cell_size.dy).max(0.0);
-    ex.hypot(ey)
-}
-
 /// True when the point lies on a passable cell of the map (no collision).
 pub(crate) fn point_passable(view: &TerrainView<'_>, p: Point) -> bool {
     index_at(view, p).is_some_and(|i| view.passable(i))

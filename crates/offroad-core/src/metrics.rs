@@ -16,13 +16,17 @@
 //!   "max steering angle" for raw grid paths is the turn angle
 //!   (`max_turn_deg`, 45° or 90°), while `max_steering_deg = atan(L·max κ)` is
 //!   the meaningful figure for dense smoothed paths.
-//! - `min_clearance_m` is the smallest distance from a path vertex to the
-//!   square of the nearest impassable cell (0 on such a cell, `∞` when the map
-//!   has none).
+//! - `min_clearance_m` is the smallest distance from any point of the path
+//!   (its segments, not only its vertices) to the square of the nearest
+//!   impassable cell, metres: the edge distance the vehicle's footprint is
+//!   held to ([`crate::clearance::path_clearance`]; 0 on such a cell, `∞`
+//!   when the map has none). A path is feasible for a vehicle only when it is
+//!   at least `Vehicle::required_clearance_m`.
 
+use crate::clearance::path_clearance;
 use crate::cost::{curve_costs, path_costs, MoveCells, PathCosts};
 use crate::error::{invalid, Result};
-use crate::geom::{cell_center, distance_to_cell, elevation_at, point_to_cell};
+use crate::geom::{cell_center, elevation_at, point_to_cell};
 use crate::grid::Cell;
 use crate::params::Vehicle;
 use crate::terrain::TerrainView;
@@ -54,73 +58,6 @@ pub struct PathMetrics {
     pub profile_s: Vec<f64>,
     /// Signed discrete curvature at each vertex, 1/m.
     pub profile_kappa: Vec<f64>,
-}
-
-/// The `k`-th cell on the perimeter of the square ring of Chebyshev radius
-/// `ring` around `(r0, c0)`, walking the top, right, bottom and left sides.
-fn ring_cell(r0: isize, c0: isize, ring: isize, k: isize) -> (isize, isize) {
-    if ring == 0 {
-        return (r0, c0);
-    }
-    let s = 2 * ring; // cells per side, corners counted once
-    let (side, off) = (k / s, k % s);
-    match side {
-        0 => (r0 - ring, c0 - ring + off),
-        1 => (r0 - ring + off, c0 + ring),
-        2 => (r0 + ring, c0 + ring - off),
-        _ => (r0 + ring - off, c0 - ring),
-    }
-}
-
-/// Smallest distance from any vertex to an impassable cell's square: a ring
-/// search around each vertex, cut off at the best distance found so far.
-fn min_clearance(view: &TerrainView<'_>, pts: &[(f64, f64)], cells: &[Cell]) -> f64 {
-    if !view.impassable.iter().any(|&b| b) {
-        return f64::INFINITY;
-    }
-    let (rows, cols) = (view.shape.rows as isize, view.shape.cols as isize);
-    let min_side = view.cell.dx.min(view.cell.dy);
-    let mut best = f64::INFINITY;
-    // A lower bound of the clearance at the previous vertex: the clearance is
-    // 1-Lipschitz, so a vertex whose bound stays above `best` is skipped.
-    let (mut lower, mut prev) = (0.0f64, None::<(f64, f64)>);
-    for (&p, &(r0, c0)) in pts.iter().zip(cells) {
-        if let Some(q) = prev {
-            lower -= (p.0 - q.0).hypot(p.1 - q.1);
-        }
-        prev = Some(p);
-        if lower >= best {
-            continue;
-        }
-        let (r0, c0) = (r0 as isize, c0 as isize);
-        let mut local = f64::INFINITY;
-        let mut bound = f64::INFINITY;
-        for ring in 0..rows.max(cols) {
-            let ring_bound = (ring - 1).max(0) as f64 * min_side;
-            if ring_bound >= best.min(local) {
-                bound = ring_bound;
-                break;
-            }
-            // Only the cells of the ring's perimeter (Chebyshev distance = ring).
-            let side = 2 * ring + 1;
-            let count = if ring == 0 { 1 } else { 4 * (side - 1) };
-            for k in 0..count {
-                let (r, c) = ring_cell(r0, c0, ring, k);
-                if view.shape.contains(r, c) {
-                    let cell = (r as usize, c as usize);
-                    if view.impassable[view.shape.idx(cell)] {
-                        local = local.min(distance_to_cell(p, cell, view.cell));
-                    }
-                }
-            }
-        }
-        best = best.min(local);
-        lower = local.min(bound);
-        if best == 0.0 {
-            break;
-        }
-    }
-    best
 }
 
 /// Signed angle from direction `a` to direction `b`, radians.
@@ -170,7 +107,7 @@ fn metrics_of(
         terrain_cost: costs.terrain,
         risk: costs.risk,
         cost_j: costs.j,
-        min_clearance_m: min_clearance(view, pts, cells),
+        min_clearance_m: path_clearance(view, pts),
         profile_s,
         profile_kappa,
     }

@@ -130,19 +130,28 @@ fn min_clearance_matches_brute_force_on_random_maps() {
         let (w, h) = (12.0 * m.cell.dx, 15.0 * m.cell.dy);
         let pts: Vec<(f64, f64)> = (0..8).map(|_| (w * rng.next_f64(), -h * rng.next_f64())).collect();
         let r = evaluate(&m.view(), &pts, &v, 0.0).unwrap();
+        // Every point of every segment, sampled at 2 mm, to every impassable square.
+        let mut dense = vec![pts[0]];
+        for w in pts.windows(2) {
+            let n = ((w[1].0 - w[0].0).hypot(w[1].1 - w[0].1) / 2e-3).ceil().max(1.0) as usize;
+            dense.extend((1..=n).map(|k| {
+                let t = k as f64 / n as f64;
+                (w[0].0 + t * (w[1].0 - w[0].0), w[0].1 + t * (w[1].1 - w[0].1))
+            }));
+        }
         let mut brute = f64::INFINITY;
         for i in (0..m.shape.len()).filter(|&i| m.blocked[i]) {
             let c = cell_center(m.shape.cell(i), m.cell);
-            for p in &pts {
+            for p in &dense {
                 let ex = ((p.0 - c.0).abs() - 0.5 * m.cell.dx).max(0.0);
                 let ey = ((p.1 - c.1).abs() - 0.5 * m.cell.dy).max(0.0);
                 brute = brute.min(ex.hypot(ey));
             }
         }
+        let d = r.min_clearance_m;
         assert!(
-            close(r.min_clearance_m, brute) || r.min_clearance_m == brute,
-            "{} vs {brute}",
-            r.min_clearance_m
+            (d.is_infinite() && brute.is_infinite()) || (d <= brute + 1e-12 && d > brute - 1e-3),
+            "{d} vs {brute}"
         );
         // Every step charged on its end cell: the polyline's length adds up.
         let len: f64 = pts.windows(2).map(|p| (p[1].0 - p[0].0).hypot(p[1].1 - p[0].1)).sum();
