@@ -87,43 +87,28 @@ def move_allowed(impassable: np.ndarray, a: tuple[int, int], b: tuple[int, int])
 
 
 def d4_cost(terrain, a, b, risk_weight: float = 0.0) -> float:
-    """Eq. 10 (D4) for the move a → b, plus the optional risk term."""
-    dx, dy = terrain.cell_size_m
-    d = float(np.hypot((b[0] - a[0]) * dy, (b[1] - a[1]) * dx))
-    rise = max(0.0, float(terrain.elevation[b] - terrain.elevation[a]))
-    cost = terrain.surface_cost[b] * d / np.cos(terrain.theta[b]) + terrain.slope_penalty[b] * rise
-    return float(cost + risk_weight * terrain.potential[b] * d)
+    """J of the grid move a → b under D4 (every crossed cell paid, issue #10), from the
+    independent reference `tests/reference_costs.py`."""
+    from tests import reference_costs as ref
+
+    return ref.move_cost(terrain, a, b, terrain.cell_size_m, risk_weight)[2]
 
 
 def dijkstra_reference(
     terrain, start, goal, neighbourhood: int = 24, risk_weight: float = 0.0
 ) -> float:
-    """Plain Dijkstra (scipy.sparse.csgraph) on the directed D4 edge costs."""
-    from scipy.sparse import csr_matrix
-    from scipy.sparse.csgraph import dijkstra
+    """The least J from start to goal: the reference's directed Dijkstra over the D4 edge
+    costs of `neighbourhood` (8 or 24) moves (`tests/reference_costs.py`)."""
+    from tests import reference_costs as ref
 
-    rows, cols = terrain.shape
-    moves = EIGHT + (LONG if neighbourhood == 24 else [])
-    src, dst, w = [], [], []
-    imp = terrain.impassable
-    for r in range(rows):
-        for c in range(cols):
-            if imp[r, c]:
-                continue
-            for dr, dc in moves:
-                b = (r + dr, c + dc)
-                if move_allowed(imp, (r, c), b):
-                    src.append(r * cols + c)
-                    dst.append(b[0] * cols + b[1])
-                    w.append(d4_cost(terrain, (r, c), b, risk_weight))
-    g = csr_matrix((w, (src, dst)), shape=(rows * cols, rows * cols))
-    dist = dijkstra(g, directed=True, indices=start[0] * cols + start[1])
-    return float(dist[goal[0] * cols + goal[1]])
+    dist = ref.dijkstra(terrain, start, terrain.cell_size_m, neighbourhood, risk_weight)
+    return float(dist[goal])
 
 
 def check_path(terrain, result, long_moves: bool) -> None:
     """Invariants of every found path: allowed moves only (one cell, or two with long
-    moves), no impassable or corner-cut cell crossed, and `terrain_cost` = Σ D4."""
+    moves), no impassable or corner-cut cell crossed, and `terrain_cost` = Σ D4 (the
+    reference's crossed-cell cost)."""
     cells = [tuple(map(int, c)) for c in result.cells]
     imp = terrain.impassable
     for a, b in itertools.pairwise(cells):
@@ -132,7 +117,9 @@ def check_path(terrain, result, long_moves: bool) -> None:
         assert step >= 1, f"repeated cell {a}"
         assert step <= (2 if long_moves else 1), f"move {a}->{b} not allowed for {result.planner}"
         assert move_allowed(imp, a, b), f"move {a}->{b} crosses an impassable cell or cuts a corner"
-    total = sum(d4_cost(terrain, a, b) for a, b in itertools.pairwise(cells))
+    from tests import reference_costs as ref
+
+    total = ref.path_cost(terrain, cells, terrain.cell_size_m)[0]
     assert np.isclose(result.terrain_cost, total, rtol=1e-9, atol=1e-9)
 
 
