@@ -9,24 +9,30 @@ import pytest
 from tests.helpers import random_terrain
 
 
-def recheck(terrain, sp, vehicle, clearance_cells=1.0):
-    """An independent re-check of a smoothed path, sample by sample."""
+def edge_distance(terrain, xy):
+    """Distance from each point of `xy` to the nearest impassable cell's square, m."""
     dx, dy = terrain.cell_size_m
     x0, y0 = terrain.dem.origin
+    blocked = np.argwhere(terrain.impassable)
+    if not len(blocked):
+        return np.full(len(xy), np.inf)
+    cx = x0 + (blocked[:, 1] + 0.5) * dx
+    cy = y0 - (blocked[:, 0] + 0.5) * dy
+    ex = np.maximum(np.abs(xy[:, :1] - cx) - dx / 2, 0.0)
+    ey = np.maximum(np.abs(xy[:, 1:] - cy) - dy / 2, 0.0)
+    return np.hypot(ex, ey).min(axis=1)
+
+
+def recheck(terrain, sp, vehicle):
+    """An independent re-check of a smoothed path, sample by sample: the footprint
+    clearance is width/2 + safety distance from every impassable cell's edges."""
     cells = terrain.dem.xy_to_cell(sp.xy)
     assert not terrain.impassable[cells[:, 0], cells[:, 1]].any(), (
         "a sample lies on an impassable cell"
     )
     assert np.abs(sp.curvature).max() <= vehicle.max_curvature_per_m * (1 + 1e-9)
-    blocked = np.argwhere(terrain.impassable)
-    if len(blocked):
-        cx = x0 + (blocked[:, 1] + 0.5) * dx
-        cy = y0 - (blocked[:, 0] + 0.5) * dy
-        for x, y in sp.xy[:: max(1, len(sp.xy) // 400)]:
-            d = np.hypot(cx - x, cy - y).min()
-            assert d >= clearance_cells * max(dx, dy) - 1e-9, (
-                "a sample is closer than the clearance"
-            )
+    d = edge_distance(terrain, sp.xy)
+    assert d.min() >= vehicle.required_clearance_m - 1e-9, "a sample is inside the footprint"
     steps = np.hypot(*np.diff(sp.xy, axis=0).T)
     assert steps.max() <= 0.1 + 1e-9
     np.testing.assert_allclose(np.diff(sp.s), steps, rtol=1e-6, atol=1e-9)
@@ -145,3 +151,110 @@ def test_evaluate_takes_results_and_says_what_arrays_hold():
         offroad.evaluate_xy(t, np.zeros((3, 3)))
     with pytest.raises(offroad.InvalidInputError, match="finite"):
         offroad.evaluate_xy(t, np.array([[0.0, np.nan]]))
+
+
+# --- Feasible means the vehicle fits (issue #10 item 6) ------------------------------------
+
+
+def _walled(dy):
+    """3 × 30 flat cells of 1 m × `dy` m whose top row is impassable."""
+    obstacles = np.zeros((3, 30), dtype=bool)
+    obstacles[0] = True
+    return offroad.Terrain(
+        offroad.Dem(np.zeros((3, 30)), cell_size_m=(1.0, dy)), obstacles=obstacles
+    )
+
+
+@pytest.mark.parametrize("smoother", offroad.SMOOTHERS)
+def test_clearance_is_measured_from_the_cell_edges(smoother):
+    cells = np.array([[1, c] for c in range(2, 28)])
+    narrow = offroad.Vehicle(width_m=1.0)  # needs 0.5 m
+    # 0.8 m rows: the centres of row 1 are 0.4 m from the wall's edge.
+    t = _walled(0.8)
+    sp = offroad.smooth(t, cells, vehicle=narrow, smoother=smoother)
+    assert not sp.feasible
+    assert {v.kind for v in sp.violations} == {"clearance"}
+    assert all(v.value == pytest.approx(0.4) and v.limit == 0.5 for v in sp.violations)
+    assert offroad.evaluate(t, sp).min_clearance_m == pytest.approx(0.4, abs=1e-12)
+    # 1.2 m rows: 0.6 m, feasible; a 0.2 m safety distance makes it 0.7 m and breaks it.
+    t = _walled(1.2)
+    sp = offroad.smooth(t, cells, vehicle=narrow, smoother=smoother)
+    assert sp.feasible
+    recheck(t, sp, narrow)
+    margin = offroad.Vehicle(width_m=1.0, safety_distance_m=0.2)
+    assert margin.required_clearance_m == pytest.approx(0.7)
+    sp = offroad.smooth(t, cells, vehicle=margin, smoother=smoother)
+    assert not sp.feasible and all(v.limit == pytest.approx(0.7) for v in sp.violations)
+
+
+def test_the_wide_vehicle_of_the_issue_is_reported_infeasible_and_inflation_fixes_it(
+    paper_scenarios,
+):
+    sc = paper_scenarios[200]
+    wide = offroad.Vehicle(width_m=6.0)  # 3 m from every impassable edge
+    r = offroad.plan(sc.terrain, sc.start, sc.goal, "ta-bvns", vehicle=wide, smooth=True)
+    sp = r.smoothed
+    clearance = [v for v in sp.violations if v.kind == "clearance"]
+    assert not sp.feasible and clearance
+    assert all(v.value < v.limit == 3.0 for v in clearance)
+    assert offroad.evaluate(sc.terrain, sp, vehicle=wide).min_clearance_m < 3.0
+    # The planners keep the footprint: no clearance violation is left.
+    r = offroad.plan(
+        sc.terrain, sc.start, sc.goal, "ta-bvns", vehicle=wide, smooth=True, inflate_by_vehicle=True
+    )
+    assert not [v for v in r.smoothed.violations if v.kind == "clearance"]
+    assert offroad.evaluate(sc.terrain, r.smoothed, vehicle=wide).min_clearance_m >= 3.0 - 1e-9
+    mask = offroad.planning.inflated_mask(sc.terrain, wide)
+    assert not mask[r.cells[:, 0], r.cells[:, 1]].any()
+
+
+@pytest.mark.parametrize(("dx", "dy"), [(1.0, 1.0), (0.7, 1.9), (2.5, 1.0)])
+def test_the_inflated_mask_matches_a_brute_force_distance(dx, dy):
+    rng = np.random.default_rng(int(10 * dx + dy))
+    t = random_terrain(rng, 17, 13, dx=dx, dy=dy, obstacle_fraction=0.05)
+    vehicle = offroad.Vehicle(width_m=2.0 + 2.0 * rng.random(), safety_distance_m=0.3)
+    rows, cols = np.indices(t.impassable.shape)
+    centres = t.dem.cell_to_xy(np.column_stack([rows.ravel(), cols.ravel()]))
+    d = edge_distance(t, centres).reshape(t.impassable.shape)
+    want = t.impassable | (d < vehicle.required_clearance_m - 1e-9)
+    got = offroad.planning.inflated_mask(t, vehicle)
+    assert got.dtype == bool and got.shape == t.impassable.shape
+    np.testing.assert_array_equal(got, want)
+    assert got.sum() > t.impassable.sum()
+
+
+def test_inflation_by_hand_and_an_endpoint_inside_the_footprint():
+    obstacles = np.zeros((7, 7), dtype=bool)
+    obstacles[3, 3] = True
+    t = offroad.Terrain(offroad.Dem(np.zeros((7, 7))), obstacles=obstacles)
+    # 1 m: the 8 neighbours (0.5 m and 0.71 m away); the next ring is 1.5 m or more away.
+    m = offroad.planning.inflated_mask(t, offroad.Vehicle())
+    np.testing.assert_array_equal(
+        np.argwhere(m), np.argwhere(np.abs(np.indices((7, 7)) - 3).max(0) <= 1)
+    )
+    with pytest.raises(offroad.StartBlockedError, match="footprint"):
+        offroad.plan(t, (3, 4), (6, 6), "optimal", inflate_by_vehicle=True)
+    with pytest.raises(offroad.GoalBlockedError, match="footprint"):
+        offroad.plan(t, (0, 0), (2, 2), "ta-bvns", inflate_by_vehicle=True)
+    r = offroad.plan(t, (0, 3), (6, 3), "optimal", inflate_by_vehicle=True)
+    assert not m[r.cells[:, 0], r.cells[:, 1]].any()
+    # A 1 m vehicle (0.5 m) fits beside the obstacle.
+    offroad.plan(
+        t, (3, 4), (6, 6), "optimal", vehicle=offroad.Vehicle(width_m=1.0), inflate_by_vehicle=True
+    )
+
+
+def test_clearance_cells_is_deprecated_and_has_no_effect():
+    cells = np.array([[1, c] for c in range(2, 28)])
+    t = _walled(1.2)
+    narrow = offroad.Vehicle(width_m=1.0)
+    with pytest.warns(DeprecationWarning, match="clearance_cells"):
+        fp = offroad.FilterParams(clearance_cells=5.0)
+    with pytest.warns(DeprecationWarning, match="footprint"):
+        sp_params = offroad.SmoothParams(clearance_cells=0.0)
+    a = offroad.smooth(t, cells, vehicle=narrow, filter_params=fp, smooth_params=sp_params)
+    b = offroad.smooth(t, cells, vehicle=narrow)
+    np.testing.assert_array_equal(a.xy, b.xy)
+    assert a.feasible and b.feasible
+    with pytest.raises(offroad.InvalidParameterError, match="clearance_cells"):
+        offroad.FilterParams(clearance_cells=-1.0)
