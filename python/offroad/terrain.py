@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from offroad import _core
+from offroad import _core, fit
 from offroad.config import CostParams
 from offroad.dem import Dem
 from offroad.errors import InvalidInputError, InvalidParameterError, TooLargeError
@@ -142,6 +142,7 @@ class Terrain:
             assert isinstance(a, np.ndarray)
             a.setflags(write=False)
             self._layers[name] = a
+        fit.check_terrain(self)  # FitWarning: settings that do not fit the cell size
 
     # The layers, as properties so they are documented and read-only.
     @property
