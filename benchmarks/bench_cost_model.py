@@ -12,7 +12,8 @@ centre latitude, corner to corner), and prints J, length and the relative differ
 rasters (`layers_reference.make_dem`: relief, steep cones, rough patches, obstacles, the six
 surface classes) with this build and with the previous release installed into `--v1-site`
 (`git worktree add /tmp/offroad-v1 2c76db8 && pip install --no-deps --target
-/tmp/offroad-v1-site /tmp/offroad-v1`). Each build runs in its own subprocess, the two
+/tmp/offroad-v1-site /tmp/offroad-v1`; `--ours-site` likewise for this build, else the
+installed offroad). Each build runs in its own subprocess, the two
 alternating, `--repeats` times each; the median core search time (`search_time_ms`) of each
 is compared. The load average before and after is printed: time only on a quiet machine.
 """
@@ -145,7 +146,7 @@ def _run(site: str | None, spec: dict) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def speed(v1_site: str, sizes: list[int], repeats: int, rounds: int) -> None:
+def speed(v1_site: str, ours_site: str | None, sizes: list[int], repeats: int, rounds: int) -> None:
     sys.path.insert(0, str(HERE))
     from layers_reference import make_dem
 
@@ -163,7 +164,7 @@ def speed(v1_site: str, sizes: list[int], repeats: int, rounds: int) -> None:
             spec = {"npz": str(npz), "start": start, "goal": goal, "repeats": repeats}
             ours, v1 = [], []
             for _ in range(rounds):
-                a, b = _run(None, spec), _run(v1_site, spec)
+                a, b = _run(ours_site, spec), _run(v1_site, spec)
                 ours += a["ms"]
                 v1 += b["ms"]
             mo, mv = statistics.median(ours), statistics.median(v1)
@@ -182,6 +183,9 @@ def main() -> int:
     t.add_argument("--seeds", type=int, default=5)
     s = sub.add_parser("speed")
     s.add_argument("--v1-site", required=True)
+    s.add_argument(
+        "--ours-site", help="a --target install of this build (default: the installed offroad)"
+    )
     s.add_argument("--sizes", type=int, nargs="+", default=[1000, 2000])
     s.add_argument("--repeats", type=int, default=3)
     s.add_argument("--rounds", type=int, default=2)
@@ -189,7 +193,7 @@ def main() -> int:
     if args.cmd == "table":
         table(args.seeds)
     else:
-        speed(args.v1_site, args.sizes, args.repeats, args.rounds)
+        speed(args.v1_site, args.ours_site, args.sizes, args.repeats, args.rounds)
     return 0
 
 
