@@ -29,9 +29,11 @@ from offroad.errors import (
     TooLargeError,
     UnknownNameError,
 )
+from offroad.fit import CellSizeWarning, FitWarning
 from offroad.io import load_dem, write_geotiff
 from offroad.metrics import PathMetrics, evaluate, evaluate_cells, evaluate_xy
 from offroad.planning import PLANNERS, PlanOptions, PlanResult, plan, plan_on_costmap
+from offroad.route import Route, WaypointBlockedError, WaypointOutsideMapError, plan_route
 from offroad.smoothing import SMOOTHERS, FilterParams, SmoothedPath, SmoothParams, Violation, smooth
 from offroad.terrain import LAYER_NAMES, Terrain
 
@@ -39,9 +41,11 @@ __all__ = [
     "LAYER_NAMES",
     "PLANNERS",
     "SMOOTHERS",
+    "CellSizeWarning",
     "CostParams",
     "Dem",
     "FilterParams",
+    "FitWarning",
     "GoalBlockedError",
     "GoalOutsideMapError",
     "InternalError",
@@ -54,6 +58,7 @@ __all__ = [
     "PlanResult",
     "PlannerTimeoutError",
     "PlanningError",
+    "Route",
     "SmoothParams",
     "SmoothedPath",
     "StartBlockedError",
@@ -64,6 +69,8 @@ __all__ = [
     "UnknownNameError",
     "Vehicle",
     "Violation",
+    "WaypointBlockedError",
+    "WaypointOutsideMapError",
     "__version__",
     "evaluate",
     "evaluate_cells",
@@ -71,6 +78,7 @@ __all__ = [
     "load_dem",
     "plan",
     "plan_on_costmap",
+    "plan_route",
     "scenarios",
     "smooth",
     "write_geotiff",
