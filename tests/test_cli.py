@@ -14,6 +14,15 @@ from offroad import routes
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
+def _reject(constant):
+    raise ValueError(f"non-strict JSON constant {constant}")
+
+
+def loads(text):
+    """json.loads that refuses NaN/Infinity: every document offroad writes is strict."""
+    return json.loads(text, parse_constant=_reject)
+
+
 def run(*args, cwd=None, check_rc=None):
     p = subprocess.run(
         [sys.executable, "-m", "offroad", *map(str, args)],
@@ -83,7 +92,7 @@ def test_plan_json_validates_against_the_schema():
     import jsonschema
 
     p = run("plan", "--scenario", "paper-50", "--json", check_rc=0)
-    doc = json.loads(p.stdout)
+    doc = loads(p.stdout)
     jsonschema.validate(doc, routes.schema("plan"))
     assert doc["found"] and doc["planner"] == "ta-bvns"
     assert doc["path"]["cells"][0] == [5, 5] and doc["path"]["cells"][-1] == [45, 45]
@@ -114,10 +123,11 @@ def test_plan_on_a_geotiff(tmp_path, jacksboro_tif):
         "--json",
         check_rc=0,
     )
-    jsonschema.validate(json.loads(p.stdout), routes.schema("plan"))
-    gj = json.loads(out.read_text())
+    jsonschema.validate(loads(p.stdout), routes.schema("plan"))
+    gj = loads(out.read_text())
     assert gj["type"] == "FeatureCollection" and "4326" in gj["crs"]["properties"]["name"]
-    route, grid = gj["features"]
+    route, grid, *points = gj["features"]
+    assert [p["properties"]["name"] for p in points] == ["start", "goal"]
     assert route["geometry"]["type"] == "LineString" and grid["properties"]["role"] == "grid_path"
     coords = np.array(route["geometry"]["coordinates"])
     assert coords.shape[1] == 3
@@ -145,7 +155,7 @@ def test_plan_on_a_geotiff(tmp_path, jacksboro_tif):
         "roughness",
         check_rc=0,
     )
-    assert json.loads(q.stdout)["path"]["cells"][0] == list(start)
+    assert loads(q.stdout)["path"]["cells"][0] == list(start)
 
 
 def test_plan_writes_a_route_figure(tmp_path):
@@ -160,8 +170,12 @@ def test_plan_writes_a_route_figure(tmp_path):
         (["plan", "missing.tif", "--start", "1,1", "--goal", "2,2"], 2, "missing.tif"),
         (["plan", "--scenario", "paper-50", "--planner", "dijkstra"], 2, "unknown planner"),
         (["plan", "--scenario", "paper-50", "--start", "1;1"], 2, "--start"),
-        (["plan", "--scenario", "paper-50", "--start=-1,3"], 1, "start_outside"),
-        (["plan", "--scenario", "paper-50", "--goal", "500,500"], 1, "goal_outside"),
+        (["plan", "--scenario", "paper-50", "--start=-1,3"], 2, "start --start -1,3 is outside"),
+        (
+            ["plan", "--scenario", "paper-50", "--goal", "500,500"],
+            2,
+            "goal --goal 500,500 is outside the map: rows 0..49, cols 0..49",
+        ),
         (["plan", "--scenario", "paper-50", "--max-expansions", "1"], 1, "timeout"),
         (["plan", "--scenario", "paper-50", "--vehicle-width-m", "-1"], 2, "width_m"),
         (["plan", "--scenario", "nowhere-1"], 2, "unknown scenario"),
@@ -182,7 +196,7 @@ def test_blocked_start_exits_1(tmp_path):
     obstacles = np.zeros((10, 10), dtype=np.uint8)
     obstacles[2, 2] = 1
     np.save(tmp_path / "flat.npy", z)
-    dem = offroad.load_dem(tmp_path / "flat.npy")
+    dem = offroad.load_dem(tmp_path / "flat.npy", cell_size_m=1.0)
     offroad.io.write_geotiff(tmp_path / "obst.tif", obstacles, dem)
     p = run(
         "plan",
@@ -196,8 +210,9 @@ def test_blocked_start_exits_1(tmp_path):
         "--json",
     )
     assert p.returncode == 1
-    doc = json.loads(p.stdout)
+    doc = loads(p.stdout)
     assert doc["found"] is False and doc["reason"] == "start_blocked"
+    assert "start (2, 2) is on an impassable cell: an obstacle (the obstacle mask)" in doc["error"]
     import jsonschema
 
     jsonschema.validate(doc, routes.schema("plan"))

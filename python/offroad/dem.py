@@ -258,6 +258,40 @@ class Dem:
                 )
         return np.stack([row, col], axis=-1).astype(np.int64)
 
+    def contains_xy(self, xy: npt.ArrayLike) -> np.ndarray:
+        """Whether each CRS point lies on the grid (the cells of :meth:`xy_to_cell`:
+        ``x`` in ``[left, right)``, ``y`` in ``(bottom, top]``); non-finite points
+        are outside.
+
+        >>> import numpy as np
+        >>> Dem(np.zeros((3, 4)), origin=(100.0, 50.0)).contains_xy(
+        ...     [[100.0, 50.0], [103.9, 47.1], [104.0, 48.0], [99.9, 48.0]]).tolist()
+        [True, True, False, False]
+
+        Args:
+            xy: ``(x, y)`` pairs in CRS units, shape ``(n, 2)`` or ``(2,)``.
+
+        Returns:
+            bool array of shape ``(n,)`` (or a 0-d array for one pair).
+        """
+        pts = np.asarray(xy, dtype=np.float64)
+        if not ((pts.ndim == 2 and pts.shape[1] == 2) or pts.shape == (2,)):
+            raise InvalidInputError(f"xy must have shape (n, 2) or (2,), got {pts.shape}")
+        sx, sy = self._crs_cell_size
+        x0, y0 = self._origin
+        with np.errstate(invalid="ignore"):
+            col = np.floor((pts[..., 0] - x0) / sx)
+            row = np.floor((y0 - pts[..., 1]) / sy)
+        rows, cols = self.shape
+        return (
+            np.isfinite(col)
+            & np.isfinite(row)
+            & (row >= 0)
+            & (row < rows)
+            & (col >= 0)
+            & (col < cols)
+        )
+
     @property
     def plot_extent(self) -> tuple[float, float, float, float]:
         """``(left, right, bottom, top)`` of the grid in the plot frame, metres:

@@ -8,11 +8,14 @@ so a failed write never leaves a half-written file behind.
 
 Formats read by :func:`load_dem`, chosen by the file suffix:
 
-- ``.npy``: a 2-D array, 1 m cells, origin ``(0, 0)``, no CRS.
+- ``.npy``: a 2-D array, origin ``(0, 0)``, no CRS; the cell size is
+  ``cell_size_m`` (1 m when not given, with a :class:`~offroad.CellSizeWarning`).
 - ``.npz``: the array ``elevation`` (or else the first array that is not
   metadata); optional arrays
-  ``cell_size_m`` (one number or ``(dx, dy)``), ``origin`` ``(x0, y0)`` of the
-  top-left corner and ``crs`` (a string).
+  ``cell_size_m`` (one number or ``(dx, dy)``, metres), ``origin`` ``(x0, y0)``
+  of the top-left corner and ``crs`` (a string). Without a stored
+  ``cell_size_m`` the cell size is ``cell_size_m`` (1 m when not given, with a
+  :class:`~offroad.CellSizeWarning`); a given one must agree with the stored one.
 - ``.asc``: ESRI ASCII grid, parsed here by :func:`read_asc`: ``ncols``,
   ``nrows``, ``xllcorner|xllcenter``, ``yllcorner|yllcenter``, ``cellsize``
   or ``dx``+``dy``, optional ``NODATA_value``; nodata becomes NaN.
@@ -22,6 +25,12 @@ Formats read by :func:`load_dem`, chosen by the file suffix:
   CRS and transform are kept, rotated or sheared transforms are rejected, and a
   geographic CRS (degrees) gets its cell size converted to metres at the DEM's
   centre latitude on the WGS84 ellipsoid (``Dem.crs_cell_size`` keeps degrees).
+  A plain TIFF without georeferencing is read like a ``.npy`` (``cell_size_m``,
+  else 1 m with a warning).
+
+``cell_size_m`` may only be given for files that carry no cell size of their
+own; for the others (``.asc``, georeferenced rasters, a ``.npz`` that stores a
+different one) it is an :class:`~offroad.errors.InvalidInputError`.
 """
 
 from __future__ import annotations
@@ -40,11 +49,15 @@ from offroad import _core
 from offroad._atomic import atomic_path
 from offroad.dem import Dem
 from offroad.errors import InvalidInputError
+from offroad.fit import CellSizeWarning
 from offroad.terrain import LAYER_NAMES, Terrain
 
 __all__ = [
+    "is_geographic",
     "load_dem",
     "load_raster_like",
+    "lonlat_bounds",
+    "lonlat_to_xy",
     "metres_per_degree",
     "read_asc",
     "write_asc",
@@ -76,40 +89,74 @@ def metres_per_degree(lat_deg: float) -> tuple[float, float]:
     return (n * math.cos(phi) * rad, m * rad)
 
 
-def load_dem(path: str | os.PathLike[str]) -> Dem:
+def load_dem(
+    path: str | os.PathLike[str], cell_size_m: float | tuple[float, float] | None = None
+) -> Dem:
     """Reads a DEM from ``.npy``, ``.npz``, ``.asc`` or any raster rasterio opens.
+
+    ``cell_size_m`` (metres, one number or ``(dx, dy)``) is the cell size of a file
+    that carries none (``.npy``, a ``.npz`` without ``cell_size_m``, a TIFF without
+    georeferencing); without it such a file is read as 1 m cells and a
+    :class:`~offroad.CellSizeWarning` says so.
 
     Raises:
         InvalidInputError: the file is missing, unreadable, corrupt, not a
             raster, has a rotated/sheared transform, or holds an invalid DEM;
-            the message names the path.
+            ``cell_size_m`` is given for a file with a cell size of its own; the
+            message names the path.
     """
     p = Path(path)
     if not p.is_file():
         raise InvalidInputError(f"{p}: no such file")
     suffix = p.suffix.lower()
-    reader: Callable[[Path], Dem]
-    reader = {".npy": _load_npy, ".npz": _load_npz, ".asc": read_asc}.get(suffix, _load_raster)
+    reader: Callable[[Path], tuple[Dem, str | None]]
+    reader = {".npy": _load_npy, ".npz": _load_npz, ".asc": _load_asc}.get(suffix, _load_raster)
     try:
-        return reader(p)
+        dem, bare = reader(p)
     except InvalidInputError as exc:
         msg = str(exc)
         raise InvalidInputError(msg if msg.startswith(str(p)) else f"{p}: {msg}") from None
+    if bare is None:
+        if (
+            cell_size_m is not None
+            and Dem(dem.elevation, cell_size_m).cell_size_m != dem.cell_size_m
+        ):
+            dx, dy = dem.cell_size_m
+            raise InvalidInputError(
+                f"{p}: a cell size was given, but the file carries its own "
+                f"({dx:g} x {dy:g} m): leave it out"
+            )
+        return dem
+    if cell_size_m is None:
+        warnings.warn(CellSizeWarning(str(p), bare), stacklevel=2)
+        return dem
+    try:
+        return Dem(dem.elevation, cell_size_m=cell_size_m, origin=dem.origin, crs=dem.crs)
+    except InvalidInputError as exc:
+        raise InvalidInputError(f"{p}: {exc}") from None
 
 
-def _load_npy(p: Path) -> Dem:
+# Each reader returns the DEM and, for a file without a cell size, what it is
+# (for the CellSizeWarning), else None.
+
+
+def _load_asc(p: Path) -> tuple[Dem, str | None]:
+    return read_asc(p), None
+
+
+def _load_npy(p: Path) -> tuple[Dem, str | None]:
     try:
         with open(p, "rb") as fh:  # our own handle: np.load leaks it on corrupt files
             arr = np.load(fh, allow_pickle=False)
     except (OSError, ValueError, EOFError) as exc:
         raise InvalidInputError(f"{p}: not a readable .npy array ({exc})") from None
-    return Dem(arr)
+    return Dem(arr), "a .npy array"
 
 
 _NPZ_META = ("cell_size_m", "origin", "crs")
 
 
-def _load_npz(p: Path) -> Dem:
+def _load_npz(p: Path) -> tuple[Dem, str | None]:
     try:
         with open(p, "rb") as fh, np.load(fh, allow_pickle=False) as z:
             data = {k: z[k] for k in z.files}
@@ -122,12 +169,13 @@ def _load_npz(p: Path) -> Dem:
     cell = data.get("cell_size_m", 1.0)
     origin = data.get("origin", (0.0, 0.0))
     crs = data.get("crs")
-    return Dem(
+    dem = Dem(
         elevation,
         cell_size_m=np.asarray(cell).tolist(),
         origin=np.asarray(origin).tolist(),
         crs=None if crs is None else str(crs.item() if crs.shape == () else crs),
     )
+    return dem, None if "cell_size_m" in data else "a .npz archive without cell_size_m"
 
 
 def load_raster_like(path: str | os.PathLike[str], dem: Dem, what: str = "raster") -> np.ndarray:
@@ -141,7 +189,10 @@ def load_raster_like(path: str | os.PathLike[str], dem: Dem, what: str = "raster
         InvalidInputError: unreadable file, another shape, CRS or grid; the message
             names ``what`` and the path.
     """
-    other = load_dem(path)
+    with warnings.catch_warnings():
+        # A companion raster takes the DEM's grid: its own cell size does not matter.
+        warnings.simplefilter("ignore", CellSizeWarning)
+        other = load_dem(path)
     p = Path(path)
     if other.shape != dem.shape:
         raise InvalidInputError(
@@ -218,7 +269,7 @@ def write_asc(path: str | os.PathLike[str], dem: Dem, nodata: float = -9999.0) -
 # ---------------------------------------------------------------- GeoTIFF (rasterio)
 
 
-def _load_raster(p: Path) -> Dem:
+def _load_raster(p: Path) -> tuple[Dem, str | None]:
     import rasterio
     from rasterio.errors import NotGeoreferencedWarning, RasterioError
 
@@ -239,7 +290,7 @@ def _load_raster(p: Path) -> Dem:
     elevation = band.astype(np.float64).filled(np.nan)
     if transform.is_identity and crs is None:
         # No georeferencing at all (a plain TIFF): 1 m cells, local frame (D1).
-        return Dem(elevation)
+        return Dem(elevation), "a raster without georeferencing"
     a, b, c, d, e, f = (float(v) for v in tuple(transform)[:6])
     if b != 0.0 or d != 0.0:
         raise InvalidInputError(
@@ -264,7 +315,8 @@ def _load_raster(p: Path) -> Dem:
         else:
             unit, factor = crs.linear_units_factor
             cell_m = (a * factor, -e * factor) if unit else crs_cell
-    return Dem(elevation, cell_size_m=cell_m, origin=(c, f), crs=crs_str, crs_cell_size=crs_cell)
+    dem = Dem(elevation, cell_size_m=cell_m, origin=(c, f), crs=crs_str, crs_cell_size=crs_cell)
+    return dem, None
 
 
 def write_geotiff(
@@ -343,7 +395,7 @@ def lonlat_to_xy(dem: Dem, lon: float, lat: float) -> tuple[float, float]:
     """
     if dem.crs is None:
         raise InvalidInputError(
-            "--start-lonlat / --goal-lonlat need a georeferenced DEM (this one has no CRS)"
+            "longitude/latitude points need a georeferenced DEM (this one has no CRS)"
         )
     if not (
         math.isfinite(lon)
@@ -366,3 +418,38 @@ def lonlat_to_xy(dem: Dem, lon: float, lat: float) -> tuple[float, float]:
     if not (math.isfinite(x) and math.isfinite(y)):
         raise InvalidInputError(f"({lon}, {lat}) has no position in the DEM's CRS")
     return x, y
+
+
+def lonlat_bounds(dem: Dem) -> tuple[float, float, float, float]:
+    """``(west, south, east, north)`` of a georeferenced DEM in WGS84 degrees (the
+    DEM's bounds transformed with densified edges).
+
+    Raises:
+        InvalidInputError: the DEM has no CRS, or its bounds cannot be transformed.
+    """
+    if dem.crs is None:
+        raise InvalidInputError("the DEM has no CRS, so it has no longitude/latitude bounds")
+    from rasterio.crs import CRS
+    from rasterio.errors import CRSError
+    from rasterio.warp import transform_bounds
+
+    try:
+        w, s, e, n = transform_bounds(
+            CRS.from_user_input(dem.crs), CRS.from_epsg(4326), *dem.bounds, densify_pts=21
+        )
+    except (CRSError, ValueError) as exc:
+        raise InvalidInputError(f"cannot transform the DEM's bounds to lon/lat: {exc}") from None
+    return float(w), float(s), float(e), float(n)
+
+
+def is_geographic(dem: Dem) -> bool:
+    """Whether the DEM's CRS is geographic (x, y are longitude and latitude in degrees)."""
+    if dem.crs is None:
+        return False
+    from rasterio.crs import CRS
+    from rasterio.errors import CRSError
+
+    try:
+        return bool(CRS.from_user_input(dem.crs).is_geographic)
+    except CRSError:
+        return False

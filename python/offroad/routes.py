@@ -7,10 +7,13 @@ from __future__ import annotations
 import csv
 import io
 import json
+import math
 from importlib import resources
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+from offroad.route import waypoint_name
 
 if TYPE_CHECKING:
     from offroad.metrics import PathMetrics
@@ -20,7 +23,7 @@ if TYPE_CHECKING:
 
 #: Version of the JSON documents (`plan` and `paper --json`); bumped on any change
 #: that could break a reader.
-SCHEMA_VERSION = "2.0"
+SCHEMA_VERSION = "2.1"
 
 
 def schema(name: str) -> dict[str, Any]:
@@ -31,6 +34,40 @@ def schema(name: str) -> dict[str, Any]:
         .read_text(encoding="utf-8")
     )
     return json.loads(text)
+
+
+def strict(value: Any) -> Any:
+    """``value`` with every non-finite float (NaN, ±inf) replaced by ``None`` and numpy
+    scalars and arrays turned into plain Python, so that it encodes as strict JSON.
+
+    >>> strict({"k": [1.0, float("inf")], "n": np.float64("nan"), "a": np.arange(2)})
+    {'k': [1.0, None], 'n': None, 'a': [0, 1]}
+    """
+    if isinstance(value, dict):
+        return {str(k): strict(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [strict(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return strict(value.tolist())
+    if isinstance(value, bool | np.bool_):
+        return bool(value)
+    if isinstance(value, int | np.integer):
+        return int(value)
+    if isinstance(value, float | np.floating):
+        v = float(value)
+        return v if math.isfinite(v) else None
+    return value
+
+
+def dumps(doc: Any, **kwargs: Any) -> str:
+    """``doc`` as strict JSON (RFC 8259): ``allow_nan=False``, non-finite numbers as
+    ``null`` (:func:`strict`), so JavaScript's ``JSON.parse`` reads every document
+    offroad writes.
+
+    >>> dumps({"curvature": [0.5, float("inf")]})
+    '{"curvature": [0.5, null]}'
+    """
+    return json.dumps(strict(doc), allow_nan=False, **kwargs)
 
 
 def _grid_xyz(terrain: Terrain, result: PlanResult) -> np.ndarray:
@@ -48,24 +85,63 @@ def _finite(v: float) -> float | None:
     return float(v) if np.isfinite(v) else None
 
 
+def _legs(result: PlanResult) -> list[dict[str, Any]]:
+    """The ``legs`` member: one object per leg of a :class:`~offroad.route.Route`
+    (a plain result is one leg), with its ends, effort and metrics."""
+    legs = getattr(result, "legs", None) or [result]
+    leg_metrics = getattr(result, "leg_metrics", None) or [None] * len(legs)
+    out = []
+    for leg, m in zip(legs, leg_metrics, strict=True):
+        sm = leg.smoothed
+        out.append(
+            {
+                "from": [int(v) for v in leg.cells[0]],
+                "to": [int(v) for v in leg.cells[-1]],
+                "cells": len(leg.cells),
+                "search_nodes": int(leg.search_nodes),
+                "length_m": float(leg.length_m),
+                "cost_j": float(leg.cost_j),
+                "feasible": bool(sm.feasible) if sm is not None else None,
+                "metrics": None if m is None else {k: _finite(v) for k, v in m.as_dict().items()},
+            }
+        )
+    return out
+
+
+def _waypoints(result: PlanResult) -> list[list[int]]:
+    w = getattr(result, "waypoints", None)
+    if w is None or len(w) == 0:
+        w = np.array([result.cells[0], result.cells[-1]])
+    return [[int(r), int(c)] for r, c in w]
+
+
 def route_geojson(
     terrain: Terrain,
     result: PlanResult,
     metrics: PathMetrics,
     smoothed: SmoothedPath | None = None,
     raw_metrics: PathMetrics | None = None,
+    *,
+    config: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """A FeatureCollection: the route (smoothed when given) as a 3D LineString in the
-    DEM's CRS with the metrics as properties, and the raw grid path."""
+    """A FeatureCollection in the DEM's CRS: the route (smoothed when given) as a 3D
+    LineString with the metrics, the legs (a :class:`~offroad.route.Route`'s
+    per-leg metrics) and the effective ``config`` as properties; the raw grid path;
+    and one Point per waypoint (``role`` ``waypoint``, ``name`` start, via point i
+    or goal)."""
     features = []
-    props = {
+    props: dict[str, Any] = {
         "role": "route",
         "planner": result.planner,
         "smoother": smoothed.smoother if smoothed is not None else None,
         "feasible": bool(smoothed.feasible) if smoothed is not None else None,
         "search_nodes": int(result.search_nodes),
         **{k: _finite(v) for k, v in metrics.as_dict().items()},
+        "waypoints": _waypoints(result),
+        "legs": _legs(result),
     }
+    if config is not None:
+        props["config"] = config
     if smoothed is not None:
         coords = np.column_stack([smoothed.xy, smoothed.z])
     else:
@@ -87,11 +163,39 @@ def route_geojson(
             "geometry": {"type": "LineString", "coordinates": _grid_xyz(terrain, result).tolist()},
         }
     )
+    cells = np.array(_waypoints(result))
+    xyz = np.column_stack(
+        [terrain.dem.cell_to_xy(cells), terrain.elevation[cells[:, 0], cells[:, 1]]]
+    )
+    for i, (cell, p) in enumerate(zip(cells, xyz, strict=True)):
+        features.append(
+            {
+                "type": "Feature",
+                "properties": {
+                    "role": "waypoint",
+                    "name": waypoint_name(i, len(cells)),
+                    "index": i,
+                    "cell": [int(cell[0]), int(cell[1])],
+                },
+                "geometry": {"type": "Point", "coordinates": p.tolist()},
+            }
+        )
     doc: dict[str, Any] = {"type": "FeatureCollection", "features": features}
     crs = _crs_member(terrain.dem.crs)
     if crs is not None:
         doc["crs"] = crs
     return doc
+
+
+def _num(v: float) -> str:
+    """A float as its shortest exact text (``repr``): coordinates keep the full
+    precision of their CRS (a degree's 4th decimal is 11 m); NaN as an empty field.
+
+    >>> _num(-97.51234567890123), _num(0.1), _num(float("nan")), _num(float("inf"))
+    ('-97.51234567890123', '0.1', '', 'inf')
+    """
+    f = float(v)
+    return "" if math.isnan(f) else repr(f)
 
 
 def route_csv(smoothed: SmoothedPath) -> str:
@@ -102,7 +206,7 @@ def route_csv(smoothed: SmoothedPath) -> str:
     for s, (x, y), z, h, k in zip(
         smoothed.s, smoothed.xy, smoothed.z, smoothed.heading, smoothed.curvature, strict=True
     ):
-        w.writerow([f"{s:.4f}", f"{x:.4f}", f"{y:.4f}", f"{z:.4f}", f"{h:.6f}", f"{k:.6f}"])
+        w.writerow([_num(s), _num(x), _num(y), _num(z), _num(h), _num(k)])
     return buf.getvalue()
 
 
@@ -112,7 +216,7 @@ def grid_csv(terrain: Terrain, result: PlanResult) -> str:
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["row", "col", "x", "y", "z_m"])
     for (r, c), (x, y, z) in zip(result.cells, _grid_xyz(terrain, result), strict=True):
-        w.writerow([int(r), int(c), f"{x:.4f}", f"{y:.4f}", f"{z:.4f}"])
+        w.writerow([int(r), int(c), _num(x), _num(y), _num(z)])
     return buf.getvalue()
 
 
@@ -121,8 +225,11 @@ def plan_document(
     result: PlanResult,
     metrics: PathMetrics,
     smoothed: SmoothedPath | None = None,
+    *,
+    config: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """The JSON object of `offroad plan --json` (schema `plan`)."""
+    """The JSON object of `offroad plan --json` (schema `plan`); encode it with
+    :func:`dumps` (strict JSON)."""
     doc: dict[str, Any] = {
         "schema": "offroad.plan",
         "schema_version": SCHEMA_VERSION,
@@ -144,6 +251,8 @@ def plan_document(
             for v in (smoothed.violations if smoothed is not None else [])
         ],
         "crs": terrain.dem.crs,
+        "waypoints": _waypoints(result),
+        "legs": _legs(result),
         "path": {
             "cells": result.cells.tolist(),
             "xy": result.xy.tolist(),
@@ -160,6 +269,8 @@ def plan_document(
             "heading": smoothed.heading.tolist(),
             "curvature": smoothed.curvature.tolist(),
         }
+    if config is not None:
+        doc["config"] = config
     return doc
 
 

@@ -12,12 +12,16 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Callable, Sequence
+import warnings
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from typing import TextIO
 
 from offroad._core import __version__
 from offroad.cli import demo, layers, paper, plan
 from offroad.cli._common import (
     EXIT_BAD_INPUT,
+    EXIT_INFEASIBLE,
     EXIT_NO_PATH,
     EXIT_OK,
     Parser,
@@ -30,6 +34,7 @@ from offroad.errors import OffroadError, PlanningError
 
 __all__ = [
     "EXIT_BAD_INPUT",
+    "EXIT_INFEASIBLE",
     "EXIT_NO_PATH",
     "EXIT_OK",
     "UsageError",
@@ -57,7 +62,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 #: Options whose value may start with a minus sign (negative coordinates).
 _POINT_OPTIONS = frozenset(
-    f"--{w}" for w in ("start", "goal", "start-xy", "goal-xy", "start-lonlat", "goal-lonlat")
+    f"--{w}{form}" for w in ("start", "goal", "via") for form in ("", "-xy", "-lonlat")
 )
 
 
@@ -79,6 +84,38 @@ def _join_negative_values(argv: Sequence[str]) -> list[str]:
     return out
 
 
+def _warning_line(message: Warning | str) -> str:
+    """One line for a warning: the command-line wording when it has one."""
+    cli_text = getattr(message, "cli_text", None)
+    text = cli_text() if callable(cli_text) else str(message)
+    return "warning: " + " ".join(text.split())
+
+
+@contextmanager
+def _warnings_on_stderr() -> Iterator[None]:
+    """Every warning raised while a command runs is printed as one line on stderr
+    (``warning: ...``, options named as on the command line), once per message."""
+    seen: set[str] = set()
+
+    def show(
+        message: Warning | str,
+        category: type[Warning],
+        filename: str,
+        lineno: int,
+        file: TextIO | None = None,
+        line: str | None = None,
+    ) -> None:
+        text = _warning_line(message)
+        if text not in seen:
+            seen.add(text)
+            print(text, file=sys.stderr)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("always")
+        warnings.showwarning = show
+        yield
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `offroad` console script."""
     try:
@@ -88,7 +125,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if func is None:
             parser.print_help()
             return EXIT_BAD_INPUT
-        return func(args)
+        with _warnings_on_stderr():
+            return func(args)
     except UsageError as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT

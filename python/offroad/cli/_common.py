@@ -5,30 +5,38 @@ model's switches) with the code that turns them into a :class:`Terrain`."""
 from __future__ import annotations
 
 import argparse
+import math
 from dataclasses import replace
 from pathlib import Path
 from typing import Any, NoReturn
 
-from offroad import io, scenarios
+from offroad import configfile, io, scenarios
 from offroad.config import CostParams
+from offroad.configfile import RunConfig
 from offroad.scenarios import Scenario
 from offroad.terrain import Terrain
 
 __all__ = [
+    "COST_OPTIONS",
     "EXIT_BAD_INPUT",
+    "EXIT_INFEASIBLE",
     "EXIT_NO_PATH",
     "EXIT_OK",
     "Parser",
     "UsageError",
     "add_dem_arguments",
     "add_terrain_options",
+    "config_from_args",
     "cost_params_from_args",
+    "seed_from_args",
     "terrain_from_args",
 ]
 
 EXIT_OK = 0
 EXIT_NO_PATH = 1
 EXIT_BAD_INPUT = 2
+#: `offroad plan --require-feasible` when the smoothed route is not feasible.
+EXIT_INFEASIBLE = 3
 
 
 class UsageError(Exception):
@@ -42,42 +50,77 @@ class Parser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: {message}")
 
 
+#: The cost-model options of every subcommand: option, CostParams field, type,
+#: help (the default is appended from ``CostParams()``), choices.
+COST_OPTIONS: tuple[tuple[str, str, type, str, tuple[str, ...] | None], ...] = (
+    ("--water-level-m", "water_level_m", float, "cells below this elevation are water", None),
+    ("--max-slope-percent", "max_gradeability_percent", float, "max gradeability, percent", None),
+    ("--slope-method", "slope_method", str, "slope method", ("paper", "horn")),
+    (
+        "--undulation-method",
+        "undulation_method",
+        str,
+        "undulation measure behind 'undulating' (roughness for coarse DEMs)",
+        ("sigma", "roughness"),
+    ),
+    (
+        "--undulation-threshold-m",
+        "undulation_threshold_m",
+        float,
+        "a passable cell whose undulation measure exceeds this is undulating, metres "
+        "(fit it to the cell size: docs/terrain.md)",
+        None,
+    ),
+    (
+        "--rho-obs-m",
+        "rho_obs_m",
+        float,
+        "reach of the impassable cells' repulsive potential, metres",
+        None,
+    ),
+    ("--rho-und-m", "rho_und_m", float, "reach of the undulating cells' potential, metres", None),
+)
+
+
+def _default_text(value: object) -> str:
+    if value is None:
+        return "off"
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
 def add_terrain_options(p: argparse.ArgumentParser) -> None:
-    """Adds the 'terrain model' option group: seed, water level, gradeability, slope
-    and undulation methods, surface and obstacle rasters."""
+    """Adds the 'terrain model' option group: seed, the cost model's options
+    (:data:`COST_OPTIONS`), the surface and obstacle rasters and the configuration file."""
     g = p.add_argument_group("terrain model")
     g.add_argument(
-        "--seed", type=int, default=0, help="seed of the sampled rolling resistance (default 0)"
-    )
-    g.add_argument(
-        "--water-level-m",
-        type=float,
+        "--seed",
+        type=int,
         default=None,
-        help="cells below this elevation are water (default: off)",
+        help="seed of the sampled rolling resistance (default 0)",
     )
-    g.add_argument(
-        "--max-slope-percent",
-        type=float,
-        default=None,
-        help="max gradeability, percent (default 40)",
-    )
-    g.add_argument(
-        "--slope-method",
-        choices=("paper", "horn"),
-        default=None,
-        help="slope method (default paper)",
-    )
-    g.add_argument(
-        "--undulation-method",
-        choices=("sigma", "roughness"),
-        default=None,
-        help="undulation measure behind 'undulating' (default sigma; roughness for coarse DEMs)",
-    )
+    defaults = CostParams()
+    for option, name, kind, text, choices in COST_OPTIONS:
+        g.add_argument(
+            option,
+            dest=name,
+            metavar=None if choices else option[2:].upper().replace("-", "_"),
+            type=kind,
+            choices=choices,
+            default=None,
+            help=f"{text} (default {_default_text(getattr(defaults, name))})",
+        )
     g.add_argument(
         "--surface", type=Path, default=None, help="raster of surface class codes (same grid)"
     )
     g.add_argument(
         "--obstacles", type=Path, default=None, help="raster of obstacles (non-zero = blocked)"
+    )
+    g.add_argument(
+        "--config",
+        type=Path,
+        metavar="FILE",
+        default=None,
+        help="TOML file with [cost], [vehicle] and [plan] tables (options given here override it)",
     )
 
 
@@ -87,33 +130,77 @@ def add_dem_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--scenario", help="a built-in scenario instead of a DEM: paper-50, paper-100, paper-200"
     )
+    p.add_argument(
+        "--cell-size-m",
+        type=_cell_size,
+        metavar="M|DX,DY",
+        default=None,
+        help="cell size in metres of a DEM that carries none (.npy, .npz without cell_size_m, "
+        "plain TIFF): one number or dx,dy (default: 1 m, with a warning)",
+    )
+
+
+def _cell_size(text: str) -> float | tuple[float, float]:
+    parts = text.replace(" ", "").split(",")
+    try:
+        values = [float(v) for v in parts]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"must be a number or dx,dy in metres, got '{text}'"
+        ) from None
+    if len(values) not in (1, 2) or not all(math.isfinite(v) and v > 0 for v in values):
+        raise argparse.ArgumentTypeError(f"must be one or two positive numbers, got '{text}'")
+    return values[0] if len(values) == 1 else (values[0], values[1])
+
+
+def config_from_args(args: argparse.Namespace) -> RunConfig | None:
+    """The configuration file of ``--config`` (parsed once and kept on ``args``)."""
+    path = getattr(args, "config", None)
+    if path is None:
+        return None
+    cached = getattr(args, "_config", None)
+    if cached is None:
+        cached = configfile.load(path)
+        args._config = cached
+    return cached
 
 
 def cost_params_from_args(args: argparse.Namespace, base: CostParams | None = None) -> CostParams:
-    """The CostParams the terrain options ask for, on top of `base`."""
+    """The CostParams the terrain options ask for, on top of `base` (and of the
+    ``[cost]`` table of ``--config``, which the options override)."""
     params = CostParams() if base is None else base
+    config = config_from_args(args)
+    if config is not None:
+        params = config.cost_params(params)
     changes: dict[str, Any] = {}
-    if args.water_level_m is not None:
-        changes["water_level_m"] = args.water_level_m
-    if args.max_slope_percent is not None:
-        changes["max_gradeability_percent"] = args.max_slope_percent
-    if args.slope_method is not None:
-        changes["slope_method"] = args.slope_method
-    if args.undulation_method is not None:
-        changes["undulation_method"] = args.undulation_method
+    for _, name, *_ in COST_OPTIONS:
+        value = getattr(args, name, None)
+        if value is not None:
+            changes[name] = value
     return replace(params, **changes) if changes else params
+
+
+def seed_from_args(args: argparse.Namespace) -> int:
+    """``--seed``, else the ``[cost] seed`` of ``--config``, else 0."""
+    if getattr(args, "seed", None) is not None:
+        return int(args.seed)
+    config = config_from_args(args)
+    return config.seed if config is not None and config.seed is not None else 0
 
 
 def terrain_from_args(args: argparse.Namespace) -> tuple[Terrain, Scenario | None]:
     """Builds the Terrain of a DEM file or of `--scenario paper-N` (then also returns
     the scenario, whose start and goal are the defaults)."""
+    seed = seed_from_args(args)
     if getattr(args, "scenario", None):
         name = args.scenario
         if not name.startswith("paper-") or not name[6:].isdigit():
             raise UsageError(
                 f"unknown scenario '{name}'; use paper-50, paper-100, paper-200 or paper-N"
             )
-        sc = scenarios.paper(int(name[6:]), seed=args.seed)
+        if getattr(args, "cell_size_m", None) is not None:
+            raise UsageError("--cell-size-m is for a DEM file; a scenario has 1 m cells")
+        sc = scenarios.paper(int(name[6:]), seed=seed)
         params = cost_params_from_args(args, sc.terrain.params)
         if params == sc.terrain.params:
             return sc.terrain, sc
@@ -121,15 +208,15 @@ def terrain_from_args(args: argparse.Namespace) -> tuple[Terrain, Scenario | Non
         terrain = Terrain(
             t.dem,
             surface=t.surface,
-            rolling_resistance=t.rolling_resistance if args.seed == t.seed else None,
+            rolling_resistance=t.rolling_resistance if seed == t.seed else None,
             obstacles=None,
             params=params,
-            seed=args.seed,
+            seed=seed,
         )
         return terrain, sc
     if args.dem is None:
         raise UsageError("give a DEM file or --scenario")
-    dem = io.load_dem(args.dem)
+    dem = io.load_dem(args.dem, cell_size_m=getattr(args, "cell_size_m", None))
     surface = io.load_raster_like(args.surface, dem, "surface") if args.surface else None
     obstacles = io.load_raster_like(args.obstacles, dem, "obstacles") if args.obstacles else None
     return Terrain(
@@ -137,5 +224,5 @@ def terrain_from_args(args: argparse.Namespace) -> tuple[Terrain, Scenario | Non
         surface=surface,
         obstacles=None if obstacles is None else obstacles != 0,
         params=cost_params_from_args(args),
-        seed=args.seed,
+        seed=seed,
     ), None

@@ -1,28 +1,40 @@
-"""`offroad plan`: plan a route on a DEM from the shell, write it where other tools read it."""
+"""`offroad plan`: plan a route on a DEM from the shell, write it where other tools read it.
+
+A start, goal or via point outside the map is a usage error (exit 2, one line
+naming the point and the map's bounds in the form it was given); a point on an
+impassable cell or a route that cannot be found exits 1 with the reason; with
+``--require-feasible`` a smoothed route that is not feasible exits 3 (after
+writing the outputs).
+"""
 
 from __future__ import annotations
 
 import argparse
-import json
+import math
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from offroad import _atomic, io, routes
 from offroad.cli._common import (
+    EXIT_INFEASIBLE,
     EXIT_NO_PATH,
     EXIT_OK,
     UsageError,
     add_dem_arguments,
     add_terrain_options,
+    config_from_args,
     terrain_from_args,
 )
 from offroad.config import Vehicle
+from offroad.configfile import effective_config
 from offroad.dem import Dem
 from offroad.errors import (
     GoalBlockedError,
     GoalOutsideMapError,
+    InvalidInputError,
     NoPathError,
     OffroadError,
     PlannerTimeoutError,
@@ -31,10 +43,21 @@ from offroad.errors import (
     StartOutsideMapError,
 )
 from offroad.metrics import evaluate
-from offroad.planning import options_from, plan
+from offroad.planning import options_from
 from offroad.plot import write_route_figure
+from offroad.route import WaypointBlockedError, WaypointOutsideMapError, plan_route
 
-__all__ = ["REASONS", "PointError", "add_parser", "cmd_plan", "resolve_cell"]
+__all__ = [
+    "PLAN_OPTIONS",
+    "REASONS",
+    "VEHICLE_OPTIONS",
+    "PointArg",
+    "PointError",
+    "add_parser",
+    "cmd_plan",
+    "point_args",
+    "resolve_point",
+]
 
 _Number = TypeVar("_Number", int, float)
 
@@ -42,15 +65,62 @@ _Number = TypeVar("_Number", int, float)
 REASONS: dict[type[OffroadError], str] = {
     StartOutsideMapError: "start_outside",
     GoalOutsideMapError: "goal_outside",
+    WaypointOutsideMapError: "via_outside",
     StartBlockedError: "start_blocked",
     GoalBlockedError: "goal_blocked",
+    WaypointBlockedError: "via_blocked",
     NoPathError: "no_path",
     PlannerTimeoutError: "timeout",
 }
 
+#: The vehicle options: option, `Vehicle` field, help (the default is appended from
+#: ``Vehicle()``). One row per option: a new Vehicle field needs only a new row.
+VEHICLE_OPTIONS: tuple[tuple[str, str, str], ...] = (
+    ("--vehicle-width-m", "width_m", "track width, m"),
+    ("--wheelbase-m", "wheelbase_m", "wheelbase, m"),
+    ("--max-steering-deg", "max_steering_deg", "max front-wheel steering angle, degrees"),
+    ("--max-curvature", "max_curvature_per_m", "curvature limit, 1/m"),
+    ("--safety-distance-m", "safety_distance_m", "clearance kept beyond half the width, m"),
+)
+
+#: The search options: option, `PlanOptions` field, type, help.
+PLAN_OPTIONS: tuple[tuple[str, str, type, str], ...] = (
+    ("--risk-weight", "risk_weight", float, "weight of the risk term in J (default 0)"),
+    ("--max-time-ms", "max_time_ms", float, "search time limit per leg, ms (default none)"),
+    ("--max-expansions", "max_expansions", int, "search expansion limit per leg (default none)"),
+)
+
+#: The point options: option suffix → (what the value is, its parser kind).
+_FORMS = {"": "row,col", "-xy": "x,y", "-lonlat": "lon,lat"}
+
 
 class PointError(ValueError):
-    """A start/goal option that does not parse."""
+    """A start/goal/via option that does not parse."""
+
+
+@dataclass(frozen=True)
+class PointArg:
+    """One point option as given: ``option`` (``--via-xy``), its ``text`` and the
+    point's ``label`` (``start``, ``goal``, ``via point 2``)."""
+
+    option: str
+    text: str
+    label: str
+
+
+class _AppendPoint(argparse.Action):
+    """Collects --via, --via-xy and --via-lonlat in command-line order."""
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: str | Sequence[Any] | None,
+        option_string: str | None = None,
+    ) -> None:
+        points = list(getattr(namespace, self.dest, None) or [])
+        points.append((option_string, values))
+        setattr(namespace, self.dest, points)
 
 
 def _pair(text: str, what: str, kind: Callable[[str], _Number]) -> tuple[_Number, _Number]:
@@ -58,35 +128,109 @@ def _pair(text: str, what: str, kind: Callable[[str], _Number]) -> tuple[_Number
     if len(parts) != 2:
         raise PointError(f"{what} must be two numbers separated by a comma, got '{text}'")
     try:
-        return kind(parts[0]), kind(parts[1])
+        a, b = kind(parts[0]), kind(parts[1])
     except ValueError:
         raise PointError(
             f"{what} must be two {'integers' if kind is int else 'numbers'}, got '{text}'"
         ) from None
+    if not (math.isfinite(a) and math.isfinite(b)):
+        raise PointError(f"{what} must be two finite numbers, got '{text}'")
+    return a, b
 
 
-def resolve_cell(args: argparse.Namespace, which: str, dem: Dem) -> tuple[int, int]:
-    """The (row, col) of --start / --start-xy / --start-lonlat (likewise goal)."""
-    given = [
-        (k, getattr(args, f"{which}{k}"))
-        for k in ("", "_xy", "_lonlat")
-        if getattr(args, f"{which}{k}")
-    ]
-    if len(given) != 1:
-        raise UsageError(f"give exactly one of --{which}, --{which}-xy, --{which}-lonlat")
-    kind, text = given[0]
+def _g(v: float) -> str:
+    return f"{v:.10g}"
+
+
+def _bounds_text(dem: Dem, form: str) -> str:
+    rows, cols = dem.shape
+    if form == "":
+        return f"rows 0..{rows - 1}, cols 0..{cols - 1}"
+    if form == "-xy":
+        left, bottom, right, top = dem.bounds
+        where = f" ({dem.crs})" if dem.crs else ""
+        return f"x {_g(left)}..{_g(right)}, y {_g(bottom)}..{_g(top)}{where}"
+    west, south, east, north = io.lonlat_bounds(dem)
+    return f"lon {_g(west)}..{_g(east)}, lat {_g(south)}..{_g(north)}"
+
+
+def _lonlat_inside(dem: Dem, lon: float, lat: float) -> bool:
     try:
-        if kind == "":
-            return _pair(text, f"--{which}", int)
-        if kind == "_xy":
-            x, y = _pair(text, f"--{which}-xy", float)
-        else:
-            lon, lat = _pair(text, f"--{which}-lonlat", float)
-            x, y = io.lonlat_to_xy(dem, lon, lat)
+        return bool(dem.contains_xy(io.lonlat_to_xy(dem, lon, lat)))
+    except InvalidInputError:
+        return False
+
+
+def _swap_hint(dem: Dem, option: str, form: str, a: float, b: float) -> str:
+    """A hint when the values swapped (lon/lat) would fall on the map."""
+    if form == "-lonlat" and _lonlat_inside(dem, b, a):
+        return f"; did you mean {option} {_g(b)},{_g(a)} (longitude first)?"
+    if form == "-xy" and io.is_geographic(dem) and bool(dem.contains_xy((b, a))):
+        return f"; did you mean {option} {_g(b)},{_g(a)} (x is the longitude)?"
+    if form == "-xy" and dem.crs is not None and not io.is_geographic(dem):
+        base = option[: -len("-xy")]
+        for lon, lat in ((a, b), (b, a)):
+            if _lonlat_inside(dem, lon, lat):
+                return f"; did you mean {base}-lonlat {_g(lon)},{_g(lat)}?"
+    return ""
+
+
+def resolve_point(dem: Dem, point: PointArg) -> tuple[int, int]:
+    """The (row, col) of one point option.
+
+    Raises:
+        UsageError: the value does not parse, needs a CRS the DEM lacks, or lies
+            outside the map (one line: the option, the point and the map's bounds
+            in the form given, and a hint when swapped lon/lat would fit).
+    """
+    form = next(f for f in ("-lonlat", "-xy", "") if point.option.endswith(f))
+    given = f"{point.option} {point.text}"
+    try:
+        if form == "":
+            r, c = _pair(point.text, point.option, int)
+            rows, cols = dem.shape
+            if not (0 <= r < rows and 0 <= c < cols):
+                raise UsageError(
+                    f"{point.label} {given} is outside the map: {_bounds_text(dem, form)}"
+                )
+            return r, c
+        a, b = _pair(point.text, point.option, float)
     except PointError as e:
         raise UsageError(str(e)) from None
-    cell = dem.xy_to_cell([[x, y]], clip=False)[0]
+    if form == "-lonlat":
+        if dem.crs is None:
+            raise UsageError(f"{point.option} needs a georeferenced DEM (this one has no CRS)")
+        inside = _lonlat_inside(dem, a, b)
+        xy = io.lonlat_to_xy(dem, a, b) if inside else (math.nan, math.nan)
+    else:
+        xy = (a, b)
+    if not bool(dem.contains_xy(xy)):
+        raise UsageError(
+            f"{point.label} {given} is outside the map: {_bounds_text(dem, form)}"
+            + _swap_hint(dem, point.option, form, a, b)
+        )
+    cell = dem.xy_to_cell([xy])[0]
     return int(cell[0]), int(cell[1])
+
+
+def point_args(args: argparse.Namespace) -> list[PointArg]:
+    """The start, the via points in order and the goal, as given."""
+
+    def one(which: str) -> PointArg:
+        given = [
+            (f"--{which}{form}", getattr(args, f"{which}{form.replace('-', '_')}"))
+            for form in _FORMS
+            if getattr(args, f"{which}{form.replace('-', '_')}")
+        ]
+        if len(given) != 1:
+            raise UsageError(f"give exactly one of --{which}, --{which}-xy, --{which}-lonlat")
+        return PointArg(given[0][0], given[0][1], which)
+
+    vias = [
+        PointArg(option, text, f"via point {i}")
+        for i, (option, text) in enumerate(getattr(args, "via", None) or [], start=1)
+    ]
+    return [one("start"), *vias, one("goal")]
 
 
 def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -98,52 +242,71 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         epilog="examples:\n"
         "  offroad plan dem.tif --start 10,12 --goal 400,380 --out route.geojson --plot route.png\n"
         "  offroad plan dem.tif --start-lonlat -97.51,33.21 --goal-lonlat -97.49,33.19 --csv route.csv\n"
-        "  offroad plan --scenario paper-200 --start 5,5 --goal 195,195 --planner optimal --json",
+        "  offroad plan dem.tif --start 10,12 --via-xy 500120,4100250 --via 300,90 --goal 400,380\n"
+        "  offroad plan dem.npy --cell-size-m 10 --config vehicle.toml --start 5,5 --goal 90,90\n"
+        "  offroad plan --scenario paper-200 --start 5,5 --goal 195,195 --planner optimal --json\n"
+        "\n"
+        "exit status: 0 route found, 1 no route (blocked point, no path, search limit),\n"
+        "2 bad input (a point outside the map among them), 3 --require-feasible and the\n"
+        "smoothed route is not feasible",
     )
     add_dem_arguments(p)
-    pts = p.add_argument_group("start and goal (one form each)")
+    pts = p.add_argument_group(
+        "start, goal and via points (one form each for start and goal; --via* repeatable, in order)"
+    )
     for which in ("start", "goal"):
-        pts.add_argument(f"--{which}", help=f"{which} cell as row,col")
-        pts.add_argument(f"--{which}-xy", help=f"{which} as x,y in the DEM's CRS")
+        pts.add_argument(f"--{which}", metavar="ROW,COL", help=f"{which} cell as row,col")
+        pts.add_argument(f"--{which}-xy", metavar="X,Y", help=f"{which} as x,y in the DEM's CRS")
         pts.add_argument(
-            f"--{which}-lonlat", help=f"{which} as lon,lat (WGS84) for a georeferenced DEM"
+            f"--{which}-lonlat",
+            metavar="LON,LAT",
+            help=f"{which} as lon,lat (WGS84) for a georeferenced DEM",
+        )
+    for form, what in _FORMS.items():
+        pts.add_argument(
+            f"--via{form}",
+            dest="via",
+            action=_AppendPoint,
+            metavar=what.upper(),
+            help=f"a waypoint between start and goal as {what}; the route passes through "
+            "the via points in the order given",
         )
     g = p.add_argument_group("planner")
     g.add_argument(
         "--planner",
-        default="ta-bvns",
+        default=None,
         help="astar-2d, astar-3d, ta-astar, ta-bvns (default), optimal",
     )
     g.add_argument(
         "--smooth",
         action=argparse.BooleanOptionalAction,
-        default=True,
+        default=None,
         help="filter and smooth (default on)",
     )
     g.add_argument(
         "--smoother",
-        default="bezier",
+        default=None,
         help="bezier (the paper's, default) or g2 (curvature-continuous)",
     )
+    for option, name, kind, text in PLAN_OPTIONS:
+        metavar = option[2:].upper().replace("-", "_")
+        g.add_argument(option, dest=name, metavar=metavar, type=kind, default=None, help=text)
     g.add_argument(
-        "--risk-weight", type=float, default=0.0, help="weight of the risk term in J (default 0)"
+        "--require-feasible",
+        action="store_true",
+        help="exit 3 when the smoothed route is not feasible (the outputs are still written)",
     )
-    g.add_argument("--max-time-ms", type=float, default=None, help="search time limit, ms")
-    g.add_argument("--max-expansions", type=int, default=None, help="search expansion limit")
     v = p.add_argument_group("vehicle")
-    v.add_argument(
-        "--vehicle-width-m", type=float, default=None, help="track width (default 2.0 m)"
-    )
-    v.add_argument("--wheelbase-m", type=float, default=None, help="wheelbase (default 2.8 m)")
-    v.add_argument(
-        "--max-steering-deg",
-        type=float,
-        default=None,
-        help="max front-wheel steering angle (default 35)",
-    )
-    v.add_argument(
-        "--max-curvature", type=float, default=None, help="curvature limit 1/m (default 0.15)"
-    )
+    defaults = Vehicle()
+    for option, name, text in VEHICLE_OPTIONS:
+        v.add_argument(
+            option,
+            dest=f"vehicle_{name}",
+            metavar=option[2:].upper().replace("-", "_"),
+            type=float,
+            default=None,
+            help=f"{text} (default {getattr(defaults, name):g})",
+        )
     o = p.add_argument_group("outputs")
     o.add_argument(
         "--out",
@@ -166,61 +329,85 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
 
 
 def _vehicle(args: argparse.Namespace) -> Vehicle:
-    kw = {
-        "width_m": args.vehicle_width_m,
-        "wheelbase_m": args.wheelbase_m,
-        "max_steering_deg": args.max_steering_deg,
-        "max_curvature_per_m": args.max_curvature,
+    """``--config``'s [vehicle] with the vehicle options on top (:data:`VEHICLE_OPTIONS`)."""
+    config = config_from_args(args)
+    base = config.vehicle() if config is not None else Vehicle()
+    known = {f.name for f in fields(Vehicle)}
+    changes = {
+        name: getattr(args, f"vehicle_{name}")
+        for _, name, _ in VEHICLE_OPTIONS
+        if name in known and getattr(args, f"vehicle_{name}", None) is not None
     }
-    return Vehicle(**{k: v for k, v in kw.items() if v is not None})
+    return replace(base, **changes) if changes else base
+
+
+def _plan_settings(args: argparse.Namespace) -> tuple[str, dict[str, Any], bool, str]:
+    """planner, PlanOptions overrides, smooth and smoother: the options over ``--config``."""
+    config = config_from_args(args)
+    options = dict(config.plan) if config is not None else {}
+    planner = args.planner or options.pop("planner", None) or "ta-bvns"
+    options.pop("planner", None)
+    for _, name, _, _ in PLAN_OPTIONS:
+        if getattr(args, name) is not None:
+            options[name] = getattr(args, name)
+    smooth = args.smooth
+    if smooth is None:
+        smooth = config.smooth if config is not None and config.smooth is not None else True
+    smoother = args.smoother or (config.smoother if config is not None else None) or "bezier"
+    return planner, options, bool(smooth), smoother
+
+
+def _infeasible_line(smoothed: Any) -> str:
+    kinds: dict[str, int] = {}
+    for v in smoothed.violations:
+        kinds[v.kind] = kinds.get(v.kind, 0) + 1
+    what = ", ".join(f"{n} {k}" for k, n in kinds.items())
+    return (
+        f"warning: the smoothed route is not feasible ({len(smoothed.violations)} violations: "
+        f"{what}); the vehicle cannot drive it as smoothed"
+    )
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
     """Runs `offroad plan`."""
     vehicle = _vehicle(args)
+    planner, options, smooth, smoother = _plan_settings(args)
+    options_from(planner, vehicle, options)  # validates names and values before any work
     terrain, scenario = terrain_from_args(args)
     if scenario is not None:
-        args.start = args.start or (
-            None if (args.start_xy or args.start_lonlat) else ",".join(map(str, scenario.start))
-        )
-        args.goal = args.goal or (
-            None if (args.goal_xy or args.goal_lonlat) else ",".join(map(str, scenario.goal))
-        )
-    start = resolve_cell(args, "start", terrain.dem)
-    goal = resolve_cell(args, "goal", terrain.dem)
-    options = {
-        "risk_weight": args.risk_weight,
-        "max_time_ms": args.max_time_ms,
-        "max_expansions": args.max_expansions,
-    }
-    options_from(args.planner, vehicle, options)  # validates names and values before any work
+        if not (args.start or args.start_xy or args.start_lonlat):
+            args.start = ",".join(map(str, scenario.start))
+        if not (args.goal or args.goal_xy or args.goal_lonlat):
+            args.goal = ",".join(map(str, scenario.goal))
+    waypoints = [resolve_point(terrain.dem, point) for point in point_args(args)]
     try:
-        result = plan(
+        result = plan_route(
             terrain,
-            start,
-            goal,
-            planner=args.planner,
+            waypoints,
+            planner=planner,  # type: ignore[arg-type]
             vehicle=vehicle,
-            smooth=args.smooth,
-            smoother=args.smoother,
+            smooth=smooth,
+            smoother=smoother,  # type: ignore[arg-type]
             **options,
         )
     except PlanningError as e:
         reason = next((r for cls, r in REASONS.items() if isinstance(e, cls)), "no_path")
         if args.json:
-            print(json.dumps(routes.failure_document(args.planner, reason, str(e))))
+            print(routes.dumps(routes.failure_document(planner, reason, str(e))))
         print(f"no path ({reason}): {e}", file=sys.stderr)
         return EXIT_NO_PATH
     smoothed = result.smoothed
-    raw_metrics = evaluate(terrain, result, vehicle=vehicle, risk_weight=args.risk_weight)
+    risk_weight = result.options.risk_weight if result.options is not None else 0.0
+    raw_metrics = evaluate(terrain, result, vehicle=vehicle, risk_weight=risk_weight)
     metrics = (
-        evaluate(terrain, smoothed, vehicle=vehicle, risk_weight=args.risk_weight)
+        evaluate(terrain, smoothed, vehicle=vehicle, risk_weight=risk_weight)
         if smoothed
         else raw_metrics
     )
+    config = effective_config(terrain.params, terrain.seed, vehicle, result, smooth, smoother)
     if args.out:
-        doc = routes.route_geojson(terrain, result, metrics, smoothed, raw_metrics)
-        _atomic.write_text(args.out, json.dumps(doc))
+        doc = routes.route_geojson(terrain, result, metrics, smoothed, raw_metrics, config=config)
+        _atomic.write_text(args.out, routes.dumps(doc))
     if args.csv:
         text = (
             routes.route_csv(smoothed) if smoothed is not None else routes.grid_csv(terrain, result)
@@ -229,17 +416,24 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.plot:
         write_route_figure(args.plot, terrain, result, smoothed)
     if args.json:
-        print(json.dumps(routes.plan_document(terrain, result, metrics, smoothed)))
+        print(routes.dumps(routes.plan_document(terrain, result, metrics, smoothed, config=config)))
     else:
         m = metrics
+        legs = f"{len(result.legs)} legs, " if len(result.legs) > 1 else ""
         print(
-            f"{result.planner}: {len(result.cells)} cells, {result.search_nodes} search nodes, "
-            f"search {result.search_time_ms:.2f} ms"
+            f"{result.planner}: {legs}{len(result.cells)} cells, {result.search_nodes} search "
+            f"nodes, search {result.search_time_ms:.2f} ms"
         )
         print(
             f"  length {m.length_2d_m:.2f} m (3D {m.length_3d_m:.2f} m), terrain cost {m.terrain_cost:.1f}, "
             f"J {m.cost_j:.1f}, max slope {m.max_slope_percent:.1f} %"
         )
+        if len(result.legs) > 1:
+            for i, (leg, lm) in enumerate(zip(result.legs, result.leg_metrics, strict=True), 1):
+                print(
+                    f"  leg {i}: {tuple(map(int, leg.cells[0]))} -> {tuple(map(int, leg.cells[-1]))}, "
+                    f"{lm.length_2d_m:.2f} m, J {lm.cost_j:.1f}"
+                )
         if smoothed is not None:
             print(
                 f"  smoothed ({smoothed.smoother}): {len(smoothed.key_cells)} key cells, max curvature "
@@ -249,4 +443,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
         for path in (args.out, args.csv, args.plot):
             if path:
                 print(f"wrote {path}")
+    if smoothed is not None and not smoothed.feasible:
+        print(_infeasible_line(smoothed), file=sys.stderr)
+        if args.require_feasible:
+            return EXIT_INFEASIBLE
     return EXIT_OK
