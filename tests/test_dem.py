@@ -204,25 +204,46 @@ def test_local_frame_is_metres_on_a_geographic_dem() -> None:
     )
 
 
-def test_plot_frame_is_metres_from_the_bottom_left_corner() -> None:
+def test_plot_frame_is_cells_without_a_crs() -> None:
+    """No CRS: the plot frame is (column, row), so a point read off a figure is a cell."""
     dem = Dem(np.zeros((3, 4)), cell_size_m=(2.0, 0.5), origin=(100.0, 50.0))
-    assert dem.plot_extent == (0.0, 8.0, 0.0, 1.5)
+    assert dem.plot_extent == (-0.5, 3.5, 2.5, -0.5)
+    assert dem.plot_labels == ("column", "row") and dem.plot_aspect == 0.25
     cells = np.array([[0, 0], [2, 3], [1, 2]])
     plot = dem.cell_to_plot(cells)
-    np.testing.assert_array_equal(plot, [[1.0, 1.25], [7.0, 0.25], [5.0, 0.75]])
+    np.testing.assert_array_equal(plot, [[0.0, 0.0], [3.0, 2.0], [2.0, 1.0]])
     np.testing.assert_array_equal(dem.xy_to_plot(dem.cell_to_xy(cells)), plot)
-    np.testing.assert_array_equal(dem.cell_to_plot((2, 3)), [7.0, 0.25])
-    np.testing.assert_array_equal(dem.xy_to_plot([[100.0, 48.5]]), [[0.0, 0.0]])
+    np.testing.assert_array_equal(dem.cell_to_plot((2, 3)), [3.0, 2.0])
+    # The bottom-left corner of the grid is the corner of cell (2, 0).
+    np.testing.assert_array_equal(dem.xy_to_plot([[100.0, 48.5]]), [[-0.5, 2.5]])
 
 
-def test_plot_frame_is_metres_on_a_geographic_dem() -> None:
-    dem = _geographic()
-    assert dem.plot_extent == pytest.approx((0.0, 297.6, 0.0, 277.8))
+def test_plot_frame_is_the_crs_on_a_projected_dem() -> None:
+    dem = Dem(np.zeros((3, 4)), cell_size_m=2.0, origin=(500000.0, 4100000.0), crs="EPSG:32614")
+    assert dem.plot_extent == (500000.0, 500008.0, 4099994.0, 4100000.0)
+    assert dem.plot_labels == ("x (EPSG:32614)", "y (EPSG:32614)") and dem.plot_aspect == 1.0
     cells = np.array([[0, 0], [2, 3]])
-    plot = dem.cell_to_plot(cells)
-    np.testing.assert_allclose(plot, [[37.2, 231.5], [260.4, 46.3]], rtol=0, atol=1e-9)
-    # Through degrees and back: ~1e-9 m of rounding (see above).
-    np.testing.assert_allclose(dem.xy_to_plot(dem.cell_to_xy(cells)), plot, rtol=0, atol=1e-6)
+    np.testing.assert_array_equal(dem.cell_to_plot(cells), dem.cell_to_xy(cells))
+    np.testing.assert_array_equal(dem.xy_to_plot([[500001.5, 4099999.0]]), [[500001.5, 4099999.0]])
+
+
+def test_plot_frame_is_lon_lat_on_a_geographic_dem() -> None:
+    dem = _geographic()
+    assert dem.plot_extent == pytest.approx((-84.0, -83.996, 35.997, 36.0))
+    assert dem.plot_labels == ("longitude (°)", "latitude (°)")
+    assert dem.plot_aspect == pytest.approx(92.6 / 74.4)  # true to scale
+    cells = np.array([[0, 0], [2, 3]])
+    np.testing.assert_allclose(
+        dem.cell_to_plot(cells), [[-83.9995, 35.9995], [-83.9965, 35.9975]], rtol=0, atol=1e-12
+    )
+
+
+def test_contains_xy_matches_xy_to_cell() -> None:
+    dem = Dem(np.zeros((3, 4)), cell_size_m=2.0, origin=(10.0, 6.0))
+    pts = np.array([[10.0, 6.0], [17.999, 0.001], [18.0, 3.0], [12.0, 0.0], [9.99, 3.0]])
+    assert dem.contains_xy(pts).tolist() == [True, True, False, False, False]
+    assert dem.xy_to_cell(pts[:2]).tolist() == [[0, 0], [2, 3]]
+    assert not bool(dem.contains_xy((np.nan, 3.0)))
 
 
 @settings(max_examples=60, deadline=None)

@@ -10,6 +10,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+import offroad
 import pytest
 import rasterio
 from offroad import Dem, InvalidInputError, Terrain, TooLargeError, load_dem, write_geotiff
@@ -49,7 +50,8 @@ def _tif(path: Path, data: np.ndarray, transform: Affine, crs: str | None, **kw:
 
 def test_npy_round_trip_is_one_metre_cells(tmp_path: Path) -> None:
     np.save(tmp_path / "a.npy", ELEV)
-    dem = load_dem(tmp_path / "a.npy")
+    with pytest.warns(offroad.CellSizeWarning, match=r"a\.npy: a \.npy array carries no cell size"):
+        dem = load_dem(tmp_path / "a.npy")
     np.testing.assert_array_equal(dem.elevation, ELEV)
     assert (dem.cell_size_m, dem.origin, dem.crs) == ((1.0, 1.0), (0.0, 0.0), None)
 
@@ -189,8 +191,9 @@ def test_integer_raster_with_nodata(tmp_path: Path) -> None:
     assert dem.elevation.dtype == np.float64
     np.testing.assert_array_equal(dem.elevation, [[1, 2, 3], [4, np.nan, 6]])
     assert dem.cell_size_m == (10.0, 10.0)
-    # nodata → NaN → impassable, and only there.
-    impassable = Terrain(dem).impassable
+    # nodata → NaN → impassable, and only there. (ρ_und = 8 m misses the 10 m neighbours.)
+    with pytest.warns(offroad.FitWarning, match="rho_und_m"):
+        impassable = Terrain(dem).impassable
     assert impassable[1, 1] and impassable.sum() == 1
 
 
@@ -235,7 +238,9 @@ def test_geographic_crs_near_a_pole(tmp_path: Path) -> None:
     lon_m, lat_m = metres_per_degree(89.9)
     assert dem.cell_size_m == pytest.approx((deg * lon_m, deg * lat_m), rel=1e-9)
     assert dem.cell_size_m[0] == pytest.approx(0.162, abs=1e-3)  # cos φ shrinks dx
-    assert Terrain(dem).shape == (6, 6)
+    with pytest.warns(offroad.FitWarning) as seen:  # 93 m rows: ρ = 20 m and 8 m miss them
+        assert Terrain(dem).shape == (6, 6)
+    assert {w.message.parameter for w in seen} == {"rho_obs_m", "rho_und_m"}  # type: ignore[union-attr]
     # At 89.9999° N a degree of longitude is 0.19 m: dx = 0.16 mm, far below ρ = 20 m.
     t = Affine(deg, 0.0, 0.0, 0.0, -deg, 89.9999 + 3 * deg)
     _tif(tmp_path / "pole2.tif", z, t, "EPSG:4326")
@@ -376,7 +381,14 @@ def test_jacksboro_dem_loads_with_metre_cells_and_builds_layers(tmp_path: Path) 
     assert dx == pytest.approx(sphere * math.cos(math.radians(lat)), rel=5e-3)
     assert dy == pytest.approx(sphere, rel=5e-3)
 
-    terrain = Terrain(dem)
+    # The paper's T = 0.5 m and ρ = 8/20 m do not fit 75-93 m cells: each warns.
+    with pytest.warns(offroad.FitWarning) as seen:
+        terrain = Terrain(dem)
+    assert {w.message.parameter for w in seen} == {  # type: ignore[union-attr]
+        "undulation_threshold_m",
+        "rho_obs_m",
+        "rho_und_m",
+    }
     for name in LAYER_NAMES:
         assert terrain.layer(name).shape == elevation.shape, name
     np.testing.assert_allclose(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import struct
 from pathlib import Path
 
@@ -109,9 +110,10 @@ def _line(ax: Axes, label: str) -> np.ndarray:
     return np.column_stack(line.get_data())
 
 
-def test_route_on_a_geographic_dem_is_drawn_in_metres() -> None:
-    """On an EPSG:4326 DEM the smoothed route (CRS degrees) and the grid path (cells)
-    land on the same metres of the map: the route is not collapsed into a corner."""
+def test_route_on_a_geographic_dem_is_drawn_in_lon_lat() -> None:
+    """On an EPSG:4326 DEM the axes are longitude and latitude: the grid path (cells)
+    and the smoothed route (CRS degrees) land on the same degrees, which are what a
+    user reads off the figure and types back as --start-xy; the map is true to scale."""
     rng = np.random.default_rng(3)
     dem = Dem(
         rng.normal(0.0, 0.05, (30, 40)),
@@ -120,24 +122,59 @@ def test_route_on_a_geographic_dem_is_drawn_in_metres() -> None:
         crs="EPSG:4326",
         crs_cell_size=1e-4,
     )
-    t = Terrain(dem)
+    with pytest.warns(offroad.FitWarning, match="rho_und_m"):  # 8 m < the 9.3 m cells
+        t = Terrain(dem)
     r = plan(t, (3, 3), (26, 36), smooth=True)
     assert r.smoothed is not None
     ax = Figure().add_subplot()
     assert plot.plot_route(t, r, r.smoothed, ax) is ax
     grid = _line(ax, "ta-bvns grid path")
     smoothed = _line(ax, "smoothed (bezier)")
-    # The grid path goes through the cell centres: (c + 0.5)·9.3 m, (30 − r − 0.5)·11.1 m.
-    np.testing.assert_allclose(grid[0], [3.5 * 9.3, 26.5 * 11.1], rtol=0, atol=1e-9)
-    np.testing.assert_allclose(grid[-1], [36.5 * 9.3, 3.5 * 11.1], rtol=0, atol=1e-9)
+    # The grid path goes through the cell centres: x0 + (c + 0.5)·sx, y0 − (r + 0.5)·sy.
+    np.testing.assert_allclose(grid[0], [-97.5 + 3.5e-4, 33.2 - 3.5e-4], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(grid[-1], [-97.5 + 36.5e-4, 33.2 - 26.5e-4], rtol=0, atol=1e-12)
     # The smoothed route starts and ends on the same centres and spans the same extent.
-    np.testing.assert_allclose(smoothed[[0, -1]], grid[[0, -1]], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(smoothed[[0, -1]], grid[[0, -1]], rtol=0, atol=1e-9)
     np.testing.assert_allclose(
         [smoothed.min(axis=0), smoothed.max(axis=0)],
         [grid.min(axis=0), grid.max(axis=0)],
         rtol=0,
-        atol=1e-6,
+        atol=1e-9,
     )
     left, right, bottom, top = dem.plot_extent
-    assert (left, bottom) == (0.0, 0.0) and ax.get_xlim() == pytest.approx((0.0, right))
-    assert right == pytest.approx(40 * 9.3) and top == pytest.approx(30 * 11.1)
+    assert (left, right, bottom, top) == pytest.approx((-97.5, -97.496, 33.197, 33.2), abs=1e-12)
+    assert ax.get_xlim() == pytest.approx((left, right), abs=1e-12)
+    assert ax.get_ylim() == pytest.approx((bottom, top), abs=1e-12)
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("longitude (°)", "latitude (°)")
+    # True to scale: one degree up is 11.1e4 m, one across 9.3e4 m.
+    assert ax.get_aspect() == pytest.approx(11.1 / 9.3)
+
+
+def test_route_plot_marks_violations_and_lists_the_terrain_classes() -> None:
+    """An infeasible route's failing samples are crosses at their CRS position; the
+    legend lists the surface classes present, nodata and water."""
+    z = np.zeros((40, 40))
+    z[:3, 30:] = np.nan
+    surface = np.full((40, 40), 4, dtype=np.uint8)
+    surface[20:24, 5:9] = 6
+    surface[30:, :10] = 5
+    t = Terrain(Dem(z, origin=(1000.0, 2000.0), crs="EPSG:32614"), surface=surface)
+    r = plan(t, (5, 5), (35, 35), "optimal", smooth=True, vehicle=offroad.Vehicle(width_m=1.0))
+    assert r.smoothed is not None
+    hard = dataclasses.replace(
+        r.smoothed,
+        feasible=False,
+        violations=[offroad.Violation(3, "curvature", 1.0, 0.15)],
+    )
+    ax = Figure().add_subplot()
+    plot.plot_route(t, r, hard, ax)
+    (cross,) = _line(ax, "violations (curvature)")
+    np.testing.assert_allclose(cross, hard.xy[3], rtol=0, atol=1e-12)
+    labels = [tx.get_text() for tx in ax.get_legend().get_texts()]
+    for name in ("dirt", "sand", "water", "nodata", "start", "goal"):
+        assert name in labels, labels
+    assert ax.get_xlabel() == "x (EPSG:32614)"
+    # Without a violation there is no cross.
+    ax2 = Figure().add_subplot()
+    plot.plot_route(t, r, dataclasses.replace(r.smoothed, violations=[]), ax2)
+    assert not [ln for ln in ax2.get_lines() if ln.get_label().startswith("violations")]

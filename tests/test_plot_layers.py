@@ -56,7 +56,9 @@ def test_plot_map_returns_the_given_axes_with_a_legend(terrain: Terrain) -> None
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     for name in ("dirt", "sand", "compacted_gravel", "water", "obstacle", "too steep", "start"):
         assert name in labels
-    assert ax.get_xlim() == (0.0, 50.0) and ax.get_ylim() == (0.0, 50.0)
+    # No CRS: the axes are columns and rows (row 0 at the top), cell centres on integers.
+    assert ax.get_xlim() == (-0.5, 49.5) and ax.get_ylim() == (49.5, -0.5)
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("column", "row")
 
 
 @pytest.mark.parametrize("name", ["slope_percent", "roughness", "sigma", "potential", "impassable"])

@@ -27,13 +27,16 @@ other module converts on its own. With ``(dx, dy) = cell_size_m`` (metres),
   corner, ``u`` east and ``v`` north (so ``v ≤ 0`` on the grid); cell ``(r, c)``
   has its centre at ``u = (c + 0.5)·dx``, ``v = −(r + 0.5)·dy``
   (:meth:`Dem.xy_to_local`, :meth:`Dem.local_to_xy`).
-- **plot** ``(p, q)``: the figures' frame, metres from the bottom-left corner,
-  ``p`` east and ``q`` north, so a 50 m map spans 0…50 m on both axes; cell
-  ``(r, c)`` has its centre at ``p = (c + 0.5)·dx``, ``q = (rows − r − 0.5)·dy``
-  (:meth:`Dem.cell_to_plot`, :meth:`Dem.xy_to_plot`, :attr:`Dem.plot_extent`).
+- **plot** ``(p, q)``: the figures' frame, the coordinates a user reads off a
+  plot and types back: the CRS ``(x, y)`` when the DEM has a CRS, else the
+  cells, ``p`` the column and ``q`` the row (the centre of cell ``(r, c)`` at
+  ``(c, r)``, rows growing downwards), so a point read off the figure is a
+  ``--start-xy`` or a ``--start row,col`` (:meth:`Dem.cell_to_plot`,
+  :meth:`Dem.xy_to_plot`, :attr:`Dem.plot_extent`, :attr:`Dem.plot_labels`,
+  :attr:`Dem.plot_aspect`).
 
-The local and plot frames are in metres even when the CRS is in degrees: one
-cell is ``dx`` by ``dy`` metres in both.
+The local frame is in metres even when the CRS is in degrees: one cell is
+``dx`` by ``dy`` metres.
 
 >>> import numpy as np
 >>> dem = Dem(np.zeros((3, 4)), cell_size_m=(2.0, 1.0), origin=(100.0, 50.0))
@@ -46,7 +49,7 @@ cell is ``dx`` by ``dy`` metres in both.
 >>> dem.xy_to_local([[101.0, 49.5], [108.0, 47.0]]).tolist()
 [[1.0, -0.5], [8.0, -3.0]]
 >>> dem.cell_to_plot([[0, 0], [2, 3]]).tolist()
-[[1.0, 2.5], [7.0, 0.5]]
+[[0.0, 0.0], [3.0, 2.0]]
 """
 
 from __future__ import annotations
@@ -294,16 +297,60 @@ class Dem:
 
     @property
     def plot_extent(self) -> tuple[float, float, float, float]:
-        """``(left, right, bottom, top)`` of the grid in the plot frame, metres:
-        ``(0, cols·dx, 0, rows·dy)``, matplotlib's ``imshow`` extent order.
+        """``(left, right, bottom, top)`` of the grid in the plot frame, matplotlib's
+        ``imshow`` extent order (draw with ``origin="upper"``): the CRS bounds, or
+        ``(-0.5, cols − 0.5, rows − 0.5, -0.5)`` in cells (rows downwards).
 
         >>> import numpy as np
         >>> Dem(np.zeros((3, 4)), cell_size_m=(2.0, 1.0)).plot_extent
-        (0.0, 8.0, 0.0, 3.0)
+        (-0.5, 3.5, 2.5, -0.5)
+        >>> Dem(np.zeros((3, 4)), origin=(10.0, 20.0), crs="EPSG:32614").plot_extent
+        (10.0, 14.0, 17.0, 20.0)
         """
         rows, cols = self.shape
-        dx, dy = self._cell_size_m
-        return (0.0, cols * dx, 0.0, rows * dy)
+        if self._crs is None:
+            return (-0.5, cols - 0.5, rows - 0.5, -0.5)
+        left, bottom, right, top = self.bounds
+        return (left, right, bottom, top)
+
+    @property
+    def plot_labels(self) -> tuple[str, str]:
+        """The axis labels of the plot frame: longitude and latitude (degrees) for a
+        geographic CRS, ``x``/``y`` with the CRS for a projected one, else column
+        and row.
+
+        >>> import numpy as np
+        >>> Dem(np.zeros((2, 2))).plot_labels
+        ('column', 'row')
+        >>> Dem(np.zeros((2, 2)), crs="EPSG:32614").plot_labels
+        ('x (EPSG:32614)', 'y (EPSG:32614)')
+        """
+        if self._crs is None:
+            return ("column", "row")
+        if self._is_degrees():
+            return ("longitude (°)", "latitude (°)")
+        name = self._crs if len(self._crs) <= 40 else "CRS units"
+        return (f"x ({name})", f"y ({name})")
+
+    @property
+    def plot_aspect(self) -> float:
+        """Data aspect ratio of the plot frame (matplotlib's ``set_aspect``): metres
+        per plot unit up over metres per plot unit across, so the map is drawn
+        true to scale (``1/cos φ`` on a geographic DEM).
+
+        >>> import numpy as np
+        >>> Dem(np.zeros((2, 2)), cell_size_m=(2.0, 3.0)).plot_aspect
+        1.5
+        """
+        (dx, dy), (sx, sy) = self._cell_size_m, self._crs_cell_size
+        if self._crs is None:
+            return dy / dx
+        return (dy / sy) / (dx / sx)
+
+    def _is_degrees(self) -> bool:
+        """A geographic DEM: CRS cell size in degrees (metre size differs by far)."""
+        (dx, _), (sx, _) = self._cell_size_m, self._crs_cell_size
+        return self._crs is not None and dx / sx > 1000.0
 
     def xy_to_local(self, xy: npt.ArrayLike) -> np.ndarray:
         """CRS ``(x, y)`` → the core's local metric frame (metres from the top-left
@@ -362,52 +409,58 @@ class Dem:
         return out
 
     def cell_to_plot(self, cells: npt.ArrayLike) -> np.ndarray:
-        """Cell centres ``(row, col)`` → the plot frame (metres from the bottom-left
-        corner, see the module docstring); fractional indices map linearly.
+        """Cell centres ``(row, col)`` → the plot frame (the CRS ``(x, y)``, or
+        ``(col, row)`` without a CRS; see the module docstring); fractional indices
+        map linearly.
 
         >>> import numpy as np
         >>> Dem(np.zeros((4, 3))).cell_to_plot([[0, 0], [3, 2]]).tolist()
-        [[0.5, 3.5], [2.5, 0.5]]
+        [[0.0, 0.0], [2.0, 3.0]]
+        >>> Dem(np.zeros((4, 3)), origin=(10.0, 4.0), crs="EPSG:3857").cell_to_plot([[3, 2]]).tolist()
+        [[12.5, 0.5]]
 
         Args:
             cells: ``(row, col)`` pairs, shape ``(n, 2)`` or ``(2,)``.
 
         Returns:
-            float64 ``(p, q)`` metres with the input's shape.
+            float64 ``(p, q)`` pairs with the input's shape.
 
         Raises:
             InvalidInputError: the shape is not ``(n, 2)``/``(2,)`` or an index
                 is not finite.
         """
         rc = _as_pairs("cells", cells)
-        dx, dy = self._cell_size_m
-        rows = self.shape[0]
-        out = np.empty_like(rc)
-        out[..., 0] = (rc[..., 1] + 0.5) * dx
-        out[..., 1] = (rows - rc[..., 0] - 0.5) * dy
-        return out
+        if self._crs is not None:
+            return self.cell_to_xy(rc)
+        return np.ascontiguousarray(rc[..., ::-1])
 
     def xy_to_plot(self, xy: npt.ArrayLike) -> np.ndarray:
-        """CRS ``(x, y)`` (a smoothed path, a route) → the plot frame, metres from
-        the bottom-left corner; on a geographic DEM degrees become metres.
+        """CRS ``(x, y)`` (a smoothed path, a route) → the plot frame: the same
+        point with a CRS, else its fractional ``(col, row)``.
 
         >>> import numpy as np
         >>> dem = Dem(np.zeros((4, 3)), cell_size_m=2.0, origin=(100.0, 50.0))
         >>> dem.xy_to_plot([[101.0, 49.0], [105.0, 43.0]]).tolist()
-        [[1.0, 7.0], [5.0, 1.0]]
+        [[0.0, 0.0], [2.0, 3.0]]
 
         Args:
             xy: ``(x, y)`` pairs in CRS units, shape ``(n, 2)`` or ``(2,)``.
 
         Returns:
-            float64 ``(p, q)`` metres with the input's shape.
+            float64 ``(p, q)`` pairs with the input's shape.
 
         Raises:
             InvalidInputError: the shape is not ``(n, 2)``/``(2,)`` or a
                 coordinate is not finite.
         """
-        out = self.xy_to_local(xy)
-        out[..., 1] += self.shape[0] * self._cell_size_m[1]
+        pts = _as_pairs("xy", xy)
+        if self._crs is not None:
+            return pts
+        sx, sy = self._crs_cell_size
+        x0, y0 = self._origin
+        out = np.empty_like(pts)
+        out[..., 0] = (pts[..., 0] - x0) / sx - 0.5
+        out[..., 1] = (y0 - pts[..., 1]) / sy - 0.5
         return out
 
     def __repr__(self) -> str:

@@ -6,11 +6,11 @@ stays light. Functions that draw one panel take an ``ax`` and return it (with
 :func:`write_route_figure` draws on a standalone ``Figure`` rendered by Agg
 (pyplot untouched) and writes the PNG atomically.
 
-Axes are the plot frame of :mod:`offroad.dem`: metres from the map's west and
-south edges. Grid paths are placed with :meth:`Dem.cell_to_plot
-<offroad.dem.Dem.cell_to_plot>`, smoothed paths (CRS coordinates) with
-:meth:`Dem.xy_to_plot <offroad.dem.Dem.xy_to_plot>`, so a geographic DEM is
-drawn in metres like any other.
+Axes are the plot frame of :mod:`offroad.dem`: the DEM's CRS coordinates, or
+columns and rows when it has no CRS, so a point read off a route figure can be
+typed back as a start, goal or via point. Grid paths are placed with
+:meth:`Dem.cell_to_plot <offroad.dem.Dem.cell_to_plot>`, smoothed paths (CRS
+coordinates) with :meth:`Dem.xy_to_plot <offroad.dem.Dem.xy_to_plot>`.
 
 The layer maps are re-exported here, so ``offroad.plot.plot_map`` and
 ``offroad.plot.write_layer_figures`` keep working.
@@ -29,7 +29,10 @@ import numpy.typing as npt
 
 from offroad._figure import new_axes, new_figure, save_png
 from offroad.plot_layers import (
+    NODATA_COLOUR,
     SURFACE_COLOURS,
+    legend_handles,
+    map_legend,
     map_rgb,
     plot_layer,
     plot_map,
@@ -45,8 +48,11 @@ if TYPE_CHECKING:
     from offroad.terrain import Terrain
 
 __all__ = [
+    "NODATA_COLOUR",
     "SURFACE_COLOURS",
     "CurvatureSeries",
+    "legend_handles",
+    "map_legend",
     "map_rgb",
     "plot_curvature",
     "plot_layer",
@@ -66,6 +72,7 @@ _FIGSIZE = (7.5, 6.0)
 _FORWARD = (0.0, 0.9, 0.95, 0.5)  # cyan, as the paper's searched cells
 _BACKWARD = (0.45, 0.65, 1.0, 0.5)
 _SMOOTH_COLOUR = "#1f3cff"
+_VIOLATION_COLOUR = "#ff1010"
 _RAW_COLOURS = ("#d62728", "#2ca02c", "#9467bd", "#7f7f7f", "#ff7f0e")
 
 
@@ -80,7 +87,9 @@ def plot_route(
 ) -> Axes:
     """The route over the hillshaded map: searched cells (cyan forward, light blue
     backward), the grid path in red, the smoothed path in blue with its key nodes,
-    start and goal markers."""
+    the samples that fail a check (violations) as red crosses, start, via and goal
+    markers; the legend lists the terrain classes, nodata and the hatched cells
+    as well."""
     ax = new_axes(ax, _FIGSIZE)
     plot_map(terrain, ax, legend=False)
     dem = terrain.dem
@@ -88,7 +97,13 @@ def plot_route(
         overlay = np.zeros((*terrain.shape, 4))
         overlay[(result.closed_by & 1) > 0] = _FORWARD
         overlay[result.closed_by == 2] = _BACKWARD
-        ax.imshow(overlay, extent=dem.plot_extent, origin="upper", interpolation="nearest")
+        ax.imshow(
+            overlay,
+            extent=dem.plot_extent,
+            origin="upper",
+            interpolation="nearest",
+            aspect=dem.plot_aspect,
+        )
         ax.plot([], [], "s", color=_FORWARD[:3], label="searched cells")
     path = dem.cell_to_plot(result.cells)
     ax.plot(path[:, 0], path[:, 1], "-", color="red", lw=1.6, label=f"{result.planner} grid path")
@@ -114,13 +129,39 @@ def plot_route(
             markersize=5,
             label="filtered (key nodes)",
         )
+        if smoothed.violations:
+            samples = np.array(sorted({v.sample for v in smoothed.violations}))
+            kinds = sorted({v.kind for v in smoothed.violations})
+            bad = dem.xy_to_plot(smoothed.xy[samples])
+            ax.plot(
+                bad[:, 0],
+                bad[:, 1],
+                "x",
+                color=_VIOLATION_COLOUR,
+                markersize=8,
+                markeredgewidth=2.0,
+                zorder=6,
+                label=f"violations ({', '.join(kinds)})",
+            )
+    waypoints = getattr(result, "waypoints", None)
+    if waypoints is not None and len(waypoints) > 2:
+        via = dem.cell_to_plot(np.asarray(waypoints)[1:-1])
+        ax.plot(
+            via[:, 0],
+            via[:, 1],
+            "D",
+            color="yellow",
+            markersize=8,
+            markeredgecolor="k",
+            label="via",
+        )
     for cell, marker, name in ((result.cells[0], "o", "start"), (result.cells[-1], "*", "goal")):
         x, y = dem.cell_to_plot(cell)
         ax.plot(x, y, marker, color="yellow", markersize=12, markeredgecolor="k", label=name)
     if title:
         ax.set_title(title)
     if legend:
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+        map_legend(terrain, ax)
     return ax
 
 

@@ -7,11 +7,13 @@ interactive use). :func:`write_layer_figures` never touches pyplot: it draws on
 standalone ``Figure`` objects rendered by Agg and writes each PNG atomically.
 Routes and curves drawn over these maps are in :mod:`offroad.plot`.
 
-Axes are the plot frame of :mod:`offroad.dem`: metres from the map's west and
-south edges (``x`` east, ``y`` north), so a 50 m map spans 0…50 m;
-:meth:`Dem.cell_to_plot <offroad.dem.Dem.cell_to_plot>` and
-:meth:`Dem.xy_to_plot <offroad.dem.Dem.xy_to_plot>` map cells and CRS points
-into it.
+Axes are the plot frame of :mod:`offroad.dem`: the DEM's CRS coordinates
+(longitude and latitude on a geographic DEM), or columns and rows when it has no
+CRS, so a point read off a figure can be typed back as ``--start-xy`` or
+``--start row,col``; the map is drawn true to scale (:attr:`Dem.plot_aspect
+<offroad.dem.Dem.plot_aspect>`). :meth:`Dem.cell_to_plot
+<offroad.dem.Dem.cell_to_plot>` and :meth:`Dem.xy_to_plot
+<offroad.dem.Dem.xy_to_plot>` map cells and CRS points into it.
 """
 
 from __future__ import annotations
@@ -33,7 +35,10 @@ if TYPE_CHECKING:
     from offroad.terrain import Terrain
 
 __all__ = [
+    "NODATA_COLOUR",
     "SURFACE_COLOURS",
+    "legend_handles",
+    "map_legend",
     "map_rgb",
     "plot_layer",
     "plot_map",
@@ -54,6 +59,8 @@ SURFACE_COLOURS: dict[int, str] = {
     OBSTACLE_CODE: "#1f4a1c",
 }
 _UNKNOWN_COLOUR = "#d98cd9"
+#: Colour of nodata cells (no elevation) on the maps.
+NODATA_COLOUR = "#ffffff"
 #: Size in inches of a figure made for ``ax=None``.
 _FIGSIZE = (7.0, 6.0)
 
@@ -84,17 +91,58 @@ def _centre_axes(terrain: Terrain, step: int) -> tuple[np.ndarray, np.ndarray]:
     return x, y
 
 
+def _fill_nodata(z: np.ndarray) -> np.ndarray:
+    """``z`` with each NaN replaced by the nearest value on its row (else column), so
+    that the hillshade draws no cliff along a nodata edge."""
+    out = z.copy()
+    for a in (out, out.T):  # rows first, then the columns of what is left
+        missing = np.isnan(a)
+        if not missing.any():
+            break
+        n = a.shape[1]
+        idx = np.where(~missing, np.arange(n), -1)
+        fwd = np.maximum.accumulate(idx, axis=1)
+        bwd = np.where(~missing, np.arange(n), n)
+        bwd = np.minimum.accumulate(bwd[:, ::-1], axis=1)[:, ::-1]
+        col = np.arange(n)
+        use_fwd = (fwd >= 0) & ((bwd >= n) | (col - fwd <= bwd - col))
+        pick = np.where(use_fwd, fwd, bwd)
+        ok = missing & (pick >= 0) & (pick < n)
+        rows = np.nonzero(ok)[0]
+        a[ok] = a[rows, pick[ok]]
+    out[np.isnan(out)] = np.nanmin(z) if not np.isnan(z).all() else 0.0
+    return out
+
+
 def _hillshade(terrain: Terrain) -> np.ndarray:
     from matplotlib.colors import LightSource
 
-    z = np.array(terrain.elevation, dtype=np.float64)
-    z[np.isnan(z)] = np.nanmin(z)
+    z = _fill_nodata(np.array(terrain.elevation, dtype=np.float64))
     dx, dy = terrain.cell_size_m
     return LightSource(azdeg=315, altdeg=45).hillshade(z, vert_exag=2.0, dx=dx, dy=dy)
 
 
 def _too_steep(terrain: Terrain) -> np.ndarray:
     return terrain.slope_percent > terrain.params.max_gradeability_percent
+
+
+def _water(terrain: Terrain) -> np.ndarray:
+    """Water cells: surface code 6, or below ``water_level_m`` when it is set."""
+    water = np.asarray(terrain.surface) == WATER_CODE
+    level = terrain.params.water_level_m
+    if level is not None:
+        with np.errstate(invalid="ignore"):
+            water = water | (np.asarray(terrain.elevation) < level)
+    return water
+
+
+def _style_axes(terrain: Terrain, ax: Axes) -> None:
+    """Labels the axes in the plot frame (CRS or cells) and draws the map to scale."""
+    xlabel, ylabel = terrain.dem.plot_labels
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.ticklabel_format(useOffset=False, style="plain")  # coordinates as typed, no offset
+    ax.set_aspect(terrain.dem.plot_aspect)
 
 
 def _hatched(terrain: Terrain) -> list[tuple[np.ndarray, str, str]]:
@@ -115,11 +163,13 @@ def map_rgb(terrain: Terrain) -> np.ndarray:
     rgb[:] = to_rgb(_UNKNOWN_COLOUR)
     for code, colour in SURFACE_COLOURS.items():
         rgb[surface == code] = to_rgb(colour)
+    water = _water(terrain)
+    rgb[water] = to_rgb(SURFACE_COLOURS[WATER_CODE])
     shade = _hillshade(terrain)[..., None]
-    flat = np.isin(surface, (WATER_CODE, OBSTACLE_CODE)) | np.isnan(terrain.elevation)
+    flat = water | (surface == OBSTACLE_CODE) | np.isnan(terrain.elevation)
     rgb = np.where(flat[..., None], rgb, rgb * (0.45 + 0.65 * shade))
     rgb[_too_steep(terrain) & ~flat] *= 0.45
-    rgb[np.isnan(terrain.elevation)] = 1.0  # nodata: white
+    rgb[np.isnan(terrain.elevation)] = to_rgb(NODATA_COLOUR)
     return np.clip(rgb, 0.0, 1.0)
 
 
@@ -137,7 +187,13 @@ def plot_map(
 
     ax = new_axes(ax, _FIGSIZE)
     extent = terrain.dem.plot_extent
-    ax.imshow(map_rgb(terrain), extent=extent, origin="upper", interpolation="nearest")
+    ax.imshow(
+        map_rgb(terrain),
+        extent=extent,
+        origin="upper",
+        interpolation="nearest",
+        aspect=terrain.dem.plot_aspect,
+    )
     xs, ys = _centre_axes(terrain, 1)
     hatched = _hatched(terrain)
     for mask, hatch, _ in hatched:
@@ -151,32 +207,46 @@ def plot_map(
             ax.plot(x, y, marker, color="red", markersize=11, markeredgecolor="k", label=label)
     ax.set_xlim(extent[0], extent[1])
     ax.set_ylim(extent[2], extent[3])
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_aspect("equal")
+    _style_axes(terrain, ax)
     if legend:
-        _map_legend(terrain, ax)
+        map_legend(terrain, ax)
     return ax
 
 
-def _map_legend(terrain: Terrain, ax: Axes) -> None:
+def legend_handles(terrain: Terrain) -> list[Any]:
+    """The legend entries of the map: each surface class present (water counted
+    where it is drawn, below the water level included), nodata, and the hatched
+    too-steep and undulating cells."""
     from matplotlib.patches import Patch
 
     names = terrain.params.surface_names()
+    nodata = np.isnan(terrain.elevation)
+    water = _water(terrain) & ~nodata
+    codes = {int(c) for c in np.unique(np.asarray(terrain.surface)[~nodata & ~water])}
+    if water.any():
+        codes.add(WATER_CODE)
     handles: list[Any] = [
         Patch(
-            facecolor=SURFACE_COLOURS.get(int(c), _UNKNOWN_COLOUR),
-            label=names.get(int(c), f"code {c}"),
+            facecolor=SURFACE_COLOURS.get(c, _UNKNOWN_COLOUR),
+            edgecolor="0.6",
+            label=names.get(c, f"code {c}"),
         )
-        for c in np.unique(terrain.surface)
+        for c in sorted(codes)
     ]
-    hatched = _hatched(terrain)
+    if nodata.any():
+        handles.append(Patch(facecolor=NODATA_COLOUR, edgecolor="0.3", label="nodata"))
     handles += [
         Patch(facecolor="white", edgecolor="k", hatch=h, label=lab)
-        for mask, h, lab in hatched
+        for mask, h, lab in _hatched(terrain)
         if mask.any()
     ]
-    handles += ax.get_legend_handles_labels()[0]
+    return handles
+
+
+def map_legend(terrain: Terrain, ax: Axes) -> None:
+    """The map's legend (:func:`legend_handles`) and whatever ``ax`` has labelled,
+    outside the axes on the right."""
+    handles = legend_handles(terrain) + ax.get_legend_handles_labels()[0]
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
 
 
@@ -208,14 +278,13 @@ def plot_layer(terrain: Terrain, name: str, ax: Axes | None = None) -> Axes:
         cmap=cmap,
         norm=norm,
         interpolation="nearest",
+        aspect=terrain.dem.plot_aspect,
     )
     bar = ax.figure.colorbar(img, ax=ax, shrink=0.85)
     label = title if unit in ("bool", "-") else f"{title} ({unit})"
     bar.set_label(label)
     ax.set_title(label)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_aspect("equal")
+    _style_axes(terrain, ax)
     return ax
 
 
@@ -234,11 +303,23 @@ def plot_surface_3d(terrain: Terrain, ax: Axes | None = None, *, max_cells: int 
     x, y = _centre_axes(terrain, step)
     xx, yy = np.meshgrid(x, y)
     z = np.array(terrain.elevation[::step, ::step], dtype=np.float64)
-    z[np.isnan(z)] = np.nanmin(z)
-    colours = map_rgb(terrain)[::step, ::step]
+    colours = np.ones((*z.shape, 4))
+    colours[..., :3] = map_rgb(terrain)[::step, ::step]
+    # A face is drawn only when its four corners have an elevation: the faces at a
+    # nodata edge are transparent, so no curtain drops to a made-up floor there.
+    missing = np.isnan(z)
+    touches = missing.copy()
+    touches[:-1, :] |= missing[1:, :]
+    touches[:, :-1] |= missing[:, 1:]
+    touches[:-1, :-1] |= missing[1:, 1:]
+    colours[touches, 3] = 0.0
+    z[missing] = np.nanmin(z) if not missing.all() else 0.0
     ax3.plot_surface(xx, yy, z, facecolors=colours, rstride=1, cstride=1, linewidth=0, shade=False)
-    ax3.set_xlabel("x (m)")
-    ax3.set_ylabel("y (m)")
+    xlabel, ylabel = terrain.dem.plot_labels
+    ax3.set_xlabel(xlabel)
+    ax3.set_ylabel(ylabel)
+    if terrain.dem.crs is None:
+        ax3.set_ylim(y.max(), y.min())  # rows grow downwards, as on the 2-D maps
     ax3.set_zlabel("elevation (m)")
     ax3.view_init(elev=45, azim=-60)
     return got

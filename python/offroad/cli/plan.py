@@ -81,6 +81,10 @@ VEHICLE_OPTIONS: tuple[tuple[str, str, str], ...] = (
     ("--max-steering-deg", "max_steering_deg", "max front-wheel steering angle, degrees"),
     ("--max-curvature", "max_curvature_per_m", "curvature limit, 1/m"),
     ("--safety-distance-m", "safety_distance_m", "clearance kept beyond half the width, m"),
+    ("--max-pitch-up-percent", "max_pitch_up_percent", "steepest climb along the heading, %"),
+    ("--max-pitch-down-percent", "max_pitch_down_percent", "steepest descent along the heading, %"),
+    ("--max-roll-percent", "max_roll_percent", "steepest side slope across the heading, %"),
+    ("--roll-penalty", "roll_penalty", "cost per metre roll_penalty*(roll%/100)^2"),
 )
 
 #: The search options: option, `PlanOptions` field, type, help.
@@ -305,7 +309,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
             metavar=option[2:].upper().replace("-", "_"),
             type=float,
             default=None,
-            help=f"{text} (default {getattr(defaults, name):g})",
+            help=f"{text} (default {_default_text(getattr(defaults, name))})",
         )
     o = p.add_argument_group("outputs")
     o.add_argument(
@@ -326,6 +330,11 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     )
     add_terrain_options(p)
     p.set_defaults(func=cmd_plan)
+
+
+def _default_text(value: float | None) -> str:
+    """A vehicle default for the help: the number, or "off" for a limit that is off."""
+    return "off" if value is None else f"{value:g}"
 
 
 def _vehicle(args: argparse.Namespace) -> Vehicle:
