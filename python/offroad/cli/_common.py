@@ -107,7 +107,8 @@ def add_terrain_options(p: argparse.ArgumentParser) -> None:
             type=kind,
             choices=choices,
             default=None,
-            help=f"{text} (default {_default_text(getattr(defaults, name))})",
+            # argparse %-formats help strings: a literal % must be doubled.
+            help=f"{text} (default {_default_text(getattr(defaults, name))})".replace("%", "%%"),
         )
     g.add_argument(
         "--surface", type=Path, default=None, help="raster of surface class codes (same grid)"

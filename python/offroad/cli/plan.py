@@ -309,7 +309,8 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
             metavar=option[2:].upper().replace("-", "_"),
             type=float,
             default=None,
-            help=f"{text} (default {_default_text(getattr(defaults, name))})",
+            # argparse %-formats help strings: a literal % must be doubled.
+            help=f"{text} (default {_default_text(getattr(defaults, name))})".replace("%", "%%"),
         )
     o = p.add_argument_group("outputs")
     o.add_argument(
