@@ -12,9 +12,10 @@ from how the layer is computed:
   to ``g·max(dx, dy)·√(2/3)`` (the nine elevations of a plane spread ``±g·d``),
   so on coarse cells hillsides are "undulating" for being slopes. σ² splits
   exactly into the plane's part and ``roughness²`` (the residual of the fitted
-  plane), so a cell with σ above ``T`` and roughness below it is undulating only
-  for its slope. When that holds for more than 10 % of the passable cells (of at
-  least :data:`MIN_CELLS`), ``roughness`` fits the cell size and σ does not.
+  plane), so a cell whose plane part ``√(σ² − roughness²)`` alone exceeds ``T``
+  while its roughness does not is undulating only for its slope. When that holds
+  for more than 10 % of the passable cells (of at least :data:`MIN_CELLS`),
+  ``roughness`` fits the cell size and σ does not.
 - **the threshold** ``undulation_threshold_m``: undulation marks exceptional
   cells (bumps, moguls, pits). When it marks more than half of the passable cells
   of the DEM (at least :data:`MIN_CELLS` of them), each of those cells carries the
@@ -166,9 +167,12 @@ def misfits(terrain: Terrain) -> list[FitWarning]:
     if n >= MIN_CELLS and p.undulation_method == "sigma":
         sigma = np.asarray(terrain.sigma)[passable]
         rough = np.asarray(terrain.roughness)[passable]
-        slope_only = float(
-            np.mean((sigma > p.undulation_threshold_m) & ~(rough > p.undulation_threshold_m))
-        )
+        # σ² = σ_plane² + roughness² exactly: the plane's part alone exceeds T while
+        # what the plane cannot explain does not.
+        with np.errstate(invalid="ignore"):
+            plane = np.sqrt(np.maximum(sigma**2 - rough**2, 0.0))
+        t = p.undulation_threshold_m
+        slope_only = float(np.mean((plane > t) & ~(rough > t)))
         if slope_only > MAX_SLOPE_ONLY_FRACTION:
             g = p.max_gradeability_percent / 100.0
             sigma_slope = g * max(dx, dy) * math.sqrt(2.0 / 3.0)
