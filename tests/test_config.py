@@ -109,8 +109,12 @@ def test_defaults_match_rust():
         "max_steering_deg",
         "max_curvature_per_m",
         "safety_distance_m",
+        "roll_penalty",
     ):
         assert float(rv[name]) == getattr(pv, name), name
+    # The heading limits are off by default on both sides (the paper's model).
+    for name in ("max_pitch_up_percent", "max_pitch_down_percent", "max_roll_percent"):
+        assert rv[name] == "None" and getattr(pv, name) is None, name
 
 
 def test_paper_values():
@@ -161,6 +165,12 @@ def test_cost_params_rejects_bad_values(kwargs, needle):
         ({"max_curvature_per_m": 1.0}, "exceeds what the steering allows"),
         ({"safety_distance_m": -0.5}, "safety_distance_m"),
         ({"safety_distance_m": float("inf")}, "safety_distance_m"),
+        ({"max_pitch_up_percent": -1.0}, "max_pitch_up_percent"),
+        ({"max_pitch_down_percent": float("nan")}, "max_pitch_down_percent"),
+        ({"max_roll_percent": float("inf")}, "max_roll_percent"),
+        ({"max_roll_percent": "steep"}, "max_roll_percent"),
+        ({"roll_penalty": -0.1}, "roll_penalty"),
+        ({"roll_penalty": None}, "roll_penalty"),
     ],
 )
 def test_vehicle_rejects_bad_values(kwargs, needle):

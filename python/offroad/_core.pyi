@@ -8,7 +8,9 @@ import numpy as np
 import numpy.typing as npt
 
 _SmootherName = Literal["bezier", "g2"]
-_ViolationKind = Literal["curvature", "clearance", "cost", "collision"]
+_ViolationKind = Literal[
+    "curvature", "clearance", "cost", "collision", "pitch_up", "pitch_down", "roll"
+]
 
 @type_check_only
 class TerrainLayers(TypedDict):
@@ -66,6 +68,9 @@ class RawMetrics(TypedDict):
     cost_j: float
     risk: float
     min_clearance_m: float
+    max_pitch_up_percent: float
+    max_pitch_down_percent: float
+    max_roll_percent: float
     profile_s: npt.NDArray[np.float64]
     profile_kappa: npt.NDArray[np.float64]
 

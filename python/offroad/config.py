@@ -89,6 +89,16 @@ class Vehicle:
     path keeps `required_clearance_m = width_m / 2 + safety_distance_m` metres
     from the edges of every impassable cell (the smoother's re-check; planners
     keep it with `PlanOptions(inflate_by_vehicle=True)`).
+
+    Heading-dependent slope limits (all off by default, the paper's isotropic
+    model): on every cell a move or a path segment crosses, the DEM gradient's
+    component along the heading is the pitch (positive uphill) and its
+    component across is the roll, both in percent. A move is refused when the
+    pitch exceeds `max_pitch_up_percent`, its opposite exceeds
+    `max_pitch_down_percent`, or the roll exceeds `max_roll_percent`; every
+    planner honours them (`offroad.plan(..., vehicle=Vehicle(max_roll_percent=20))`),
+    the smoothed path and `evaluate` report them. `roll_penalty` adds
+    `roll_penalty·(roll%/100)²` per metre on each crossed cell (0 = off).
     """
 
     width_m: float = 2.0
@@ -96,6 +106,10 @@ class Vehicle:
     max_steering_deg: float = 35.0
     max_curvature_per_m: float = 0.15
     safety_distance_m: float = 0.0
+    max_pitch_up_percent: float | None = None
+    max_pitch_down_percent: float | None = None
+    max_roll_percent: float | None = None
+    roll_penalty: float = 0.0
 
     def __post_init__(self) -> None:
         _core.validate_vehicle(self)

@@ -43,6 +43,9 @@ class PathMetrics:
     cost_j: float
     risk: float
     min_clearance_m: float
+    max_pitch_up_percent: float
+    max_pitch_down_percent: float
+    max_roll_percent: float
     profile_s: np.ndarray
     profile_kappa: np.ndarray
 

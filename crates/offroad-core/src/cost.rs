@@ -33,6 +33,7 @@ pub use traverse::MoveCells;
 
 use crate::geom::Point;
 use crate::grid::Cell;
+use crate::heading::{Gradient, Heading};
 use crate::terrain::TerrainView;
 use traverse::{first_cell, pieces, Line, Piece, TOL};
 
@@ -89,6 +90,8 @@ pub struct Links {
     pub links: Vec<(isize, f64)>,
     /// The move's length, metres.
     pub dist_m: f64,
+    /// Its unit heading (local frame), for the heading limits.
+    pub heading: (f64, f64),
 }
 
 impl Links {
@@ -98,6 +101,7 @@ impl Links {
         Self {
             links: cells.charged().into_iter().map(|((r, c), len)| (r * cols + c, len)).collect(),
             dist_m: cells.dist_m,
+            heading: cells.heading,
         }
     }
 }
@@ -130,6 +134,27 @@ pub fn move_cost(view: &TerrainView<'_>, a: usize, links: &Links) -> f64 {
     links_cost(view, a, &links.links, |i| cost_per_m(view, i))
 }
 
+/// What driving a grid move costs a vehicle with heading limits: `None` when
+/// a cell it crosses (start and end included) breaks a limit for the move's
+/// heading, else [`move_cost`] with the roll penalty added to the rate of
+/// each charged cell ([`crate::heading`]). Without `heading`, [`move_cost`].
+#[inline]
+pub fn driven_move_cost(
+    view: &TerrainView<'_>,
+    heading: Option<&Heading<'_>>,
+    a: usize,
+    links: &Links,
+) -> Option<f64> {
+    let Some(h) = heading else { return Some(move_cost(view, a, links)) };
+    let u = links.heading;
+    if h.limits.limits_on()
+        && !(h.allows(a, u) && links.links.iter().all(|&(o, _)| h.allows(a.wrapping_add_signed(o), u)))
+    {
+        return None;
+    }
+    Some(links_cost(view, a, &links.links, |i| cost_per_m(view, i) + h.roll_rate(i, u)))
+}
+
 /// The risk of the same move: `Σ charged·P(c_i)` (D6).
 #[inline]
 pub fn move_risk(view: &TerrainView<'_>, a: usize, links: &Links) -> f64 {
@@ -155,13 +180,30 @@ pub struct PathCosts {
 /// [`move_cost`] and [`move_risk`] summed over the moves of the grid path
 /// `cells` (any offsets, every cell on the map), whatever planner made it.
 pub fn path_costs(view: &TerrainView<'_>, cells: &[Cell], risk_weight: f64) -> PathCosts {
+    path_costs_heading(view, None, cells, risk_weight)
+}
+
+/// [`path_costs`] for a vehicle with heading limits: each move's terrain
+/// cost includes the roll penalty ([`driven_move_cost`]; a move that breaks a
+/// limit is priced without the check, its cost is still defined).
+pub fn path_costs_heading(
+    view: &TerrainView<'_>,
+    heading: Option<&Heading<'_>>,
+    cells: &[Cell],
+    risk_weight: f64,
+) -> PathCosts {
     let mut terrain = 0.0;
     let mut risk = 0.0;
     for w in cells.windows(2) {
         let (dr, dc) = (w[1].0 as isize - w[0].0 as isize, w[1].1 as isize - w[0].1 as isize);
         let links = Links::new(&MoveCells::new(dr, dc, view.cell), view.shape.cols);
         let a = view.shape.idx(w[0]);
-        terrain += move_cost(view, a, &links);
+        terrain += match heading {
+            None => move_cost(view, a, &links),
+            Some(h) => {
+                links_cost(view, a, &links.links, |i| cost_per_m(view, i) + h.roll_rate(i, links.heading))
+            }
+        };
         risk += move_risk(view, a, &links);
     }
     PathCosts { terrain, risk, j: terrain + risk_weight * risk }
@@ -323,6 +365,102 @@ fn driven_rate(view: &TerrainView<'_>, i: usize) -> f64 {
 /// impassable cell.
 pub fn curve_costs(view: &TerrainView<'_>, pts: &[Point]) -> Option<CurveCosts> {
     curve_costs_with(view, pts, |i, _| driven_rate(view, i))
+}
+
+/// [`curve_costs`] for a vehicle with heading limits: the roll penalty is
+/// added to the rate of each rate cell for the segment's heading.
+pub fn curve_costs_heading(
+    view: &TerrainView<'_>,
+    heading: Option<&Heading<'_>>,
+    pts: &[Point],
+) -> Option<CurveCosts> {
+    match heading {
+        None => curve_costs(view, pts),
+        Some(h) => curve_costs_with(view, pts, |i, u| driven_rate(view, i) + h.roll_rate(i, u)),
+    }
+}
+
+/// The largest pitch up, pitch down and roll (percent, each ≥ 0) that the
+/// polyline through `pts` meets: over the cells each segment crosses with a
+/// positive length (both sides of a run along a grid line), for that
+/// segment's heading ([`crate::heading`]); `None` when it leaves the map.
+pub fn heading_extremes(view: &TerrainView<'_>, gradient: &Gradient<'_>, pts: &[Point]) -> Option<[f64; 3]> {
+    let (dx, dy) = (view.cell.dx, view.cell.dy);
+    let shape = view.shape;
+    let mut out = [0.0f64; 3];
+    for w in pts.windows(2) {
+        let (ex, ey) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
+        let len = (ex * ex + ey * ey).sqrt();
+        if len == 0.0 {
+            continue;
+        }
+        let u = (ex / len, ey / len);
+        let mut visit = |r: isize, c: isize| {
+            let i = r as usize * shape.cols + c as usize;
+            let (pitch, roll) = crate::heading::pitch_roll(gradient.east[i], gradient.north[i], u);
+            out = [out[0].max(pitch), out[1].max(-pitch), out[2].max(roll)];
+        };
+        let (a, b) = ((w[0].0 / dx, -w[0].1 / dy), (w[1].0 / dx, -w[1].1 / dy));
+        let ok = pieces(
+            a,
+            b,
+            len,
+            |r, c| shape.contains(r, c),
+            |piece| match piece {
+                Piece::One(r, c, _) => visit(r, c),
+                Piece::Two((r0, c0), (r1, c1), ..) => {
+                    visit(r0, c0);
+                    visit(r1, c1);
+                }
+            },
+        );
+        if !ok {
+            return None;
+        }
+    }
+    Some(out)
+}
+
+/// A heading limit a curve breaks ([`heading_violations`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeadingLimitKind {
+    /// The pitch uphill exceeds `max_pitch_up_percent`.
+    PitchUp,
+    /// The pitch downhill exceeds `max_pitch_down_percent`.
+    PitchDown,
+    /// The roll exceeds `max_roll_percent`.
+    Roll,
+}
+
+/// Every breach of the vehicle's heading limits along the polyline through
+/// `pts`: for each segment `pts[i] → pts[i+1]` whose crossed cells
+/// ([`heading_extremes`]) exceed a limit, `(i + 1, kind, value, limit)`
+/// (percent). Empty when no limit is on; a segment off the map is skipped
+/// (the caller reports it as a collision).
+pub fn heading_violations(
+    view: &TerrainView<'_>,
+    heading: &Heading<'_>,
+    pts: &[Point],
+) -> Vec<(usize, HeadingLimitKind, f64, f64)> {
+    let lim = heading.limits;
+    let mut out = Vec::new();
+    if !lim.limits_on() {
+        return out;
+    }
+    for (i, w) in pts.windows(2).enumerate() {
+        let Some([up, down, roll]) = heading_extremes(view, &heading.gradient, w) else { continue };
+        let checks = [
+            (HeadingLimitKind::PitchUp, up, lim.max_pitch_up_percent),
+            (HeadingLimitKind::PitchDown, down, lim.max_pitch_down_percent),
+            (HeadingLimitKind::Roll, roll, lim.max_roll_percent),
+        ];
+        for (kind, value, limit) in checks {
+            if let Some(limit) = limit.filter(|&m| value > m) {
+                out.push((i + 1, kind, value, limit));
+            }
+        }
+    }
+    out
 }
 
 /// D4 terrain cost and planar length of the polyline through `pts`

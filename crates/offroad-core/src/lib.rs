@@ -33,6 +33,7 @@ pub mod cost;
 pub mod error;
 pub mod geom;
 pub mod grid;
+pub mod heading;
 pub mod metrics;
 pub mod params;
 pub mod planners;

@@ -24,10 +24,11 @@
 //!   at least `Vehicle::required_clearance_m`.
 
 use crate::clearance::path_clearance;
-use crate::cost::{curve_costs, path_costs, MoveCells, PathCosts};
+use crate::cost::{curve_costs_heading, heading_extremes, path_costs_heading, MoveCells, PathCosts};
 use crate::error::{invalid, Result};
 use crate::geom::{cell_center, elevation_at, point_to_cell};
 use crate::grid::Cell;
+use crate::heading::{Gradient, Heading};
 use crate::params::Vehicle;
 use crate::terrain::TerrainView;
 
@@ -54,6 +55,13 @@ pub struct PathMetrics {
     pub cost_j: f64,
     /// Distance from the path to the nearest impassable cell's square, metres.
     pub min_clearance_m: f64,
+    /// Largest uphill pitch along the heading over the cells each segment
+    /// crosses, percent ([`crate::heading`]; NaN without the DEM gradient).
+    pub max_pitch_up_percent: f64,
+    /// Largest downhill pitch (as a positive percent; NaN without the gradient).
+    pub max_pitch_down_percent: f64,
+    /// Largest roll across the heading, percent (NaN without the gradient).
+    pub max_roll_percent: f64,
     /// Arc length at each vertex, metres.
     pub profile_s: Vec<f64>,
     /// Signed discrete curvature at each vertex, 1/m.
@@ -73,6 +81,7 @@ fn metrics_of(
     z: &[f64],
     vehicle: &Vehicle,
     costs: PathCosts,
+    [up, down, roll]: [f64; 3],
 ) -> PathMetrics {
     let n = pts.len();
     let seg: Vec<(f64, f64)> = pts.windows(2).map(|w| (w[1].0 - w[0].0, w[1].1 - w[0].1)).collect();
@@ -108,6 +117,9 @@ fn metrics_of(
         risk: costs.risk,
         cost_j: costs.j,
         min_clearance_m: path_clearance(view, pts),
+        max_pitch_up_percent: up,
+        max_pitch_down_percent: down,
+        max_roll_percent: roll,
         profile_s,
         profile_kappa,
     }
@@ -127,7 +139,8 @@ fn check_common(view: &TerrainView<'_>, vehicle: &Vehicle, risk_weight: f64, n: 
 
 /// Metrics (D13) of a polyline of points in local metres: the costs are the
 /// D4 integral along it ([`crate::cost::curve_costs`]), `z` (for the 3D
-/// length) is bilinear on the DEM.
+/// length) is bilinear on the DEM. Without the DEM gradient the pitch and
+/// roll fields are NaN ([`evaluate_with_gradient`]).
 ///
 /// # Errors
 /// [`crate::OffroadError::InvalidInput`] for an empty path or a point off the
@@ -139,7 +152,24 @@ pub fn evaluate(
     vehicle: &Vehicle,
     risk_weight: f64,
 ) -> Result<PathMetrics> {
+    evaluate_with_gradient(view, None, points, vehicle, risk_weight)
+}
+
+/// [`evaluate`] with the DEM gradient: the largest pitch up, pitch down and
+/// roll over the cells each segment crosses, for its heading, and the
+/// vehicle's roll penalty in the costs ([`crate::heading`]).
+///
+/// # Errors
+/// As [`evaluate`]; `InvalidInput` for a gradient of the wrong length.
+pub fn evaluate_with_gradient(
+    view: &TerrainView<'_>,
+    gradient: Option<Gradient<'_>>,
+    points: &[(f64, f64)],
+    vehicle: &Vehicle,
+    risk_weight: f64,
+) -> Result<PathMetrics> {
     check_common(view, vehicle, risk_weight, points.len())?;
+    let heading = heading_of(view, gradient, vehicle)?;
     let cells = points
         .iter()
         .map(|&(x, y)| {
@@ -147,15 +177,42 @@ pub fn evaluate(
         })
         .collect::<Result<Vec<_>>>()?;
     let z: Vec<f64> = points.iter().map(|&p| elevation_at(view, p)).collect();
-    let c = curve_costs(view, points).ok_or_else(|| invalid("the path leaves the map"))?;
+    let c = curve_costs_heading(view, heading.as_ref(), points)
+        .ok_or_else(|| invalid("the path leaves the map"))?;
     let costs = PathCosts { terrain: c.terrain, risk: c.risk, j: c.terrain + risk_weight * c.risk };
-    Ok(metrics_of(view, points, &cells, &z, vehicle, costs))
+    let extremes = extremes_of(view, heading.as_ref(), points)?;
+    Ok(metrics_of(view, points, &cells, &z, vehicle, costs, extremes))
+}
+
+/// The heading model of `vehicle` on `gradient` (checked), if a gradient is given.
+fn heading_of<'a>(
+    view: &TerrainView<'_>,
+    gradient: Option<Gradient<'a>>,
+    vehicle: &Vehicle,
+) -> Result<Option<Heading<'a>>> {
+    let Some(gradient) = gradient else { return Ok(None) };
+    let h = Heading { gradient, limits: vehicle.heading_limits() };
+    h.validate(view.shape)?;
+    Ok(Some(h))
+}
+
+/// Pitch up, pitch down and roll extremes of a polyline (NaN without a gradient).
+fn extremes_of(
+    view: &TerrainView<'_>,
+    heading: Option<&Heading<'_>>,
+    pts: &[(f64, f64)],
+) -> Result<[f64; 3]> {
+    match heading {
+        None => Ok([f64::NAN; 3]),
+        Some(h) => heading_extremes(view, &h.gradient, pts).ok_or_else(|| invalid("the path leaves the map")),
+    }
 }
 
 /// Metrics (D13) of a grid path, with the D4 cost of each move
 /// ([`crate::cost::path_costs`]: every crossed cell paid, `H` of the cells);
 /// geometry through cell centres. Infinite terrain cost when a move crosses
-/// an impassable cell.
+/// an impassable cell. Without the DEM gradient the pitch and roll fields
+/// are NaN ([`evaluate_cells_with_gradient`]).
 ///
 /// # Errors
 /// [`crate::OffroadError::InvalidInput`] for an empty path, a cell outside the
@@ -166,7 +223,22 @@ pub fn evaluate_cells(
     vehicle: &Vehicle,
     risk_weight: f64,
 ) -> Result<PathMetrics> {
+    evaluate_cells_with_gradient(view, None, cells, vehicle, risk_weight)
+}
+
+/// [`evaluate_cells`] with the DEM gradient (as [`evaluate_with_gradient`]).
+///
+/// # Errors
+/// As [`evaluate_cells`]; `InvalidInput` for a gradient of the wrong length.
+pub fn evaluate_cells_with_gradient(
+    view: &TerrainView<'_>,
+    gradient: Option<Gradient<'_>>,
+    cells: &[Cell],
+    vehicle: &Vehicle,
+    risk_weight: f64,
+) -> Result<PathMetrics> {
     check_common(view, vehicle, risk_weight, cells.len())?;
+    let heading = heading_of(view, gradient, vehicle)?;
     if let Some(c) = cells.iter().find(|c| c.0 >= view.shape.rows || c.1 >= view.shape.cols) {
         return Err(invalid(format!("path cell {c:?} is outside the map")));
     }
@@ -177,11 +249,12 @@ pub fn evaluate_cells(
     }
     let pts: Vec<(f64, f64)> = cells.iter().map(|&c| cell_center(c, view.cell)).collect();
     let z: Vec<f64> = cells.iter().map(|&c| view.elevation[view.shape.idx(c)]).collect();
-    let mut costs = path_costs(view, cells, risk_weight);
+    let mut costs = path_costs_heading(view, heading.as_ref(), cells, risk_weight);
     if !drives_passable(view, cells) {
         (costs.terrain, costs.j) = (f64::INFINITY, f64::INFINITY);
     }
-    Ok(metrics_of(view, &pts, cells, &z, vehicle, costs))
+    let extremes = extremes_of(view, heading.as_ref(), &pts)?;
+    Ok(metrics_of(view, &pts, cells, &z, vehicle, costs, extremes))
 }
 
 /// True when every cell each move of `cells` crosses (start and end

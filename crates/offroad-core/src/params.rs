@@ -238,6 +238,16 @@ pub struct Vehicle {
     /// Extra margin, metres, beyond half the width: a feasible path keeps
     /// [`Vehicle::required_clearance_m`] from every impassable cell's edges.
     pub safety_distance_m: f64,
+    /// Steepest grade the vehicle may climb along its heading, percent
+    /// (`None` = no limit, the paper's isotropic model).
+    pub max_pitch_up_percent: Option<f64>,
+    /// Steepest grade it may descend along its heading, percent (`None` = off).
+    pub max_pitch_down_percent: Option<f64>,
+    /// Steepest side slope (across its heading) it may cross, percent (`None` = off).
+    pub max_roll_percent: Option<f64>,
+    /// Extra cost per metre `roll_penalty·(roll%/100)²` on each crossed cell
+    /// (0 = off).
+    pub roll_penalty: f64,
 }
 
 impl Default for Vehicle {
@@ -248,6 +258,10 @@ impl Default for Vehicle {
             max_steering_deg: 35.0,
             max_curvature_per_m: 0.15,
             safety_distance_m: 0.0,
+            max_pitch_up_percent: None,
+            max_pitch_down_percent: None,
+            max_roll_percent: None,
+            roll_penalty: 0.0,
         }
     }
 }
@@ -262,6 +276,16 @@ impl Vehicle {
         positive("wheelbase_m", self.wheelbase_m)?;
         positive("max_curvature_per_m", self.max_curvature_per_m)?;
         non_negative("safety_distance_m", self.safety_distance_m)?;
+        for (name, limit) in [
+            ("max_pitch_up_percent", self.max_pitch_up_percent),
+            ("max_pitch_down_percent", self.max_pitch_down_percent),
+            ("max_roll_percent", self.max_roll_percent),
+        ] {
+            if let Some(v) = limit {
+                non_negative(name, v)?;
+            }
+        }
+        non_negative("roll_penalty", self.roll_penalty)?;
         if !(self.max_steering_deg.is_finite() && self.max_steering_deg > 0.0 && self.max_steering_deg < 90.0)
         {
             return Err(bad_param(format!(
@@ -291,6 +315,16 @@ impl Vehicle {
     /// ```
     pub fn required_clearance_m(&self) -> f64 {
         0.5 * self.width_m + self.safety_distance_m
+    }
+
+    /// The heading-dependent limits of this vehicle ([`crate::heading`]).
+    pub fn heading_limits(&self) -> crate::heading::HeadingLimits {
+        crate::heading::HeadingLimits {
+            max_pitch_up_percent: self.max_pitch_up_percent,
+            max_pitch_down_percent: self.max_pitch_down_percent,
+            max_roll_percent: self.max_roll_percent,
+            roll_penalty: self.roll_penalty,
+        }
     }
 
     /// The front-wheel steering angle (degrees) needed for curvature `kappa`.

@@ -86,6 +86,10 @@ pub fn vehicle(obj: &Bound<'_, PyAny>) -> PyResult<Vehicle> {
         max_steering_deg: param(obj, "max_steering_deg")?,
         max_curvature_per_m: param(obj, "max_curvature_per_m")?,
         safety_distance_m: param(obj, "safety_distance_m")?,
+        max_pitch_up_percent: param(obj, "max_pitch_up_percent")?,
+        max_pitch_down_percent: param(obj, "max_pitch_down_percent")?,
+        max_roll_percent: param(obj, "max_roll_percent")?,
+        roll_penalty: param(obj, "roll_penalty")?,
     })
 }
 

@@ -4,6 +4,7 @@
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use offroad_core::grid::{Cell, GridShape};
+use offroad_core::heading::Gradient;
 use offroad_core::planners::{self, PlanResult};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -69,7 +70,11 @@ pub fn plan<'py>(
     let view = layers.view()?;
     let shape = view.shape;
     let (start, goal) = (cell_arg("start", start, shape)?, cell_arg("goal", goal, shape)?);
-    let r = py.detach(|| guard(|| planners::plan_for_vehicle(&view, start, goal, &opts, &vehicle)))?;
+    // The heading limits read the DEM gradient (computed only when they are on).
+    let gradient = if vehicle.heading_limits().is_on() { Some(layers.gradient(terrain)?) } else { None };
+    let grad = gradient.as_ref().map(|(east, north)| Gradient { east, north });
+    let r =
+        py.detach(|| guard(|| planners::plan_with_gradient(&view, grad, start, goal, &opts, &vehicle)))?;
     result_dict(py, r, shape)
 }
 

@@ -2,7 +2,9 @@
 //! filtering, smoothing and metrics → dicts.
 
 use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
+use offroad_core::cost::{self, HeadingLimitKind};
 use offroad_core::grid::{Cell, GridShape};
+use offroad_core::heading::{Gradient, Heading};
 use offroad_core::metrics::{self, PathMetrics};
 use offroad_core::smooth::{self, Smoother, ViolationKind};
 use pyo3::prelude::*;
@@ -60,8 +62,18 @@ pub fn smooth_path<'py>(
     let smoother = Smoother::parse(smoother).map_err(to_py)?;
     let filter = crate::config::filter_params(filter_params)?;
     let params = crate::config::smooth_params(smooth_params)?;
-    let r =
+    let mut r =
         py.detach(|| guard(|| smooth::smooth_path(&view, &path, &vehicle, smoother, &filter, &params)))?;
+    // The vehicle's heading limits, checked on every segment of the samples.
+    let mut heading_violations = Vec::new();
+    if vehicle.heading_limits().limits_on() {
+        let (east, north) = layers.gradient(terrain)?;
+        let h =
+            Heading { gradient: Gradient { east: &east, north: &north }, limits: vehicle.heading_limits() };
+        let pts: Vec<(f64, f64)> = r.x.iter().zip(&r.y).map(|(&x, &y)| (x, y)).collect();
+        heading_violations = cost::heading_violations(&view, &h, &pts);
+        r.feasible &= heading_violations.is_empty();
+    }
     let d = PyDict::new(py);
     d.set_item("key_cells", cells_array(py, &r.key_cells)?)?;
     d.set_item("x", array1(py, r.x))?;
@@ -71,8 +83,16 @@ pub fn smooth_path<'py>(
     d.set_item("curvature", array1(py, r.curvature))?;
     d.set_item("s", array1(py, r.s))?;
     d.set_item("feasible", r.feasible)?;
-    let v: Vec<(usize, &str, f64, f64)> =
+    let mut v: Vec<(usize, &str, f64, f64)> =
         r.violations.iter().map(|v| (v.sample, kind_name(v.kind), v.value, v.limit)).collect();
+    v.extend(heading_violations.into_iter().map(|(i, kind, value, limit)| {
+        let name = match kind {
+            HeadingLimitKind::PitchUp => "pitch_up",
+            HeadingLimitKind::PitchDown => "pitch_down",
+            HeadingLimitKind::Roll => "roll",
+        };
+        (i, name, value, limit)
+    }));
     d.set_item("violations", v)?;
     d.set_item("filter_time_ms", r.filter_time_ms)?;
     d.set_item("smooth_time_ms", r.smooth_time_ms)?;
@@ -91,6 +111,9 @@ fn metrics_dict(py: Python<'_>, m: PathMetrics) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("cost_j", m.cost_j)?;
     d.set_item("risk", m.risk)?;
     d.set_item("min_clearance_m", m.min_clearance_m)?;
+    d.set_item("max_pitch_up_percent", m.max_pitch_up_percent)?;
+    d.set_item("max_pitch_down_percent", m.max_pitch_down_percent)?;
+    d.set_item("max_roll_percent", m.max_roll_percent)?;
     d.set_item("profile_s", array1(py, m.profile_s))?;
     d.set_item("profile_kappa", array1(py, m.profile_kappa))?;
     Ok(d)
@@ -111,7 +134,11 @@ pub fn evaluate_cells<'py>(
     let view = layers.view()?;
     let path = cells_of(&cells, view.shape)?;
     let vehicle = crate::config::vehicle(vehicle)?;
-    let m = py.detach(|| guard(|| metrics::evaluate_cells(&view, &path, &vehicle, risk_weight)))?;
+    let (east, north) = layers.gradient(terrain)?;
+    let grad = Some(Gradient { east: &east, north: &north });
+    let m = py.detach(|| {
+        guard(|| metrics::evaluate_cells_with_gradient(&view, grad, &path, &vehicle, risk_weight))
+    })?;
     metrics_dict(py, m)
 }
 
@@ -137,6 +164,9 @@ pub fn evaluate_points<'py>(
     }
     let pts: Vec<(f64, f64)> = slice2(&points, "points")?.chunks_exact(2).map(|p| (p[0], p[1])).collect();
     let vehicle = crate::config::vehicle(vehicle)?;
-    let m = py.detach(|| guard(|| metrics::evaluate(&view, &pts, &vehicle, risk_weight)))?;
+    let (east, north) = layers.gradient(terrain)?;
+    let grad = Some(Gradient { east: &east, north: &north });
+    let m =
+        py.detach(|| guard(|| metrics::evaluate_with_gradient(&view, grad, &pts, &vehicle, risk_weight)))?;
     metrics_dict(py, m)
 }

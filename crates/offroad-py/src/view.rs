@@ -6,7 +6,9 @@
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
 use offroad_core::grid::{Cell, CellSize, GridShape};
+use offroad_core::terrain::slope::compute_gradient;
 use offroad_core::terrain::TerrainView;
+use offroad_core::SlopeMethod;
 use pyo3::prelude::*;
 
 use crate::config::field;
@@ -84,6 +86,16 @@ impl<'py> Layers<'py> {
             potential: field(terrain, "potential")?,
             cell: CellSize::new(dx, dy).map_err(to_py)?,
         })
+    }
+
+    /// The DEM gradient `(east, north)` for the heading limits, from the
+    /// elevation with the slope method of the terrain's `params` (the same
+    /// window and rules as its slope layer).
+    pub fn gradient(&self, terrain: &Bound<'py, PyAny>) -> PyResult<(Vec<f64>, Vec<f64>)> {
+        let method: String = field(&terrain.getattr("params")?, "slope_method")?;
+        let method = SlopeMethod::parse(&method).map_err(to_py)?;
+        let elevation = slice2(&self.elevation, "elevation")?;
+        Ok(compute_gradient(shape_of(&self.elevation), self.cell, elevation, method))
     }
 
     /// The core's view of the layers (every length checked).

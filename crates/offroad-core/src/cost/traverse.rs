@@ -148,6 +148,8 @@ pub struct MoveCells {
     pub lengths_m: Vec<f64>,
     /// The move's length, metres.
     pub dist_m: f64,
+    /// Its unit heading in the local frame (x east, y north; row +1 is south).
+    pub heading: (f64, f64),
 }
 
 impl MoveCells {
@@ -175,7 +177,8 @@ impl MoveCells {
             cells.push((0, 0));
             lengths_m.push(0.0);
         }
-        Self { cells, lengths_m, dist_m }
+        let heading = crate::heading::move_heading(dr, dc, cell.dx, cell.dy);
+        Self { cells, lengths_m, dist_m, heading }
     }
 
     /// The links `c_1 … c_m` with the metres charged on each: its own

@@ -31,9 +31,10 @@ use std::time::Instant;
 pub use footprint::inflated_mask;
 pub use types::{validate_options, OptimalNeighbourhood, PlanOptions, PlanResult, PlannerKind};
 
-use crate::cost::path_costs;
+use crate::cost::path_costs_heading;
 use crate::error::{bad_param, Result};
 use crate::grid::{Cell, CellSize, GridShape};
+use crate::heading::{Gradient, Heading};
 use crate::params::Vehicle;
 use crate::terrain::TerrainView;
 use types::Searched;
@@ -113,19 +114,59 @@ pub fn plan_for_vehicle(
     opts: &PlanOptions,
     vehicle: &Vehicle,
 ) -> Result<PlanResult> {
+    plan_with_gradient(view, None, start, goal, opts, vehicle)
+}
+
+/// [`plan_for_vehicle`] with the DEM gradient the vehicle's heading limits
+/// read ([`crate::heading`]: `max_pitch_up_percent`, `max_pitch_down_percent`,
+/// `max_roll_percent`, `roll_penalty`). With a limit on, every planner refuses
+/// a move when a cell it crosses (start and end included) breaks a limit for
+/// the move's heading (a direction-dependent obstacle; `optimal` stays exact
+/// on the directed graph); the roll penalty is added to the per-metre rate of
+/// `ta-astar`, `ta-bvns` and `optimal` (the baselines keep their own costs)
+/// and to the reported `terrain_cost` and `cost_j` of every result.
+///
+/// # Errors
+/// As [`plan_for_vehicle`]; `InvalidParameter` when a heading limit is on
+/// and `gradient` is `None`; `InvalidInput` for a gradient of the wrong length.
+pub fn plan_with_gradient(
+    view: &TerrainView<'_>,
+    gradient: Option<Gradient<'_>>,
+    start: Cell,
+    goal: Cell,
+    opts: &PlanOptions,
+    vehicle: &Vehicle,
+) -> Result<PlanResult> {
     vehicle.validate()?;
+    let limits = vehicle.heading_limits();
+    let heading = match (gradient, limits.is_on()) {
+        (_, false) => None,
+        (Some(gradient), true) => Some(Heading { gradient, limits }),
+        (None, true) => {
+            return Err(bad_param("the vehicle's heading limits need the DEM gradient (plan_with_gradient)"))
+        }
+    };
+    if let Some(h) = &heading {
+        h.validate(view.shape)?;
+    }
     if !opts.inflate_by_vehicle {
-        return search(view, start, goal, opts);
+        return search(view, heading.as_ref(), start, goal, opts);
     }
     validate_options(opts)?;
     view.validate()?;
     checks::check_endpoints(view.shape, start, goal, |i| view.impassable[i])?;
     let mask = footprint::inflate_for(view, vehicle, start, goal)?;
-    search(&TerrainView { impassable: &mask, ..*view }, start, goal, opts)
+    search(&TerrainView { impassable: &mask, ..*view }, heading.as_ref(), start, goal, opts)
 }
 
 /// The search of [`plan`] on the view as given.
-fn search(view: &TerrainView<'_>, start: Cell, goal: Cell, opts: &PlanOptions) -> Result<PlanResult> {
+fn search(
+    view: &TerrainView<'_>,
+    heading: Option<&Heading<'_>>,
+    start: Cell,
+    goal: Cell,
+    opts: &PlanOptions,
+) -> Result<PlanResult> {
     validate_options(opts)?;
     view.validate()?;
     let shape = view.shape;
@@ -136,14 +177,16 @@ fn search(view: &TerrainView<'_>, start: Cell, goal: Cell, opts: &PlanOptions) -
         Searched::trivial(shape, start, opts.record_closed)
     } else {
         match opts.planner {
-            PlannerKind::Astar2d => baselines::astar_2d(view, start, goal, opts)?,
-            PlannerKind::Astar3d => baselines::astar_3d(view, start, goal, opts)?,
-            PlannerKind::Optimal => optimal::optimal(view, start, goal, opts, min_surface, min_potential)?,
-            PlannerKind::TaAstar => ta::run(view, start, goal, opts, ta::Mechanisms::NONE)?,
+            PlannerKind::Astar2d => baselines::astar_2d(view, heading, start, goal, opts)?,
+            PlannerKind::Astar3d => baselines::astar_3d(view, heading, start, goal, opts)?,
+            PlannerKind::Optimal => {
+                optimal::optimal(view, heading, (start, goal), opts, min_surface, min_potential)?
+            }
+            PlannerKind::TaAstar => ta::run(view, heading, (start, goal), opts, ta::Mechanisms::NONE)?,
             PlannerKind::TaBvns => ta::run(
                 view,
-                start,
-                goal,
+                heading,
+                (start, goal),
                 opts,
                 ta::Mechanisms {
                     bidirectional: opts.bidirectional,
@@ -154,7 +197,7 @@ fn search(view: &TerrainView<'_>, start: Cell, goal: Cell, opts: &PlanOptions) -
         }
     };
     let mut res = searched.into_result(shape, start, goal, clock)?;
-    let costs = path_costs(view, &res.cells, opts.risk_weight);
+    let costs = path_costs_heading(view, heading, &res.cells, opts.risk_weight);
     res.terrain_cost = costs.terrain;
     res.risk = costs.risk;
     res.cost_j = costs.j;

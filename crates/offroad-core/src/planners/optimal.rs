@@ -19,6 +19,7 @@ use super::types::{OptimalNeighbourhood, PlanOptions, Searched};
 use crate::cost::{climb_cost, cost_per_m};
 use crate::error::Result;
 use crate::grid::Cell;
+use crate::heading::Heading;
 use crate::terrain::TerrainView;
 
 /// The rate part of a move's D4 cost: `Σ charged_i·w_i` over its link, the
@@ -65,15 +66,68 @@ impl StepModel for Level {
     }
 }
 
-/// `optimal` from `start` to `goal`; `min_surface` and `min_potential` are
-/// the least layer values over passable cells (the heuristic's slopes).
+/// Per-cell data of the heading model: elevation, climb penalty, gradient
+/// and the mask of the moves (by index) on which the cell breaks a limit.
+#[derive(Debug, Clone, Copy)]
+struct Steer {
+    h: f64,
+    k0: f64,
+    east: f64,
+    north: f64,
+    bad: u32,
+}
+
+/// `optimal`'s step for a vehicle with heading limits ([`crate::heading`]):
+/// infinite when a cell of the link (start and end included) refuses the
+/// move's heading (bit `k` of its mask), else [`Climbing`]'s cost with the
+/// roll penalty `penalty·(g_e·u_y − g_n·u_x)²` added to each charged rate.
+struct Steered {
+    penalty: f64,
+}
+
+impl StepModel for Steered {
+    type X = Steer;
+    #[inline]
+    fn step(&self, link: &Link, at: impl Fn(u8) -> (f64, Steer)) -> f64 {
+        let (bit, (ux, uy)) = (1u32 << link.k, link.u);
+        let m = usize::from(link.m);
+        let rate = |(w, x): (f64, Steer)| {
+            let cross = x.east * uy - x.north * ux;
+            w + self.penalty * cross * cross
+        };
+        let start = at(link.cells[0]).1;
+        if start.bad & bit != 0 {
+            return f64::INFINITY;
+        }
+        let mut cost = rate(at(link.cells[m])) * link.charged[m];
+        for i in 1..m {
+            cost += rate(at(link.cells[i])) * link.charged[i];
+        }
+        let mut prev_h = start.h;
+        for i in 1..=m {
+            let x = at(link.cells[i]).1;
+            if x.bad & bit != 0 {
+                return f64::INFINITY;
+            }
+            cost += climb_cost(x.k0, x.h - prev_h);
+            prev_h = x.h;
+        }
+        cost
+    }
+}
+
+/// `optimal` from `start` to `goal` (with the vehicle's heading limits and
+/// roll penalty when `heading` is given); `min_surface` and `min_potential`
+/// are the least layer values over passable cells (the heuristic's slopes:
+/// the roll penalty only adds, and a refused move only removes an edge, so
+/// the heuristic stays consistent).
 ///
 /// # Errors
 /// `Timeout` when a limit is hit first; `TooLarge` for a raster beyond `u32` indices.
 pub(super) fn optimal(
     view: &TerrainView<'_>,
-    start: Cell,
-    goal: Cell,
+    heading: Option<&Heading<'_>>,
+    (start, goal): (Cell, Cell),
     opts: &PlanOptions,
     min_surface: f64,
     min_potential: f64,
@@ -83,14 +137,15 @@ pub(super) fn optimal(
         h_per_m = 0.0;
     }
     match opts.optimal_neighbourhood {
-        OptimalNeighbourhood::TwentyFour => optimal_n::<24>(view, (start, goal), opts, h_per_m),
-        OptimalNeighbourhood::Eight => optimal_n::<8>(view, (start, goal), opts, h_per_m),
+        OptimalNeighbourhood::TwentyFour => optimal_n::<24>(view, heading, (start, goal), opts, h_per_m),
+        OptimalNeighbourhood::Eight => optimal_n::<8>(view, heading, (start, goal), opts, h_per_m),
     }
 }
 
 /// [`optimal`] over `N` moves (8, or 24 with a 2-cell border).
 fn optimal_n<const N: usize>(
     view: &TerrainView<'_>,
+    heading: Option<&Heading<'_>>,
     (start, goal): (Cell, Cell),
     opts: &PlanOptions,
     h_per_m: f64,
@@ -116,6 +171,35 @@ fn optimal_n<const N: usize>(
     // Floating-point rounding can make a consistent heuristic very slightly
     // inconsistent; the engine re-opens, so the result stays exact (it never
     // happens in exact arithmetic and is counted in `reopenings`).
+    if let Some(h) = heading {
+        let headings: [(f64, f64); N] = std::array::from_fn(|k| moves.link[k].u);
+        let problem = Problem {
+            grid,
+            moves,
+            model: Steered { penalty: h.limits.roll_penalty },
+            start,
+            goal,
+            heuristic,
+            span,
+            limits: opts.limits(),
+            record_closed: opts.record_closed,
+            parallel: opts.parallel,
+            stop_test_every: STOP_TEST_EVERY,
+        };
+        let border = Steer { h: 0.0, k0: 0.0, east: 0.0, north: 0.0, bad: 0 };
+        return exact::search(&problem, || {
+            grid.nodes(border, |i| {
+                let bad = if h.limits.limits_on() {
+                    (0..N).fold(0u32, |m, k| m | u32::from(!h.allows(i, headings[k])) << k)
+                } else {
+                    0
+                };
+                let (east, north) = (h.gradient.east[i], h.gradient.north[i]);
+                let x = Steer { h: view.elevation[i], k0: view.slope_penalty[i], east, north, bad };
+                (factor(i), x)
+            })
+        });
+    }
     if climbs(view) {
         let problem = Problem {
             grid,

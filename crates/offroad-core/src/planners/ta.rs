@@ -16,9 +16,10 @@
 
 use super::moves::{compile, vn_extra, Move, EIGHT, RING16};
 use super::types::{PlanOptions, Searched};
-use crate::cost::move_cost;
+use crate::cost::driven_move_cost;
 use crate::error::Result;
 use crate::grid::Cell;
+use crate::heading::Heading;
 use crate::search::{best_first, bidirectional, SearchConfig, Side};
 use crate::terrain::TerrainView;
 
@@ -134,11 +135,12 @@ impl Ta<'_, '_> {
     }
 }
 
-/// Runs `ta-astar` / `ta-bvns` with the given mechanisms.
-pub(super) fn run(
-    view: &TerrainView<'_>,
-    start: Cell,
-    goal: Cell,
+/// Runs `ta-astar` / `ta-bvns` with the given mechanisms (and, with
+/// `heading`, the vehicle's heading limits and roll penalty on every move).
+pub(super) fn run<'a>(
+    view: &TerrainView<'a>,
+    heading: Option<&Heading<'a>>,
+    (start, goal): (Cell, Cell),
     opts: &PlanOptions,
     mech: Mechanisms,
 ) -> Result<Searched> {
@@ -163,7 +165,13 @@ pub(super) fn run(
         let out = best_first(
             shape.len(),
             s,
-            |i, buf| ta.moves_from(i, t, |j, mv| buf.push((j, move_cost(view, i, &mv.links)))),
+            |i, buf| {
+                ta.moves_from(i, t, |j, mv| {
+                    if let Some(c) = driven_move_cost(view, heading, i, &mv.links) {
+                        buf.push((j, c));
+                    }
+                });
+            },
             |m, g, p| ta.priority(m, g, p, t),
             |i| i == t,
             // D7/D8 priorities are not monotone: the binary heap, no re-opening.
@@ -174,14 +182,22 @@ pub(super) fn run(
     }
     let forward = Side {
         successors: |i, target, buf: &mut Vec<(usize, f64)>| {
-            ta.moves_from(i, target, |j, mv| buf.push((j, move_cost(view, i, &mv.links))));
+            ta.moves_from(i, target, |j, mv| {
+                if let Some(c) = driven_move_cost(view, heading, i, &mv.links) {
+                    buf.push((j, c));
+                }
+            });
         },
         priority: |m, g, p, target| ta.priority(m, g, p, target),
     };
     let backward = Side {
         // The vehicle drives j → i, so the edge pays D4 of j → i.
         successors: |i, target, buf: &mut Vec<(usize, f64)>| {
-            ta.moves_from(i, target, |j, mv| buf.push((j, move_cost(view, j, &mv.back_links))));
+            ta.moves_from(i, target, |j, mv| {
+                if let Some(c) = driven_move_cost(view, heading, j, &mv.back_links) {
+                    buf.push((j, c));
+                }
+            });
         },
         priority: |m, g, p, target| ta.priority(m, g, p, target),
     };

@@ -102,10 +102,58 @@ pub fn compute_slope(
     });
 }
 
+/// The DEM gradient of every cell for the heading limits
+/// ([`crate::heading`]): `(east, north)`, the rise per metre eastwards and
+/// northwards, from the same window, rules and `method` as the slope (so
+/// `100·hypot(east, north)` is the slope percent); NaN where the elevation is.
+///
+/// # Panics
+/// When `elevation` does not hold `shape.len()` cells.
+pub fn compute_gradient(
+    shape: GridShape,
+    cell: CellSize,
+    elevation: &[f64],
+    method: SlopeMethod,
+) -> (Vec<f64>, Vec<f64>) {
+    assert_eq!(elevation.len(), shape.len());
+    let (mut east, mut north) = (vec![f64::NAN; shape.len()], vec![f64::NAN; shape.len()]);
+    for i in 0..shape.len() {
+        let (r, c) = shape.cell(i);
+        if let Some(z) = slope_window(shape, elevation, r, c) {
+            // `fx` is the north row minus the south row (rise northwards),
+            // `fy` the east column minus the west column (rise eastwards).
+            let (fx, fy) = gradient(&z, cell, method);
+            (east[i], north[i]) = (fy, fx);
+        }
+    }
+    (east, north)
+}
+
 #[cfg(test)]
 #[allow(clippy::float_cmp)] // exact values are the point of these tests
 mod tests {
     use super::*;
+
+    /// The gradient's length is the slope, and its direction is uphill: a
+    /// plane rising 0.3 m per metre northwards and 0.1 eastwards.
+    #[test]
+    fn the_gradient_points_uphill_and_has_the_slopes_length() {
+        let shape = GridShape::new(4, 5);
+        let cell = CellSize::new(2.0, 1.5).unwrap();
+        let e: Vec<f64> =
+            (0..20).map(|i| 0.1 * 2.0 * f64::from(i % 5) - 0.3 * 1.5 * f64::from(i / 5)).collect();
+        for method in [SlopeMethod::Paper, SlopeMethod::Horn] {
+            let (east, north) = compute_gradient(shape, cell, &e, method);
+            let (mut s, mut t) = (vec![0.0; 20], vec![0.0; 20]);
+            compute_slope(shape, cell, &e, method, &mut s, &mut t);
+            // An interior cell sees the whole plane.
+            let i = shape.idx((1, 2));
+            assert!((east[i] - 0.1).abs() < 1e-12 && (north[i] - 0.3).abs() < 1e-12);
+            for i in 0..20 {
+                assert!((100.0 * east[i].hypot(north[i]) - s[i]).abs() < 1e-9);
+            }
+        }
+    }
 
     #[test]
     fn row_pass_matches_window() {

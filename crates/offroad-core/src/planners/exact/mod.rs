@@ -90,6 +90,11 @@ pub(super) struct Link {
     pub m: u8,
     /// The move's length, metres.
     pub dist: f64,
+    /// The forward move's index in its table (the reversed table keeps the
+    /// index), for per-cell masks of the moves a cell refuses.
+    pub k: u8,
+    /// The forward move's unit heading (local frame, x east, y north).
+    pub u: (f64, f64),
 }
 
 /// The most cells after the start a move of the 5×5 ring crosses (3, for
@@ -148,6 +153,8 @@ impl<const N: usize> MoveTable<N> {
                     charged: [0.0; MAX_LINKS + 1],
                     m: 1,
                     dist: mc.dist_m,
+                    k: k as u8,
+                    u: mc.heading,
                 };
                 let charged = mc.charged();
                 assert!(charged.len() <= MAX_LINKS, "a move of the 5×5 ring");
