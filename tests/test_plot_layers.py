@@ -118,3 +118,42 @@ def test_offroad_plot_re_exports_the_layer_maps() -> None:
 
     for name in P.__all__:
         assert getattr(plot, name) is getattr(P, name), name
+
+
+def test_surface_3d_draws_no_curtains_at_nodata() -> None:
+    """Faces with a nodata corner are transparent: nothing is drawn down to a made-up
+    floor along a nodata edge; every other face keeps its map colour."""
+    from offroad import Dem
+
+    z = np.tile(np.linspace(10.0, 20.0, 12), (10, 1))
+    z[3:6, 4:8] = np.nan
+    t = Terrain(Dem(z, origin=(100.0, 200.0), crs="EPSG:32614"))
+    ax = Figure().add_subplot(projection="3d")
+    P.plot_surface_3d(t, ax)
+    (surface,) = ax.collections
+    # get_facecolor() is in drawing (depth) order; the 3-D colours and corners of the
+    # faces are in the order plot_surface made them.
+    alpha = surface._facecolor3d[:, 3]
+    faces = surface._faces  # (n, 4, 3) corners of each face
+    nan_xy = {tuple(np.round(p, 6)) for p in t.dem.cell_to_plot(np.argwhere(np.isnan(z)))}
+    has_nan = np.array([any(tuple(np.round(v[:2], 6)) in nan_xy for v in f) for f in faces])
+    assert len(faces) == len(alpha) == 9 * 11
+    np.testing.assert_array_equal(alpha == 0.0, has_nan)
+    assert has_nan.sum() == 4 * 5 and (alpha[~has_nan] == 1.0).all()
+    # The opaque faces stay on the real surface: no corner at a made-up floor.
+    assert faces[~has_nan][:, :, 2].min() >= 10.0 - 1e-9
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("x (EPSG:32614)", "y (EPSG:32614)")
+
+
+def test_map_legend_lists_nodata_and_water_below_the_level() -> None:
+    from offroad import CostParams, Dem
+
+    z = np.tile(np.linspace(-1.0, 1.0, 12), (12, 1))
+    z[0, 0] = np.nan
+    t = Terrain(Dem(z), params=CostParams(water_level_m=0.0))
+    ax = P.plot_map(t, _axes())
+    labels = [tx.get_text() for tx in ax.get_legend().get_texts()]
+    assert labels[:3] == ["firm_dirt", "water", "nodata"]
+    rgb = P.map_rgb(t)
+    np.testing.assert_allclose(rgb[5, 2], to_rgb(P.SURFACE_COLOURS[6]))  # below 0 m: water
+    np.testing.assert_allclose(rgb[0, 0], to_rgb(P.NODATA_COLOUR))
