@@ -159,3 +159,11 @@ def test_cli_bad_config_is_one_line_exit_2(tmp_path: Path) -> None:
         "error: v.toml: unknown key 'wheel_base' in [vehicle]; known: "
         + ", ".join(configfile.TABLES["vehicle"])
     ]
+
+
+def test_the_readme_example_is_a_valid_file() -> None:
+    readme = Path(__file__).resolve().parents[1] / "README.md"
+    (block,) = readme.read_text(encoding="utf-8").split("```toml\n")[1:]
+    cfg = parse(block.split("```", 1)[0], "README.md")
+    assert cfg.cost_params().undulation_method == "roughness" and cfg.vehicle().width_m == 2.4
+    assert cfg.plan == {"planner": "optimal"} and cfg.smoother == "g2" and cfg.seed == 1

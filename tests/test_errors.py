@@ -299,7 +299,11 @@ def test_bad_files(tmp_path, row, name, content, match) -> None:
     [
         (["plan", "{dir}/missing.npy", "--start", "1,1", "--goal", "2,2"], 2, "no such file"),
         (["plan", "{dir}/bad.asc", "--start", "1,1", "--goal", "2,2"], 2, "truncated ASCII"),
-        (["plan", "{dir}/flat.npy", "--start", "9,9", "--goal", "2,2"], 1, "start"),
+        (
+            ["plan", "{dir}/flat.npy", "--start", "9,9", "--goal", "2,2"],
+            2,
+            "start --start 9,9 is outside",
+        ),
         (["plan", "{dir}/flat.npy", "--start", "1,1", "--goal", "1,1;"], 2, "--goal"),
         (["plan", "{dir}/flat.npy", "--start", "1,1", "--goal", "4,4", "--planner", "x"], 2, "x"),
         (["plan", "{dir}/wall.npy", "--start", "0,0", "--goal", "0,5"], 1, "no_path"),
@@ -314,7 +318,8 @@ def test_cli_exit_status_and_one_line_error(tmp_path, capsys, args, rc, needle) 
     wall[:, 3] = 100.0  # a cliff: impassable slope
     np.save(tmp_path / "wall.npy", wall)
     (tmp_path / "bad.asc").write_text(ASC + "1 2")
-    got = cli.main([a.format(dir=tmp_path) for a in args])
+    # 1 m cells said explicitly: a bare .npy without a cell size would add a warning line.
+    got = cli.main([a.format(dir=tmp_path) for a in args] + ["--cell-size-m", "1"])
     err = capsys.readouterr().err.strip().splitlines()
     assert got == rc, err
     assert len(err) == 1 and needle in err[0], err
