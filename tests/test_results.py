@@ -16,7 +16,11 @@ def _geographic_terrain():
     dem = offroad.Dem(
         z, cell_size_m=(78.85, 111.1), origin=(10.0, 45.0), crs="EPSG:4326", crs_cell_size=0.001
     )
-    return offroad.Terrain(dem)
+    # ρ = 8 m and 20 m reach no neighbour of these cells: the fit warnings say so.
+    with pytest.warns(offroad.FitWarning) as seen:
+        terrain = offroad.Terrain(dem)
+    assert {w.message.parameter for w in seen} == {"rho_obs_m", "rho_und_m"}  # type: ignore[union-attr]
+    return terrain
 
 
 def test_length_is_metres_on_a_geographic_dem():
