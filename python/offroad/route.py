@@ -172,8 +172,11 @@ def _check_waypoints(
             raise cls(
                 f"{name} ({r}, {c}) is outside the map: rows 0..{rows - 1}, cols 0..{cols - 1}"
             )
+    # The inflated mask is built once for all waypoints (inflate_by_vehicle only).
+    inflated = inflated_mask(terrain, vehicle) if opts.inflate_by_vehicle else None
     for i, (r, c) in enumerate(points):
-        why = why_impassable(terrain, (int(r), int(c)), vehicle, opts.inflate_by_vehicle)
+        near = inflated is not None and bool(inflated[r, c])
+        why = why_impassable(terrain, (int(r), int(c)), vehicle, near)
         if why is not None:
             cls = {0: StartBlockedError, k - 1: GoalBlockedError}.get(i, WaypointBlockedError)
             raise cls(f"{waypoint_name(i, k)} ({r}, {c}) is on an impassable cell: {why}")
