@@ -377,6 +377,16 @@ proptest! {
                 prop_assert!((res.cost_j - j).abs() <= 1e-9 * j.max(1.0), "optimal {} vs dijkstra {j}", res.cost_j);
                 prop_assert!((res.search_cost - j).abs() <= 1e-9 * j.max(1.0));
                 check_path(&m, &res, start, goal, &neigh.moves(), rw);
+                // The 24 moves include the 8, and every move pays what it crosses
+                // (D4): the 24-move optimum is never above the 8-move one.
+                let other = if neigh == OptimalNeighbourhood::Eight {
+                    OptimalNeighbourhood::TwentyFour
+                } else {
+                    OptimalNeighbourhood::Eight
+                };
+                let alt = plan(&m.view(), start, goal, &PlanOptions { optimal_neighbourhood: other, ..base.clone() }).unwrap();
+                let (j24, j8) = if neigh == OptimalNeighbourhood::Eight { (alt.cost_j, res.cost_j) } else { (res.cost_j, alt.cost_j) };
+                prop_assert!(j24 <= j8 * (1.0 + 1e-12), "24 moves {j24} above 8 moves {j8}");
                 for p in ALL {
                     let o = PlanOptions { planner: p, ..base.clone() };
                     let other = plan(&m.view(), start, goal, &o).unwrap();
