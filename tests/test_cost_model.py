@@ -147,3 +147,33 @@ def test_the_24_move_optimum_is_not_above_the_8_move_one_on_the_paper_maps(size)
         # there, now pays its crossed cells and is cheaper than the 8-move one for real.
         assert r8.cost_j == pytest.approx(755.8194389081425, rel=1e-12)
         assert r24.cost_j == pytest.approx(748.0498794376863, rel=1e-9)
+
+
+def test_polylines_on_grid_lines_and_corners_are_the_curve_integral():
+    """Vertices on the half-cell lattice: segments run along grid lines (half/half to both
+    sides, the climb averaged over the sides), through corners (zero length there) and
+    their look-ahead points land on boundaries; the core still equals the reference."""
+    rng = np.random.default_rng(11)
+    t = random_terrain(rng, 8, 9, dx=1.5, dy=0.75, obstacle_fraction=0.0, relief_m=0.2)
+    assert not t.impassable.any()
+    lay = ref.as_layers(t)
+    rows, cols = t.shape
+    dx, dy = t.cell_size_m
+    for _ in range(60):
+        n = int(rng.integers(2, 7))
+        # Multiples of half a cell, inside the map.
+        u = rng.integers(1, 2 * cols, n) * 0.5 * dx
+        v = rng.integers(1, 2 * rows, n) * 0.5 * dy
+        # Often keep a coordinate, so the segment runs along a line.
+        for k in range(1, n):
+            if rng.random() < 0.5:
+                u[k] = u[k - 1]
+            elif rng.random() < 0.5:
+                v[k] = v[k - 1]
+        ref_pts = np.column_stack([u, v])
+        local = np.column_stack([u, -v])
+        m = offroad.evaluate_xy(t, t.dem.local_to_xy(local), risk_weight=0.3)
+        terrain, risk, j = ref.curve_cost(lay, ref_pts, t.cell_size_m, 0.3)
+        assert m.terrain_cost == pytest.approx(terrain, rel=REL), ref_pts.tolist()
+        assert m.risk == pytest.approx(risk, rel=REL, abs=1e-12), ref_pts.tolist()
+        assert m.cost_j == pytest.approx(j, rel=REL)
