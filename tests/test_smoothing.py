@@ -258,3 +258,22 @@ def test_clearance_cells_is_deprecated_and_has_no_effect():
     assert a.feasible and b.feasible
     with pytest.raises(offroad.InvalidParameterError, match="clearance_cells"):
         offroad.FilterParams(clearance_cells=-1.0)
+
+
+# --- Smoothing keeps what the planner won (issue #10 item 4) ---------------------------------
+
+
+@pytest.mark.parametrize("smoother", offroad.SMOOTHERS)
+@pytest.mark.parametrize("seed", [3, 4, 5])
+def test_smoothed_optimal_paths_stay_feasible_and_within_ten_percent(seed, smoother):
+    sc = offroad.scenarios.paper(50, seed=seed)
+    r = offroad.plan(sc.terrain, sc.start, sc.goal, "optimal")
+    grid = offroad.evaluate(sc.terrain, r).cost_j
+    sp = offroad.smooth(sc.terrain, r, smoother=smoother)
+    assert sp.feasible, [v.kind for v in sp.violations]
+    recheck(sc.terrain, sp, offroad.Vehicle())
+    j = offroad.evaluate(sc.terrain, sp).cost_j
+    assert j <= 1.10 * grid, f"{j} vs {grid}"
+    # The key polyline alone never costs more than the filter's allowance over the grid path.
+    keys = offroad.evaluate_xy(sc.terrain, sc.terrain.dem.cell_to_xy(sp.key_cells)).cost_j
+    assert keys <= offroad.FilterParams().cost_ratio_max * grid * (1 + 1e-9)

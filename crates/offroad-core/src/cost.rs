@@ -30,10 +30,10 @@
 mod curve;
 mod traverse;
 
+pub(crate) use curve::polyline_cost;
 pub use curve::{
     curve_costs, curve_costs_heading, heading_extremes, heading_violations, CurveCosts, HeadingLimitKind,
 };
-pub(crate) use curve::{polyline_cost, polyline_cost_per_m, samples_cost_per_m};
 pub use traverse::MoveCells;
 
 use crate::grid::Cell;
@@ -425,7 +425,7 @@ mod tests {
         assert!(curve_costs(&v, &pts).unwrap().terrain.is_finite());
         let pts = [cell_center((0, 1), v.cell), cell_center((0, 2), v.cell)];
         assert_eq!(curve_costs(&v, &pts).unwrap().terrain, f64::INFINITY);
-        assert_eq!(samples_cost_per_m(&v, &pts), f64::INFINITY);
-        assert_eq!(polyline_cost_per_m(&v, &pts[..1], 1.0), 0.0);
+        assert_eq!(polyline_cost(&v, &pts, 0.0).0, f64::INFINITY);
+        assert_eq!(polyline_cost(&v, &pts[..1], 1.0), (0.0, 0.0));
     }
 }

@@ -202,14 +202,21 @@ fn filtering_respects_cost_and_clearance() {
     let line: Vec<Cell> = (1..15).map(|c| (3, c)).collect();
     let fp = FilterParams::default();
     assert_eq!(filter_nodes(&map.view(), &line, &narrow(), &fp).unwrap(), vec![0, 13]);
+    // A detour over row 2 at column 8: the straight shortcut along row 3 is
+    // exactly 0.5 m from the obstacle's edge, the detour 1.4 m or more.
+    let detour = polyline(&[(3, 1), (3, 7), (2, 8), (3, 9), (3, 14)]);
+    let keys = |v: &Vehicle, fp: &FilterParams| -> Vec<Cell> {
+        filter_nodes(&map.view(), &detour, v, fp).unwrap().iter().map(|&i| detour[i]).collect()
+    };
+    assert_eq!(keys(&narrow(), &fp), vec![(3, 1), (3, 14)]);
     let wide = Vehicle { width_m: 1.2, ..Vehicle::default() };
-    assert!(filter_nodes(&map.view(), &line, &wide, &fp).unwrap().len() > 2);
+    assert_eq!(keys(&wide, &fp), vec![(3, 1), (2, 8), (3, 14)]);
     let margin = Vehicle { safety_distance_m: 0.1, ..narrow() };
-    assert!(filter_nodes(&map.view(), &line, &margin, &fp).unwrap().len() > 2);
+    assert_eq!(keys(&margin, &fp), vec![(3, 1), (2, 8), (3, 14)]);
     // The deprecated clearance_cells has no effect: the footprint is the rule.
     #[allow(deprecated)]
     let cells = FilterParams { clearance_cells: 3.0, ..FilterParams::default() };
-    assert_eq!(filter_nodes(&map.view(), &line, &narrow(), &cells).unwrap(), vec![0, 13]);
+    assert_eq!(keys(&narrow(), &cells), vec![(3, 1), (3, 14)]);
 }
 
 /// A random map and an 8-connected shortest path (no corner cutting).
@@ -270,7 +277,7 @@ fn dijkstra(map: &Map, s: Cell, g: Cell) -> Option<Vec<Cell>> {
 }
 
 #[test]
-fn filtering_is_idempotent_and_keeps_the_ends() {
+fn filtering_keeps_the_ends_and_refiltering_never_adds_keys() {
     let v = Vehicle::default();
     let mut checked = 0;
     for seed in 0..40 {
@@ -282,7 +289,8 @@ fn filtering_is_idempotent_and_keeps_the_ends() {
             assert!(keys.windows(2).all(|w| w[0] < w[1]));
             let key_cells: Vec<Cell> = keys.iter().map(|&i| path[i]).collect();
             let again = filter_nodes(&map.view(), &key_cells, &v, &fp).unwrap();
-            assert_eq!(again, (0..key_cells.len()).collect::<Vec<_>>(), "seed {seed}");
+            assert!(again.len() <= key_cells.len() && again[0] == 0, "seed {seed}");
+            assert_eq!(*again.last().unwrap(), key_cells.len() - 1);
         }
         checked += 1;
     }

@@ -273,19 +273,3 @@ pub(crate) fn polyline_cost(view: &TerrainView<'_>, pts: &[Point], _step_m: f64)
         None => (f64::INFINITY, pts.windows(2).map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1)).sum()),
     }
 }
-
-/// Cost per metre of [`polyline_cost`] (0 for a zero-length polyline).
-pub(crate) fn polyline_cost_per_m(view: &TerrainView<'_>, pts: &[Point], step_m: f64) -> f64 {
-    let (c, l) = polyline_cost(view, pts, step_m);
-    if l > 0.0 {
-        c / l
-    } else {
-        0.0
-    }
-}
-
-/// Cost per metre of the polyline through consecutive dense samples (the
-/// same integral as [`polyline_cost_per_m`]).
-pub(crate) fn samples_cost_per_m(view: &TerrainView<'_>, pts: &[Point]) -> f64 {
-    polyline_cost_per_m(view, pts, 0.0)
-}

@@ -11,10 +11,10 @@
 //! fails; when no factor passes, the segment stays straight, which leaves a
 //! sharp corner at its start that the re-check reports.
 
-use super::check::{piece_ok, Limits};
+use super::check::{piece_ok, samples_cost, Limits};
 use super::cubic::{CubicBezier, Sample, Track};
 use super::params::SmoothParams;
-use crate::cost::{polyline_cost_per_m, samples_cost_per_m};
+use crate::cost::polyline_cost;
 use crate::geom::Point;
 use crate::terrain::TerrainView;
 
@@ -52,7 +52,7 @@ pub(crate) fn factors(params: &SmoothParams) -> Vec<f64> {
 /// The piece of segment `p0 → p3` entered along the direction from `prev`
 /// (`None` on the first segment, which is straight): the samples of the first
 /// factor of the schedule whose cubic passes every check, with the reference
-/// cost per metre, or `None` when no factor passes. Used by the smoother and,
+/// cost (the chord's total terrain cost), or `None` when no factor passes. Used by the smoother and,
 /// as its verdict on a corner, by the corner repair.
 pub(crate) fn fit_piece(
     view: &TerrainView<'_>,
@@ -64,7 +64,7 @@ pub(crate) fn fit_piece(
 ) -> Option<(Vec<Sample>, f64)> {
     let t3 = unit(p0, p3);
     let t0 = prev.map_or(t3, |q| unit(q, p0));
-    let reference = polyline_cost_per_m(view, &[p0, p3], params.sample_spacing_m);
+    let reference = polyline_cost(view, &[p0, p3], params.sample_spacing_m).0;
     factors(params).into_iter().find_map(|f| {
         let samples = paper_cubic(p0, p3, t0, t3, f, f).sample(params.sample_spacing_m);
         piece_ok(view, &samples, reference, lim).then_some((samples, reference))
@@ -87,8 +87,7 @@ pub(crate) fn smooth_bezier(
             track.push(&samples, reference);
         } else {
             let samples = CubicBezier::line(keys[i], keys[i + 1]).sample(params.sample_spacing_m);
-            let own: Vec<Point> = samples.iter().map(|s| s.p).collect();
-            track.push(&samples, samples_cost_per_m(view, &own));
+            track.push(&samples, samples_cost(view, &samples));
         }
     }
     track

@@ -1,13 +1,14 @@
 //! Feasibility checks of smoothed samples (D12, task item 3): curvature, cell
 //! passability, the vehicle's footprint clearance (`width_m/2 +
 //! safety_distance_m` from the edges of every impassable cell, measured on
-//! the segment from the previous sample, [`crate::clearance`]), and terrain
-//! cost against the polyline a piece replaces. The same predicates decide
+//! the segment from the previous sample, [`crate::clearance`]), and the
+//! piece's total terrain cost (the exact integral of [`crate::cost`]) against
+//! that of the polyline it replaces. The same predicates decide
 //! whether a candidate curve is accepted and re-check the final path.
 
 use super::cubic::{Sample, Track};
 use crate::clearance::{segment_clearance_within, too_close};
-use crate::cost::samples_cost_per_m;
+use crate::cost::polyline_cost;
 use crate::geom::{point_passable, Point};
 use crate::terrain::TerrainView;
 
@@ -19,8 +20,8 @@ pub enum ViolationKind {
     /// An impassable cell's square closer than the vehicle's footprint
     /// clearance (`width_m/2 + safety_distance_m`).
     Clearance,
-    /// The piece's terrain cost per metre exceeds `cost_ratio_max` × the
-    /// polyline's it replaces.
+    /// The piece's total terrain cost exceeds `cost_ratio_max` × that of
+    /// the polyline it replaces.
     Cost,
     /// The sample lies on an impassable cell or off the map.
     Collision,
@@ -36,7 +37,7 @@ pub struct Violation {
     pub kind: ViolationKind,
     /// The measured value: `|κ|` (1/m), distance from the sample (the segment
     /// from the previous sample) to the nearest impassable cell's square (m),
-    /// cost, or 1 for a collision.
+    /// the piece's total terrain cost, or 1 for a collision.
     pub value: f64,
     /// The limit it was held against (for a collision, 0).
     pub limit: f64,
@@ -50,7 +51,7 @@ pub(crate) struct Limits {
     /// Footprint clearance, metres, from impassable cells' edges (strict: a
     /// path at exactly this distance passes).
     pub clearance_m: f64,
-    /// Allowed ratio of a piece's cost per metre to its polyline's.
+    /// Allowed ratio of a piece's total terrain cost to its polyline's.
     pub cost_ratio_max: f64,
 }
 
@@ -94,8 +95,15 @@ fn sample_violations(
     }
 }
 
-/// True when a candidate piece passes every check (used while fitting).
-pub(crate) fn piece_ok(view: &TerrainView<'_>, piece: &[Sample], ref_cost_per_m: f64, lim: &Limits) -> bool {
+/// The total terrain cost of the polyline through the samples.
+pub(crate) fn samples_cost(view: &TerrainView<'_>, samples: &[Sample]) -> f64 {
+    let pts: Vec<Point> = samples.iter().map(|s| s.p).collect();
+    polyline_cost(view, &pts, 0.0).0
+}
+
+/// True when a candidate piece passes every check (used while fitting);
+/// `reference` is the total cost of the polyline it replaces.
+pub(crate) fn piece_ok(view: &TerrainView<'_>, piece: &[Sample], reference: f64, lim: &Limits) -> bool {
     let mut v = Vec::new();
     for (i, s) in piece.iter().enumerate() {
         let prev = i.checked_sub(1).map(|j| piece[j].p);
@@ -104,8 +112,7 @@ pub(crate) fn piece_ok(view: &TerrainView<'_>, piece: &[Sample], ref_cost_per_m:
             return false;
         }
     }
-    let pts: Vec<_> = piece.iter().map(|s| s.p).collect();
-    cost_ok(samples_cost_per_m(view, &pts), ref_cost_per_m, lim)
+    cost_ok(samples_cost(view, piece), reference, lim)
 }
 
 fn cost_ok(cost: f64, reference: f64, lim: &Limits) -> bool {
@@ -121,13 +128,13 @@ pub(crate) fn recheck(view: &TerrainView<'_>, track: &Track, lim: &Limits) -> Ve
         sample_violations(view, prev, s, i, lim, &mut out);
     }
     for span in &track.spans {
-        let cost = samples_cost_per_m(view, &track.points(span.first, span.last));
-        if !cost_ok(cost, span.ref_cost_per_m, lim) {
+        let cost = polyline_cost(view, &track.points(span.first, span.last), 0.0).0;
+        if !cost_ok(cost, span.ref_cost, lim) {
             out.push(Violation {
                 sample: span.first,
                 kind: ViolationKind::Cost,
                 value: cost,
-                limit: lim.cost_ratio_max * span.ref_cost_per_m,
+                limit: lim.cost_ratio_max * span.ref_cost,
             });
         }
     }

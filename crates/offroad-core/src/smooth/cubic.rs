@@ -104,7 +104,7 @@ pub(crate) struct Sample {
 pub(crate) struct Span {
     pub first: usize,
     pub last: usize,
-    pub ref_cost_per_m: f64,
+    pub ref_cost: f64,
 }
 
 /// Heading change below which two tangents count as equal (G1 joint).
@@ -138,7 +138,7 @@ impl Track {
     /// The joint keeps the incoming piece's values; if the tangent jumps there
     /// the joint is a sharp corner and its curvature becomes `±∞` (D12: an
     /// unsmoothed corner is reported, never hidden).
-    pub fn push(&mut self, piece: &[Sample], ref_cost_per_m: f64) {
+    pub fn push(&mut self, piece: &[Sample], ref_cost: f64) {
         let Some(first) = piece.first() else { return };
         let joint = self.samples.len() - 1;
         let turn = wrap_angle(first.heading - self.samples[joint].heading);
@@ -146,7 +146,7 @@ impl Track {
             self.samples[joint].kappa = f64::INFINITY.copysign(turn);
         }
         self.samples.extend_from_slice(&piece[1..]);
-        self.spans.push(Span { first: joint, last: self.samples.len() - 1, ref_cost_per_m });
+        self.spans.push(Span { first: joint, last: self.samples.len() - 1, ref_cost });
     }
 
     /// The points of the samples `first..=last`.

@@ -1,31 +1,34 @@
 //! Node filtering (D11, Sec. 5.1): keep only the key nodes of a grid path.
 //!
-//! From anchor `A`, the segment `A → P_k` is extended node by node while it
-//! passes the four tests of D11; the last passing node becomes the next key
-//! node and anchor. The node right after the anchor is always accepted, so
-//! filtering terminates. One such pass is repeated on its own output until
-//! nothing changes, which makes filtering idempotent (filtering the key nodes
-//! again returns them all).
+//! The paper extends a segment from an anchor node by node while it passes
+//! four tests and keeps the last passing node. We keep the four tests but
+//! choose the key nodes together ([`super::keys`], issue #10 item 4): among
+//! the key polylines whose segments pass tests 1–3, the one with the fewest
+//! corners failing test 4, and among those the cheapest on the exact cost
+//! integral. The greedy extension cut corners through costlier cells as far as
+//! the allowance let it (the optimal path's J grew by about 30 % in smoothing).
 //!
-//! Test 4 (D11, "turning capability") is read kinematically, not as a bound on
-//! the polyline's turn angle: the paper's bound is the front-wheel steering
-//! angle (35°), a different quantity, and enforcing it left key segments one
-//! move long after every forced corner, which no curve can bend within `κ_max`
-//! (docs/smoothing.md). The turn `θ` at the anchor between the previous key
-//! segment (length `L1`) and the candidate (`L2`) passes when the G2 corner
-//! blend of [`super::g2_blend`] that reaches exactly `κ_max` fits in half of
-//! each leg: `c4·sin(θ/2) / (κ_max·cos²(θ/2)) ≤ min(L1, L2)/2`
-//! ([`turn_fits`]; `c4 ≈ 1.12`, about 12 % above the circular-arc bound
-//! `R_min·tan(θ/2)`). `max_turn_deg` is an optional extra hard limit.
+//! - Test 1: every cell of the segment's closed supercover is passable.
+//! - Test 2: the segment keeps the vehicle's footprint clearance from the
+//!   edges of every impassable cell ([`crate::clearance`]).
+//! - Test 3: the segment's total D4 cost (not its cost per metre) is at most
+//!   `cost_ratio_max` × that of the grid sub-path it replaces (always the grid
+//!   path itself, so allowances do not compound).
+//! - Test 4 (D11, "turning capability") is read kinematically, not as a bound
+//!   on the polyline's turn angle: the paper's bound is the front-wheel
+//!   steering angle (35°), a different quantity. The turn `θ` at a key between
+//!   its key segments (lengths `L1`, `L2`) passes when the G2 corner blend of
+//!   [`super::g2_blend`] that reaches exactly `κ_max` fits in half of each
+//!   leg: `c4·sin(θ/2) / (κ_max·cos²(θ/2)) ≤ min(L1, L2)/2` ([`turn_fits`];
+//!   `c4 ≈ 1.12`, about 12 % above the circular-arc bound `R_min·tan(θ/2)`).
+//!   `max_turn_deg` is an optional extra hard limit.
 //!
-//! Tests 1–3 stop the extension (the paper's rule); test 4 only selects: the
-//! scan continues while tests 1–3 pass, and the next key node is the farthest
-//! node that passes all four tests, or, when none does, the farthest that
-//! passes tests 1–3. A forced corner cannot be removed by refusing to extend
-//! (that only shortens the legs); it is left to the corner repair
-//! ([`super::repair_keys`]).
+//! The grid path's own moves always pass tests 1–3, so a key polyline always
+//! exists; corners that still fail test 4 are left to the corner repair
+//! ([`super::repair_keys`]) and, failing that, are reported by the re-check.
 
 use super::g2::blend_need;
+use super::keys::select_keys;
 use crate::clearance::segment_clear;
 use crate::cost::polyline_cost;
 use crate::error::{bad_param, Result};
@@ -46,8 +49,11 @@ pub struct FilterParams {
         note = "the clearance is the vehicle's footprint, Vehicle::required_clearance_m"
     )]
     pub clearance_cells: f64,
-    /// Test 3: the segment's mean D4 cost per metre may be at most this many
-    /// times that of the path it replaces.
+    /// Test 3: a key segment's total D4 cost (the exact integral) may be at
+    /// most this many times that of the grid sub-path it replaces (before
+    /// 0.2.0: its cost per metre). Among the segments it allows, the keys are
+    /// chosen cheapest first; a larger value lets more corners be cut where
+    /// the smoother needs it (docs/smoothing.md has the measured trade-off).
     pub cost_ratio_max: f64,
     /// Test 4, optional extra hard limit: largest turn (degrees) of the
     /// polyline at a key node; `None` (default) = only the kinematic test.
@@ -151,6 +157,27 @@ impl<'v, 'a> Pass<'v, 'a> {
         (pc, pl)
     }
 
+    /// The total cost of the key segment `pts[i] → pts[j]` when it may be one
+    /// (the grid path's own move always may; otherwise tests 1–3).
+    pub(crate) fn segment_cost_if_ok(
+        &self,
+        pts: &[Point],
+        i: usize,
+        j: usize,
+        pc: &[f64],
+        pl: &[f64],
+    ) -> Option<f64> {
+        if j == i + 1 {
+            return Some(pc[j] - pc[i]);
+        }
+        self.segment_test(pts, i, j, pc, pl)
+    }
+
+    /// Test 4 at `b` for the key polyline `a → b → c`.
+    pub(crate) fn turn_ok_between(&self, a: Point, b: Point, c: Point) -> bool {
+        self.turn_ok((b.0 - a.0, b.1 - a.1), (c.0 - b.0, c.1 - b.1))
+    }
+
     /// Test 4 for the turn from `prev` (a key segment vector) to `next`.
     fn turn_ok(&self, prev: Point, next: Point) -> bool {
         let deg = turn_deg(prev, next);
@@ -160,50 +187,29 @@ impl<'v, 'a> Pass<'v, 'a> {
         turn_fits(deg.to_radians(), prev.0.hypot(prev.1), next.0.hypot(next.1), self.max_curvature)
     }
 
-    /// One filtering pass over `pts`; returns the kept indices.
-    fn run(&self, pts: &[Point]) -> Vec<usize> {
-        let (pc, pl) = self.prefix(pts);
-        let last = pts.len() - 1;
-        let mut keys = vec![0];
-        let mut prev_dir: Option<Point> = None;
-        let mut a = 0;
-        while a < last {
-            let vec_to = |k: usize| (pts[k].0 - pts[a].0, pts[k].1 - pts[a].1);
-            let turn_ok = |k: usize| prev_dir.is_none_or(|d| self.turn_ok(d, vec_to(k)));
-            // The next node is always accepted (termination); among the nodes
-            // passing tests 1-3, the farthest passing test 4 too wins.
-            let (mut reach, mut best_turn) = (a + 1, turn_ok(a + 1).then_some(a + 1));
-            for k in a + 2..=last {
-                if !self.segment_ok(pts, a, k, &pc, &pl) {
-                    break; // the paper stops at the first failing node
-                }
-                reach = k;
-                if turn_ok(k) {
-                    best_turn = Some(k);
-                }
-            }
-            let best = best_turn.unwrap_or(reach);
-            prev_dir = Some((pts[best].0 - pts[a].0, pts[best].1 - pts[a].1));
-            keys.push(best);
-            a = best;
-        }
-        keys
+    /// Tests 1–3 of D11 for the segment `pts[a] → pts[k]` (`a < k`), with
+    /// `pc`, `pl` from [`Pass::prefix`] of `pts`.
+    pub(crate) fn segment_ok(&self, pts: &[Point], a: usize, k: usize, pc: &[f64], pl: &[f64]) -> bool {
+        self.segment_test(pts, a, k, pc, pl).is_some()
     }
 
-    /// Tests 1–3 of D11 for the segment `pts[a] → pts[k]`, with `pc`, `pl`
-    /// from [`Pass::prefix`] of `pts`.
-    pub(crate) fn segment_ok(&self, pts: &[Point], a: usize, k: usize, pc: &[f64], pl: &[f64]) -> bool {
+    /// Tests 1–3 of D11 for the segment `pts[a] → pts[k]`: its total cost
+    /// when it is passable (test 1), keeps the footprint (test 2) and costs at
+    /// most `cost_ratio_max` × the grid path `a..=k` it replaces (test 3).
+    fn segment_test(&self, pts: &[Point], a: usize, k: usize, pc: &[f64], pl: &[f64]) -> Option<f64> {
         let (p, q) = (pts[a], pts[k]);
         if !segment_passable(self.view, p, q) || !segment_clear(self.view, p, q, self.clearance_m) {
-            return false;
+            return None;
         }
         let (cost, len) = polyline_cost(self.view, &[p, q], self.step_m);
         let (ref_cost, ref_len) = (pc[k] - pc[a], pl[k] - pl[a]);
-        if len <= 0.0 || ref_len <= 0.0 {
-            return false;
-        }
-        let (per_m, ref_per_m) = (cost / len, ref_cost / ref_len);
-        per_m <= self.ratio * ref_per_m + 1e-9 * (1.0 + ref_per_m)
+        // Totals, not means per metre: a shortcut may not cost more than the
+        // sub-path it replaces, up to the allowance.
+        (len > 0.0
+            && ref_len > 0.0
+            && cost.is_finite()
+            && cost <= self.ratio * ref_cost + 1e-9 * (1.0 + ref_cost))
+            .then_some(cost)
     }
 }
 
@@ -226,13 +232,7 @@ pub fn filter_nodes(
         return Ok((0..cells.len()).collect());
     }
     let pass = Pass::new(view, params, vehicle);
-    let mut idx: Vec<usize> = (0..cells.len()).collect();
-    loop {
-        let pts: Vec<Point> = idx.iter().map(|&i| cell_center(cells[i], view.cell)).collect();
-        let kept = pass.run(&pts);
-        if kept.len() == idx.len() {
-            return Ok(idx);
-        }
-        idx = kept.into_iter().map(|k| idx[k]).collect();
-    }
+    let pts: Vec<Point> = cells.iter().map(|&c| cell_center(c, view.cell)).collect();
+    let (pc, pl) = pass.prefix(&pts);
+    Ok(select_keys(&pass, &pts, &pc, &pl))
 }

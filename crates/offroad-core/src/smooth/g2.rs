@@ -16,10 +16,10 @@
 //! passes, the corner stays sharp and is reported. An inner leg is shared by
 //! its two corners in proportion to the sizes they need at `κ_max`.
 
-use super::check::{piece_ok, Limits};
+use super::check::{piece_ok, samples_cost, Limits};
 use super::cubic::{CubicBezier, Sample, Track};
 use super::params::SmoothParams;
-use crate::cost::{polyline_cost_per_m, samples_cost_per_m};
+use crate::cost::polyline_cost;
 use crate::geom::Point;
 use crate::terrain::TerrainView;
 
@@ -84,8 +84,7 @@ fn line_samples(a: Point, b: Point, spacing: f64) -> Vec<Sample> {
 fn push_line(view: &TerrainView<'_>, track: &mut Track, a: Point, b: Point, spacing: f64) {
     if dist(a, b) > 1e-9 {
         let s = line_samples(a, b, spacing);
-        let own: Vec<Point> = s.iter().map(|q| q.p).collect();
-        track.push(&s, samples_cost_per_m(view, &own));
+        track.push(&s, samples_cost(view, &s));
     }
 }
 
@@ -173,7 +172,7 @@ pub(crate) fn fit_corner(
             let [a, b] = g2_blend(w, u1, u2, d);
             let mut samples = a.sample(spacing);
             samples.extend_from_slice(&b.sample(spacing)[1..]);
-            let reference = polyline_cost_per_m(view, &[a.p[0], w, b.p[3]], spacing);
+            let reference = polyline_cost(view, &[a.p[0], w, b.p[3]], spacing).0;
             piece_ok(view, &samples, reference, lim).then_some(Some((samples, reference)))
         })
         .ok_or(())

@@ -10,7 +10,8 @@
 //! [`crate::cost`].
 //!
 //! Layout: `params` (the smoother and its parameters), `filter` (D11, with
-//! [`FilterParams`]), `repair` (the corner repair), `cubic` (Bézier pieces
+//! [`FilterParams`]) and `keys` (the cost-aware choice of key nodes it
+//! makes), `repair` (the corner repair), `cubic` (Bézier pieces
 //! and sampled tracks), `bezier` (D12) and `g2` (the G2 corner blend),
 //! `check` (the re-check); this module runs them in order.
 //!
@@ -41,6 +42,7 @@ mod check;
 mod cubic;
 mod filter;
 mod g2;
+mod keys;
 mod params;
 mod repair;
 

@@ -69,8 +69,12 @@ pub struct SmoothParams {
         note = "the clearance is the vehicle's footprint, Vehicle::required_clearance_m"
     )]
     pub clearance_cells: f64,
-    /// A piece's terrain cost per metre may be at most this many times that
-    /// of the polyline it replaces.
+    /// A piece's total terrain cost (the exact integral of `cost.rs`) may be
+    /// at most this many times that of the polyline it replaces (before
+    /// 0.2.0: its cost per metre): a Bézier factor or a G2 blend size above it
+    /// is refused and the next, flatter or smaller, is tried. It also bounds
+    /// the smoother's verdict the corner repair uses (docs/smoothing.md has
+    /// the measured trade-off).
     pub cost_ratio_max: f64,
     /// G2: the first blend tried at a corner is sized for a peak curvature of
     /// this fraction of `κ_max` (or as large as the legs allow); it then

@@ -14,7 +14,10 @@
 //! clearance, cost ratio), so a key is never moved or dropped through a wall;
 //! a single grid move is accepted as in filtering. A change is kept only when
 //! it lowers the number of failing units around it (or keeps it with fewer
-//! nodes), so the loop is bounded; candidates are enumerated in a fixed order
+//! nodes), so the loop is bounded; among the changes that lower the failures
+//! most, the one whose new key segments cost least (the exact integral of
+//! [`crate::cost`]) wins, so a corner is made blendable as cheaply as the
+//! candidates allow; candidates are enumerated in a fixed order
 //! and ties go to the first, so it is deterministic. The smoothers and the
 //! independent re-check then run on the repaired keys unchanged: the repair
 //! can only make corners blendable, never make a path look feasible.
@@ -25,6 +28,7 @@ use super::filter::{FilterParams, Pass};
 use super::g2::{fit_corner, kinematic_corner_ok};
 use super::params::{SmoothParams, Smoother};
 use crate::clearance::segment_clear;
+use crate::cost::polyline_cost;
 use crate::error::Result;
 use crate::geom::{cell_center, segment_passable, Point};
 use crate::grid::Cell;
@@ -55,6 +59,7 @@ struct Ctx<'v, 'a> {
     lim: Limits,
     clearance_m: f64,
     seg_memo: HashMap<(usize, usize), bool>,
+    cost_memo: HashMap<(usize, usize), f64>,
     line_memo: HashMap<(usize, usize), bool>,
     unit_memo: HashMap<[usize; 5], bool>,
 }
@@ -71,6 +76,21 @@ impl Ctx<'_, '_> {
         let v = self.pass.segment_ok(&self.pts, a, b, &self.pc, &self.pl);
         self.seg_memo.insert((a, b), v);
         v
+    }
+
+    /// Total terrain cost of the key segment `a → b` (grid-path indices).
+    fn segment_cost(&mut self, a: usize, b: usize) -> f64 {
+        if let Some(&c) = self.cost_memo.get(&(a, b)) {
+            return c;
+        }
+        let c = polyline_cost(self.view, &[self.pts[a], self.pts[b]], 0.0).0;
+        self.cost_memo.insert((a, b), c);
+        c
+    }
+
+    /// Total terrain cost of the key polyline through `chain`.
+    fn chain_cost(&mut self, chain: &[usize]) -> f64 {
+        chain.windows(2).map(|w| self.segment_cost(w[0], w[1])).sum()
     }
 
     /// Is the straight key segment `a → b` collision-free with clearance?
@@ -217,20 +237,35 @@ fn improve_at(ctx: &mut Ctx<'_, '_>, keys: &mut Vec<usize>, p: usize) -> bool {
     }
     // Stable sort: ties keep the enumeration order (deterministic).
     cands.sort_by_key(|(kin, n, _)| (*kin, *n));
-    let mut best: Option<((isize, isize), Candidate)> = None; // ((Δ failures, Δ nodes), cand)
+    // ((Δ failures, Δ nodes), Δ cost, cand): a change must lower (failures,
+    // nodes) lexicographically (termination); among those that lower the
+    // failures most, the cheapest one wins (D11 test 3, cost-aware repair).
+    let mut best: Option<((isize, isize), f64, Candidate)> = None;
     for (kin, _, c) in cands.into_iter().take(FULL_CHECKS) {
         let old = ctx.failures(keys, c.a.saturating_sub(2), c.b + 2, true);
-        if best.as_ref().is_some_and(|(g, _)| kin as isize - old as isize > g.0) {
+        if best.as_ref().is_some_and(|(g, _, _)| kin as isize - old as isize > g.0) {
             break; // sorted by kinematic failures, a lower bound of the full ones
         }
         let new_keys = splice(keys, &c);
         let new = ctx.failures(&new_keys, c.a.saturating_sub(2), c.a + c.nodes.len() + 1, true);
         let gain = (new as isize - old as isize, c.nodes.len() as isize - (c.b - c.a + 1) as isize);
-        if gain < (0, 0) && best.as_ref().is_none_or(|(g, _)| gain < *g) {
-            best = Some((gain, c));
+        if gain >= (0, 0) {
+            continue;
+        }
+        let (lo_k, hi_k) = (keys[c.a - 1], keys[c.b + 1]);
+        let mut old_chain = vec![lo_k];
+        old_chain.extend_from_slice(&keys[c.a..=c.b]);
+        old_chain.push(hi_k);
+        let mut new_chain = vec![lo_k];
+        new_chain.extend_from_slice(&c.nodes);
+        new_chain.push(hi_k);
+        let d_cost = ctx.chain_cost(&new_chain) - ctx.chain_cost(&old_chain);
+        let better = best.as_ref().is_none_or(|(g, dc, _)| gain.0 < g.0 || (gain.0 == g.0 && d_cost < *dc));
+        if better {
+            best = Some((gain, d_cost, c));
         }
     }
-    if let Some((_, c)) = best {
+    if let Some((_, _, c)) = best {
         *keys = splice(keys, &c);
         return true;
     }
@@ -279,6 +314,7 @@ pub fn repair_keys(
         },
         clearance_m,
         seg_memo: HashMap::new(),
+        cost_memo: HashMap::new(),
         line_memo: HashMap::new(),
         unit_memo: HashMap::new(),
     };
