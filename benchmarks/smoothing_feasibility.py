@@ -4,7 +4,7 @@ For sizes 50/100/200 x seeds 0-4 x planners (ta-bvns, optimal, ta-astar) x smoot
 filters, repairs and smooths with the defaults and counts the paths whose every sample passes
 every check. Prints a table; `--json PATH` also writes the raw rows. Deterministic: no timing.
 
-    python benchmarks/smoothing_feasibility.py [--no-repair] [--json out.json]
+    python benchmarks/smoothing_feasibility.py [--no-repair] [--inflate] [--json out.json]
 """
 
 from __future__ import annotations
@@ -18,14 +18,16 @@ import offroad
 PLANNERS = ("ta-bvns", "optimal", "ta-astar")
 
 
-def measure(repair: bool, seeds: int = 5) -> list[dict]:
+def measure(repair: bool, seeds: int = 5, inflate: bool = False) -> list[dict]:
     rows = []
     params = offroad.SmoothParams(repair_corners=repair)
     for size in (50, 100, 200):
         for seed in range(seeds):
             sc = offroad.scenarios.paper(size, seed=seed)
             for p in PLANNERS:
-                r = offroad.plan(sc.terrain, sc.start, sc.goal, planner=p)
+                r = offroad.plan(
+                    sc.terrain, sc.start, sc.goal, planner=p, inflate_by_vehicle=inflate
+                )
                 for sm in offroad.SMOOTHERS:
                     s = offroad.smooth(sc.terrain, r, smoother=sm, smooth_params=params)
                     kinds = dict(collections.Counter(v.kind for v in s.violations))
@@ -61,9 +63,12 @@ def main() -> None:
     ap.add_argument(
         "--no-repair", action="store_true", help="smooth without the corner-repair pass"
     )
+    ap.add_argument(
+        "--inflate", action="store_true", help="plan with inflate_by_vehicle=True (the footprint)"
+    )
     ap.add_argument("--json", help="write the raw rows here")
     args = ap.parse_args()
-    rows = measure(repair=not args.no_repair)
+    rows = measure(repair=not args.no_repair, inflate=args.inflate)
     print("\n".join(table(rows)))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
