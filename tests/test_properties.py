@@ -21,6 +21,8 @@ Deterministic: `derandomize=True`; the whole file runs in well under a minute.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import offroad
 import pytest
@@ -53,7 +55,11 @@ def terrains(draw, max_side: int = 9):
     obstacles = rng.random((rows, cols)) < draw(st.sampled_from([0.0, 0.15, 0.3]))
     surface = rng.choice(8, size=(rows, cols), p=[0.15] * 6 + [0.05, 0.05])
     dem = offroad.Dem(z, cell_size_m=(dx, dy))
-    return offroad.Terrain(dem, surface=surface, obstacles=obstacles, seed=seed)
+    with warnings.catch_warnings():
+        # Random relief on random cells is not meant to fit the default settings; the
+        # fit warnings have their own tests.
+        warnings.simplefilter("ignore", offroad.fit.FitWarning)
+        return offroad.Terrain(dem, surface=surface, obstacles=obstacles, seed=seed)
 
 
 def endpoints(draw, terrain):
