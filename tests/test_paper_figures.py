@@ -72,9 +72,13 @@ def test_curvature_panels_draw_three_raw_paths_and_the_smoothed_one(
     for lab in ("astar-3d (raw)", "ta-astar (raw)", "ta-bvns (raw)", "ta-bvns smoothed"):
         assert lab in labels
     (smoothed,) = [ln for ln in ax.get_lines() if ln.get_label() == "ta-bvns smoothed"]
-    np.testing.assert_array_equal(
-        np.asarray(smoothed.get_ydata()), np.abs(results.maps[50].smoothed.curvature)
-    )
+    kappa = np.abs(results.maps[50].smoothed.curvature)
+    drawn = np.asarray(smoothed.get_ydata())
+    finite = np.isfinite(kappa)
+    np.testing.assert_array_equal(drawn[finite], kappa[finite])
+    # A kink (κ = ∞) is drawn at the top of the axes, above every finite curvature.
+    assert np.all(drawn[~finite] > kappa[finite].max(initial=0.0))
+    assert np.all(drawn[~finite] <= ax.get_ylim()[1])
 
 
 def test_offroad_figures_is_a_deprecated_forward() -> None:
