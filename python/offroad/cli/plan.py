@@ -367,14 +367,28 @@ def _plan_settings(args: argparse.Namespace) -> tuple[str, dict[str, Any], bool,
     return planner, options, bool(smooth), smoother
 
 
-def _infeasible_line(smoothed: Any) -> str:
+def _infeasible_line(smoothed: Any, legs: Sequence[Any]) -> str:
     kinds: dict[str, int] = {}
     for v in smoothed.violations:
         kinds[v.kind] = kinds.get(v.kind, 0) + 1
     what = ", ".join(f"{n} {k}" for k, n in kinds.items())
+    joints, at = set(), 0  # the samples where the smoothed legs meet (the via points)
+    for leg in legs[:-1]:
+        at += len(leg.smoothed.s) - 1 if leg.smoothed is not None else 0
+        joints.add(at)
+    corners = sum(
+        1
+        for v in smoothed.violations
+        if v.kind == "curvature" and math.isinf(v.value) and v.sample in joints
+    )
+    hint = (
+        f"; {corners} at via points, where the legs meet at an angle (a stop and turn)"
+        if corners
+        else ""
+    )
     return (
         f"warning: the smoothed route is not feasible ({len(smoothed.violations)} violations: "
-        f"{what}); the vehicle cannot drive it as smoothed"
+        f"{what}{hint}); the vehicle cannot drive it as smoothed"
     )
 
 
@@ -454,7 +468,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
             if path:
                 print(f"wrote {path}")
     if smoothed is not None and not smoothed.feasible:
-        print(_infeasible_line(smoothed), file=sys.stderr)
+        print(_infeasible_line(smoothed, result.legs), file=sys.stderr)
         if args.require_feasible:
             return EXIT_INFEASIBLE
     return EXIT_OK
