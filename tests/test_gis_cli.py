@@ -219,6 +219,7 @@ def test_infeasible_route_warns_once_and_require_feasible_exits_3(
     doc = loads(p.stdout)
     assert doc["feasible"] is False and None in doc["path"]["smoothed"]["curvature"]
     warnings = [ln for ln in p.stderr.splitlines() if "not feasible" in ln]
+    assert len(warnings) == 1 and "1 at via points, where the legs meet at an angle" in warnings[0]
     assert len(warnings) == 1 and warnings[0].startswith(
         "warning: the smoothed route is not feasible"
     )
