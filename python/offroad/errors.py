@@ -1,7 +1,8 @@
 """The exception hierarchy of offroad: every error it raises is an `OffroadError`.
 
 The classes are defined by the native module (so the Rust core raises these very
-objects) and re-exported here::
+objects) and re-exported here; the two waypoint errors of `offroad.plan_route` are
+defined here, under the same `PlanningError`::
 
     OffroadError
     ├── InvalidInputError       bad arrays, files, shapes, values
@@ -10,8 +11,8 @@ objects) and re-exported here::
     ├── TooLargeError           input too large (refused before allocating)
     ├── InternalError           a bug in offroad (please report it)
     └── PlanningError           no path could be returned
-        ├── StartOutsideMapError, GoalOutsideMapError
-        ├── StartBlockedError, GoalBlockedError
+        ├── StartOutsideMapError, GoalOutsideMapError, WaypointOutsideMapError
+        ├── StartBlockedError, GoalBlockedError, WaypointBlockedError
         ├── NoPathError         the search exhausted every reachable cell
         └── PlannerTimeoutError max_expansions or max_time_ms was hit first
 """
@@ -32,6 +33,15 @@ from offroad._core import (
     UnknownNameError,
 )
 
+
+class WaypointOutsideMapError(PlanningError):
+    """An intermediate waypoint (a via point) lies outside the map."""
+
+
+class WaypointBlockedError(PlanningError):
+    """An intermediate waypoint (a via point) is on an impassable cell."""
+
+
 __all__ = [
     "GoalBlockedError",
     "GoalOutsideMapError",
@@ -46,4 +56,6 @@ __all__ = [
     "StartOutsideMapError",
     "TooLargeError",
     "UnknownNameError",
+    "WaypointBlockedError",
+    "WaypointOutsideMapError",
 ]

@@ -47,6 +47,8 @@ from offroad.errors import (
     PlanningError,
     StartBlockedError,
     StartOutsideMapError,
+    WaypointBlockedError,
+    WaypointOutsideMapError,
 )
 from offroad.metrics import PathMetrics, evaluate
 from offroad.planning import PlannerName, PlanOptions, PlanResult, inflated_mask, options_from, plan
@@ -69,14 +71,6 @@ __all__ = [
 #: Largest heading change (radians) at a waypoint that the joined smoothed route
 #: treats as continuous.
 HEADING_TOLERANCE_RAD = 1e-6
-
-
-class WaypointOutsideMapError(PlanningError):
-    """An intermediate waypoint (a via point) lies outside the map."""
-
-
-class WaypointBlockedError(PlanningError):
-    """An intermediate waypoint (a via point) is on an impassable cell."""
 
 
 @dataclass
