@@ -21,14 +21,19 @@ mod checks;
 mod costmap;
 mod exact;
 mod footprint;
+mod landmarks;
 pub mod moves;
 mod optimal;
+mod router;
+mod router_io;
 mod ta;
 mod types;
 
 use std::time::Instant;
 
 pub use footprint::inflated_mask;
+pub use landmarks::Landmarks;
+pub use router::Router;
 pub use types::{validate_options, OptimalNeighbourhood, PlanOptions, PlanResult, PlannerKind};
 
 use crate::cost::path_costs_heading;

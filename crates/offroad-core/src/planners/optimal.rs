@@ -36,7 +36,7 @@ fn rate_part<X>(link: &Link, at: &impl Fn(u8) -> (f64, X)) -> f64 {
 
 /// `optimal`'s D4 step with the climb term: `(H, k0)` in every node; the
 /// climb is summed over the consecutive cells of the link (D4).
-struct Climbing;
+pub(super) struct Climbing;
 
 impl StepModel for Climbing {
     type X = [f64; 2];
@@ -56,7 +56,7 @@ impl StepModel for Climbing {
 /// `optimal`'s D4 step on a terrain that never climbs (all passable cells at
 /// one elevation, or every `k0` zero): the rate part alone, the climb being
 /// exactly 0 there.
-struct Level;
+pub(super) struct Level;
 
 impl StepModel for Level {
     type X = ();
@@ -69,20 +69,20 @@ impl StepModel for Level {
 /// Per-cell data of the heading model: elevation, climb penalty, gradient
 /// and the mask of the moves (by index) on which the cell breaks a limit.
 #[derive(Debug, Clone, Copy)]
-struct Steer {
-    h: f64,
-    k0: f64,
-    east: f64,
-    north: f64,
-    bad: u32,
+pub(super) struct Steer {
+    pub h: f64,
+    pub k0: f64,
+    pub east: f64,
+    pub north: f64,
+    pub bad: u32,
 }
 
 /// `optimal`'s step for a vehicle with heading limits ([`crate::heading`]):
 /// infinite when a cell of the link (start and end included) refuses the
 /// move's heading (bit `k` of its mask), else [`Climbing`]'s cost with the
 /// roll penalty `penalty·(g_e·u_y − g_n·u_x)²` added to each charged rate.
-struct Steered {
-    penalty: f64,
+pub(super) struct Steered {
+    pub penalty: f64,
 }
 
 impl StepModel for Steered {
@@ -240,7 +240,7 @@ fn optimal_n<const N: usize>(
 // Exact comparisons: only exactly equal heights (or an exactly zero k0) give
 // an exactly zero climb term.
 #[allow(clippy::float_cmp)]
-fn climbs(view: &TerrainView<'_>) -> bool {
+pub(super) fn climbs(view: &TerrainView<'_>) -> bool {
     let passable = || (0..view.shape.len()).filter(|&i| !view.impassable[i]);
     let Some(first) = passable().next() else { return false };
     let h0 = view.elevation[first];

@@ -39,9 +39,12 @@
 //! cost (to the bit) and the counters are those of the generic search
 //! (`tests/planners.rs` checks it).
 
+mod graph;
 mod one_thread;
 mod relax;
 mod two_threads;
+
+pub(super) use graph::Graph;
 
 pub(super) use two_threads::STOP_TEST_EVERY;
 

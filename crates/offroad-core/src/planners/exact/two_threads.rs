@@ -114,7 +114,7 @@ struct Side {
 /// is (its needed cells `u + step_b`, i.e. `step_b − step_k` from `v`), and
 /// charged what the forward move costs: its link lists the same cells, in
 /// the same driving order, as slots around `v` (`u` first, `v` itself last).
-fn reversed<const N: usize>(moves: &MoveTable<N>) -> MoveTable<N> {
+pub(super) fn reversed<const N: usize>(moves: &MoveTable<N>) -> MoveTable<N> {
     let steps: [(isize, isize); N] = std::array::from_fn(|k| (-moves.steps[k].0, -moves.steps[k].1));
     let slot = |c: (isize, isize)| steps.iter().position(|&s| s == c).expect("a symmetric move set");
     let need = std::array::from_fn(|k| {

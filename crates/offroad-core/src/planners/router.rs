@@ -1,0 +1,431 @@
+//! [`Router`]: exact repeated queries on one terrain with landmarks (ALT,
+//! [`super::landmarks`]). The graph `optimal` searches — its move set (24 or
+//! 8), risk weight, the vehicle's heading limits and roll penalty, the
+//! `inflate_by_vehicle` mask — is fixed at construction and kept
+//! (`exact::Graph`: the padded nodes once, each query its own labels), the
+//! landmark distances are computed by the exact engine's flood (forward and
+//! backward of a landmark on two threads), and every query is the
+//! one-thread A* of `optimal` with the landmark bound, so its `J` is the
+//! optimum (`tests/router.rs` checks it against `optimal`).
+//!
+//! [`Router::block`] applies new obstacles: a blocked cell only removes
+//! moves, so every distance can only grow, the stored landmark bounds (of
+//! the graph before) stay admissible and the queries stay exact; a cost
+//! decrease is not offered (it would break them).
+
+use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+use std::time::Instant;
+
+use super::exact::{Graph, MoveTable, Padded, StepModel};
+use super::landmarks::{Landmarks, SEED_TRIES};
+use super::optimal::{climbs, Climbing, Level, Steer, Steered};
+use super::router_io::layers_fingerprint;
+use super::types::{validate_options, OptimalNeighbourhood, PlanOptions, PlanResult, PlannerKind, Searched};
+use super::{checks, footprint};
+use crate::cost::{cost_per_m, path_costs_heading};
+use crate::error::{bad_param, invalid, Result};
+use crate::grid::{Cell, CellSize, GridShape};
+use crate::heading::{Gradient, Heading};
+use crate::params::Vehicle;
+use crate::search::Limits;
+use crate::terrain::TerrainView;
+
+/// The searches a router runs on its kept graph, whatever its move count
+/// and step model.
+pub(super) trait Engine: Send + Sync {
+    fn flood(&self, root: Cell, backward: bool) -> Vec<f64>;
+    fn astar(
+        &self,
+        ends: (Cell, Cell),
+        h: &dyn Fn(usize) -> f64,
+        limits: Limits,
+        record: bool,
+    ) -> Result<Searched>;
+    fn block(&mut self, o: usize);
+    fn grid(&self) -> Padded;
+}
+
+impl<const N: usize, M> Engine for Graph<N, M>
+where
+    M: StepModel + Send + Sync,
+    M::X: Send + Sync,
+{
+    fn flood(&self, root: Cell, backward: bool) -> Vec<f64> {
+        Graph::flood(self, root, backward)
+    }
+    fn astar(
+        &self,
+        ends: (Cell, Cell),
+        h: &dyn Fn(usize) -> f64,
+        limits: Limits,
+        record: bool,
+    ) -> Result<Searched> {
+        Graph::astar(self, ends, h, limits, record)
+    }
+    fn block(&mut self, o: usize) {
+        Graph::block(self, o);
+    }
+    fn grid(&self) -> Padded {
+        Graph::grid(self)
+    }
+}
+
+/// Owned copies of the layers a router reads (the view of its queries).
+#[derive(Debug, Clone)]
+pub(super) struct OwnedLayers {
+    pub shape: GridShape,
+    pub cell: CellSize,
+    pub elevation: Vec<f64>,
+    pub theta: Vec<f64>,
+    pub impassable: Vec<bool>,
+    pub surface_cost: Vec<f64>,
+    pub slope_penalty: Vec<f64>,
+    pub potential: Vec<f64>,
+    pub gradient: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+impl OwnedLayers {
+    fn of(view: &TerrainView<'_>, gradient: Option<Gradient<'_>>) -> Self {
+        Self {
+            shape: view.shape,
+            cell: view.cell,
+            elevation: view.elevation.to_vec(),
+            theta: view.theta.to_vec(),
+            impassable: view.impassable.to_vec(),
+            surface_cost: view.surface_cost.to_vec(),
+            slope_penalty: view.slope_penalty.to_vec(),
+            potential: view.potential.to_vec(),
+            gradient: gradient.map(|g| (g.east.to_vec(), g.north.to_vec())),
+        }
+    }
+
+    pub fn view(&self) -> TerrainView<'_> {
+        TerrainView {
+            shape: self.shape,
+            cell: self.cell,
+            elevation: &self.elevation,
+            theta: &self.theta,
+            impassable: &self.impassable,
+            surface_cost: &self.surface_cost,
+            slope_penalty: &self.slope_penalty,
+            potential: &self.potential,
+        }
+    }
+}
+
+/// Exact repeated queries with landmarks; see the module notes.
+pub struct Router {
+    pub(super) layers: OwnedLayers,
+    pub(super) opts: PlanOptions,
+    pub(super) vehicle: Vehicle,
+    /// The mask the graph blocks (the impassable layer, inflated with
+    /// `inflate_by_vehicle`).
+    mask: Vec<bool>,
+    engine: Box<dyn Engine>,
+    pub(super) marks: Landmarks,
+    /// `optimal`'s rate × Euclid slope (the bound is the max with it).
+    h_per_m: f64,
+    /// Cells blocked by [`Router::block`] (row-major, in order).
+    pub(super) blocked: Vec<usize>,
+    /// The fingerprint of the layers at construction (`router_io`).
+    pub(super) fingerprint: u64,
+}
+
+impl Router {
+    /// A router for `opts` (the graph options of `optimal`: move set, risk
+    /// weight, `inflate_by_vehicle`) and `vehicle` (its heading limits read
+    /// `gradient`) with room for `landmarks` landmarks, none computed yet
+    /// (see [`Router::add_landmark`], [`Router::build`]).
+    ///
+    /// # Errors
+    /// As `plan_with_gradient` for bad options, vehicle, layers or gradient.
+    pub fn new(
+        view: &TerrainView<'_>,
+        gradient: Option<Gradient<'_>>,
+        opts: &PlanOptions,
+        vehicle: &Vehicle,
+        landmarks: usize,
+    ) -> Result<Self> {
+        validate_options(opts)?;
+        vehicle.validate()?;
+        view.validate()?;
+        let layers = OwnedLayers::of(view, if vehicle.heading_limits().is_on() { gradient } else { None });
+        if vehicle.heading_limits().is_on() && layers.gradient.is_none() {
+            return Err(bad_param("the vehicle's heading limits need the DEM gradient"));
+        }
+        let (mask, engine, h_per_m) = graph_of(&layers, opts, vehicle)?;
+        let grad = layers.gradient.as_ref().map(|(east, north)| Gradient { east, north });
+        let fingerprint = layers_fingerprint(view, grad);
+        Ok(Self {
+            fingerprint,
+            marks: Landmarks::new(view.shape, landmarks),
+            mask,
+            engine,
+            h_per_m,
+            layers,
+            opts: opts.clone(),
+            vehicle: vehicle.clone(),
+            blocked: Vec::new(),
+        })
+    }
+
+    /// The landmarks computed so far.
+    #[must_use]
+    pub fn landmarks(&self) -> &Landmarks {
+        &self.marks
+    }
+
+    /// Computes the next landmark by the farthest-point rule (the seed's
+    /// flood first), its forward and backward floods on two threads when
+    /// `threads ≥ 2`. Returns the landmark, or `None` when the set is full
+    /// or the component has no farther cell.
+    ///
+    /// # Panics
+    /// When a flood thread panics (it does not).
+    pub fn add_landmark(&mut self, threads: usize) -> Option<Cell> {
+        if self.marks.room() == 0 {
+            return None;
+        }
+        if self.marks.cells().is_empty() {
+            let passable = self.mask.iter().filter(|&&b| !b).count();
+            let mut best: Option<(usize, Vec<f64>)> = None;
+            for seed in Landmarks::seeds(self.layers.shape, |i| !self.mask[i], SEED_TRIES) {
+                let d = self.engine.flood(seed, false);
+                let reached = d.iter().filter(|x| x.is_finite()).count();
+                if best.as_ref().is_none_or(|(b, _)| reached > *b) {
+                    best = Some((reached, d));
+                }
+                if 2 * reached >= passable {
+                    break;
+                }
+            }
+            self.marks.start_scores(best?.1);
+        }
+        let cell = self.marks.next_cell()?;
+        let engine = &*self.engine;
+        let (fwd, bwd) = if threads >= 2 {
+            std::thread::scope(|s| {
+                let b = s.spawn(|| engine.flood(cell, true));
+                let f = engine.flood(cell, false);
+                (f, b.join().expect("a flood does not panic"))
+            })
+        } else {
+            (engine.flood(cell, false), engine.flood(cell, true))
+        };
+        self.marks.push(cell, &fwd, &bwd);
+        Some(cell)
+    }
+
+    /// Adds landmarks until the set is full (or no farther cell exists).
+    pub fn build(&mut self, threads: Option<usize>) {
+        let threads = resolve(threads);
+        while self.add_landmark(threads).is_some() {}
+    }
+
+    /// The exact query of `optimal` from `start` to `goal` with the landmark
+    /// bound. `opts` must be an `optimal` query with the router's graph
+    /// options; its limits and `record_closed` apply.
+    ///
+    /// # Errors
+    /// As `plan_with_gradient`; `InvalidParameter` for another planner or
+    /// other graph options than the router's.
+    pub fn plan(&self, start: Cell, goal: Cell, opts: &PlanOptions) -> Result<PlanResult> {
+        self.check_query(opts)?;
+        let view = self.layers.view();
+        let shape = view.shape;
+        checks::check_endpoints(shape, start, goal, |i| view.impassable[i])?;
+        let (s, t) = (shape.idx(start), shape.idx(goal));
+        if self.mask[s] || self.mask[t] {
+            // In the footprint only (the error says how close): as `plan`.
+            footprint::inflate_for(&view, &self.vehicle, start, goal)?;
+            return Err(invalid("an endpoint is blocked by the inflated mask"));
+        }
+        let clock = Instant::now();
+        let searched = if start == goal {
+            Searched::trivial(shape, start, opts.record_closed)
+        } else {
+            let grid = self.engine.grid();
+            let bounds = self.marks.goal(t);
+            let (cell, rate) = (view.cell, self.h_per_m);
+            let h = |p: usize| {
+                let c = grid.cell(p);
+                self.marks.bound(&bounds, shape.idx(c)).max(rate * cell.dist_m(c, goal))
+            };
+            self.engine.astar((start, goal), &h, opts.limits(), opts.record_closed)?
+        };
+        let mut res = searched.into_result(shape, start, goal, clock)?;
+        let limits = self.vehicle.heading_limits();
+        let heading = self
+            .layers
+            .gradient
+            .as_ref()
+            .map(|(east, north)| Heading { gradient: Gradient { east, north }, limits });
+        let costs = path_costs_heading(&view, heading.as_ref(), &res.cells, opts.risk_weight);
+        (res.terrain_cost, res.risk, res.cost_j) = (costs.terrain, costs.risk, costs.j);
+        Ok(res)
+    }
+
+    /// [`Router::plan`] for each pair, on `threads` threads (`None`: the
+    /// available parallelism), results in the order of `pairs`.
+    ///
+    /// # Panics
+    /// When a query thread panics (it does not).
+    #[must_use]
+    pub fn plan_many(
+        &self,
+        pairs: &[(Cell, Cell)],
+        opts: &PlanOptions,
+        threads: Option<usize>,
+    ) -> Vec<Result<PlanResult>> {
+        let threads = resolve(threads).clamp(1, pairs.len().max(1));
+        let next = AtomicUsize::new(0);
+        let work = || {
+            let mut done = Vec::new();
+            loop {
+                let i = next.fetch_add(1, Relaxed);
+                let Some(&(s, g)) = pairs.get(i) else { break done };
+                done.push((i, self.plan(s, g, opts)));
+            }
+        };
+        let mut all: Vec<(usize, Result<PlanResult>)> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..threads).map(|_| scope.spawn(work)).collect();
+            handles.into_iter().flat_map(|h| h.join().expect("a query does not panic")).collect()
+        });
+        all.sort_by_key(|(i, _)| *i);
+        all.into_iter().map(|(_, r)| r).collect()
+    }
+
+    /// Applies new obstacles (`mask`: row-major, true = now impassable):
+    /// the cells join the impassable layer (and, with `inflate_by_vehicle`,
+    /// their footprint the searched mask). Costs only increase, so the
+    /// landmarks are kept and the queries stay exact.
+    ///
+    /// # Errors
+    /// `InvalidInput` for a mask of the wrong length.
+    pub fn block(&mut self, mask: &[bool]) -> Result<()> {
+        if mask.len() != self.layers.shape.len() {
+            return Err(invalid(format!(
+                "the obstacle mask has {} cells, the map {}",
+                mask.len(),
+                self.layers.shape.len()
+            )));
+        }
+        for (o, &m) in mask.iter().enumerate() {
+            if m && !self.layers.impassable[o] {
+                self.layers.impassable[o] = true;
+                self.blocked.push(o);
+            }
+        }
+        let before =
+            std::mem::replace(&mut self.mask, mask_of(&self.layers.view(), &self.opts, &self.vehicle));
+        for (o, (&now, &was)) in self.mask.iter().zip(&before).enumerate() {
+            if now && !was {
+                self.engine.block(o);
+            }
+        }
+        Ok(())
+    }
+
+    /// Refuses a query another graph would answer.
+    fn check_query(&self, opts: &PlanOptions) -> Result<()> {
+        validate_options(opts)?;
+        if opts.planner != PlannerKind::Optimal {
+            return Err(bad_param(format!(
+                "a Router answers planner=\"optimal\" queries, not {:?}",
+                opts.planner
+            )));
+        }
+        let mine = &self.opts;
+        #[allow(clippy::float_cmp)] // the same option value, bit for bit
+        let same_weight = opts.risk_weight == mine.risk_weight;
+        if !same_weight
+            || opts.optimal_neighbourhood != mine.optimal_neighbourhood
+            || opts.inflate_by_vehicle != mine.inflate_by_vehicle
+        {
+            return Err(bad_param(
+                "this Router was built for other graph options (risk_weight, optimal_neighbourhood, inflate_by_vehicle): build one for these",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The graph options the router was built for.
+    #[must_use]
+    pub fn options(&self) -> &PlanOptions {
+        &self.opts
+    }
+}
+
+/// The mask the graph blocks: the impassable layer, inflated with `inflate_by_vehicle`.
+fn mask_of(view: &TerrainView<'_>, opts: &PlanOptions, vehicle: &Vehicle) -> Vec<bool> {
+    if opts.inflate_by_vehicle {
+        footprint::inflated_mask(view, vehicle.required_clearance_m())
+    } else {
+        view.impassable.to_vec()
+    }
+}
+
+/// The searched mask, the kept graph and `optimal`'s rate slope of the layers.
+fn graph_of(
+    layers: &OwnedLayers,
+    opts: &PlanOptions,
+    vehicle: &Vehicle,
+) -> Result<(Vec<bool>, Box<dyn Engine>, f64)> {
+    let view = layers.view();
+    let (min_surface, min_potential) = checks::check_layers(&view)?;
+    let h = min_surface + opts.risk_weight * min_potential;
+    let mask = mask_of(&view, opts, vehicle);
+    let limits = vehicle.heading_limits();
+    let heading =
+        layers.gradient.as_ref().map(|(east, north)| Heading { gradient: Gradient { east, north }, limits });
+    let masked = TerrainView { impassable: &mask, ..view };
+    let engine = match opts.optimal_neighbourhood {
+        OptimalNeighbourhood::TwentyFour => engine::<24>(&masked, heading.as_ref(), opts)?,
+        OptimalNeighbourhood::Eight => engine::<8>(&masked, heading.as_ref(), opts)?,
+    };
+    Ok((mask, engine, if h.is_finite() { h } else { 0.0 }))
+}
+
+/// `threads`, or the available parallelism.
+fn resolve(threads: Option<usize>) -> usize {
+    threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get)).max(1)
+}
+
+/// The kept graph of `optimal` over `N` moves: the nodes and step model of
+/// `optimal_n` (same factors, same heading masks, same model choice).
+fn engine<const N: usize>(
+    view: &TerrainView<'_>,
+    heading: Option<&Heading<'_>>,
+    opts: &PlanOptions,
+) -> Result<Box<dyn Engine>> {
+    let rw = opts.risk_weight;
+    let grid = Padded::new(view.shape, if N == 24 { 2 } else { 1 })?;
+    let moves = MoveTable::<N>::new(&opts.optimal_neighbourhood.moves(), grid.width, view.cell, false);
+    let factor = |i: usize| {
+        if view.impassable[i] {
+            f64::INFINITY
+        } else {
+            cost_per_m(view, i) + rw * view.potential[i]
+        }
+    };
+    if let Some(h) = heading {
+        let headings: [(f64, f64); N] = std::array::from_fn(|k| moves.link[k].u);
+        let border = Steer { h: 0.0, k0: 0.0, east: 0.0, north: 0.0, bad: 0 };
+        let nodes = grid.nodes(border, |i| {
+            let bad = if h.limits.limits_on() {
+                (0..N).fold(0u32, |m, k| m | u32::from(!h.allows(i, headings[k])) << k)
+            } else {
+                0
+            };
+            let (east, north) = (h.gradient.east[i], h.gradient.north[i]);
+            (factor(i), Steer { h: view.elevation[i], k0: view.slope_penalty[i], east, north, bad })
+        });
+        return Ok(Box::new(Graph::new(grid, moves, Steered { penalty: h.limits.roll_penalty }, nodes)));
+    }
+    if climbs(view) {
+        let nodes = grid.nodes([0.0; 2], |i| (factor(i), [view.elevation[i], view.slope_penalty[i]]));
+        Ok(Box::new(Graph::new(grid, moves, Climbing, nodes)))
+    } else {
+        Ok(Box::new(Graph::new(grid, moves, Level, grid.nodes((), |i| (factor(i), ())))))
+    }
+}
