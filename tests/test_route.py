@@ -64,7 +64,11 @@ def test_two_waypoints_is_plan(small: Terrain) -> None:
 
 
 def test_smoothed_route_passes_through_each_waypoint_and_flags_corners() -> None:
-    t = Terrain(Dem(np.zeros((30, 30)), cell_size_m=1.0))
+    # Uniform rolling resistance: the straight line is the cheapest route (with f_r sampled
+    # per cell, smoothing keeps the cheaper cells the planner found and may bend).
+    t = Terrain(
+        Dem(np.zeros((30, 30)), cell_size_m=1.0), rolling_resistance=np.full((30, 30), 0.045)
+    )
     v = offroad.Vehicle(width_m=1.0)
     # Straight through: the via point lies on the line, the heading does not change.
     straight = plan_route(t, [(15, 2), (15, 14), (15, 27)], "optimal", vehicle=v, smooth=True)

@@ -466,25 +466,25 @@ fn bad_paths_are_rejected() {
 }
 
 #[test]
-fn bezier_lowers_alpha_until_the_clearance_check_passes() {
+fn bezier_takes_the_cheapest_factor_that_passes_and_reports_a_corner_none_passes() {
     // 90° right turn with L = 60 m: the cubic bulges east by 3·(4/27)·α0·L at
-    // t = 1/3 (row ≈ 16): 10.67 m at α0 = 0.4, 9.33 m at α0 = 0.35.
+    // t = 1/3 (row ≈ 16): 10.67 m at α0 = 0.4, 9.33 m at α0 = 0.35; α0 = 0.3
+    // would break κ_max (≈ 0.165 1/m). On uniform cost the flatter 0.35 is
+    // the shorter, cheaper curve.
     let keys = [(5, 5), (5, 60), (65, 60)];
     let (v, sp) = (Vehicle::default(), SmoothParams::default());
     let bulge = |r: &SmoothResult| r.x.iter().fold(f64::MIN, |m, &x| m.max(x)) - 60.5;
     let open = Map::open(70, 85);
     let r = smooth_keys(&open.view(), &keys, &v, Smoother::Bezier, &sp).unwrap();
-    assert!(r.feasible && (bulge(&r) - 4.0 / 9.0 * 0.4 * 60.0).abs() < 1e-3, "{}", bulge(&r));
-    // An obstacle 11 m east of the corner's column: α0 = 0.4 comes within
-    // 0.33 m of it, α0 = 0.35 keeps 1.67 m and is chosen.
-    let mut walled = Map::open(70, 85);
-    for row in 13..19 {
-        walled.block(row, 71);
-    }
-    let r = smooth_keys(&walled.view(), &keys, &v, Smoother::Bezier, &sp).unwrap();
     assert!(r.feasible && (bulge(&r) - 4.0 / 9.0 * 0.35 * 60.0).abs() < 1e-3, "{}", bulge(&r));
-    // α0 = 0.3 would break κ_max (≈ 0.165 1/m): an obstacle 10 m east leaves
-    // no factor, so the segment stays straight and the corner is reported.
+    // Only 0.4 allowed: it is taken.
+    let only = SmoothParams { alpha_min: 0.4, ..SmoothParams::default() };
+    let r = smooth_keys(&open.view(), &keys, &v, Smoother::Bezier, &only).unwrap();
+    assert!(r.feasible && (bulge(&r) - 4.0 / 9.0 * 0.4 * 60.0).abs() < 1e-3, "{}", bulge(&r));
+    // An obstacle 10 m east of the corner's column: 0.35 comes within 0.17 m
+    // of it and 0.4 runs into it, so no factor passes: the segment stays
+    // straight and the corner is reported.
+    let mut walled = Map::open(70, 85);
     for row in 13..19 {
         walled.block(row, 70);
     }

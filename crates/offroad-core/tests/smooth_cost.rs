@@ -115,45 +115,61 @@ fn corner_map(high: f64, costly: impl Fn(usize, usize) -> bool) -> Map {
 }
 
 #[test]
-fn g2_shrinks_a_blend_whose_cost_exceeds_the_allowance() {
+fn g2_takes_the_cheapest_blend_and_shrinks_one_whose_cost_exceeds_the_allowance() {
     let keys = [(5, 5), (5, 60), (65, 60)];
     let v = Vehicle::default();
-    // Expensive cells inside the corner: the first blend (apex 6.8 m deep,
-    // cell (10, 55)) crosses them for metres and costs more than the legs it
-    // replaces; the second (apex 5.4 m deep, on their corner cell (9, 56))
-    // only grazes them and is cheaper than the legs.
-    let map = corner_map(4.0, |r, c| (9..30).contains(&r) && (35..=56).contains(&c));
-    let run = |ratio: f64| {
+    let run = |map: &Map, ratio: f64| {
         let sp = SmoothParams { cost_ratio_max: ratio, ..SmoothParams::default() };
         smooth_keys(&map.view(), &keys, &v, Smoother::G2, &sp).unwrap()
     };
-    let loose = run(100.0);
-    assert!(loose.feasible && (max_kappa(&loose) - 0.075).abs() < 1e-9, "{}", max_kappa(&loose));
-    let tight = run(1.0);
-    assert!(tight.feasible, "{:?}", &tight.violations[..tight.violations.len().min(2)]);
-    assert!((max_kappa(&tight) - 0.075 / 0.8).abs() < 1e-9, "the blend shrank once: {}", max_kappa(&tight));
-    let cost = |r: &SmoothResult| {
+    let cost = |map: &Map, r: &SmoothResult| {
         let pts: Vec<Point> = r.x.iter().zip(&r.y).map(|(&x, &y)| (x, y)).collect();
         curve_costs(&map.view(), &pts).unwrap().terrain
     };
-    assert!(cost(&tight) < cost(&loose));
+    // Uniform cost: the largest blend (peak κ_max/2) cuts most and is cheapest.
+    let open = Map::open(70, 85);
+    let wide = run(&open, 1.5);
+    assert!(wide.feasible && (max_kappa(&wide) - 0.075).abs() < 1e-9, "{}", max_kappa(&wide));
+    // Expensive cells inside the corner: the first blend (apex 6.8 m deep,
+    // cell (10, 55)) crosses them for metres; smaller ones graze them or miss.
+    let map = corner_map(4.0, |r, c| (9..30).contains(&r) && (35..=56).contains(&c));
+    for ratio in [1.0, 1.5, 100.0] {
+        let r = run(&map, ratio);
+        assert!(r.feasible, "{ratio}: {:?}", &r.violations[..r.violations.len().min(2)]);
+        assert!(max_kappa(&r) > 0.075 * 1.2, "{ratio}: the blend shrank: {}", max_kappa(&r));
+        assert!(cost(&map, &r) < cost(&map, &wide), "{ratio}: cheaper than the first blend");
+    }
 }
 
 #[test]
-fn bezier_lowers_alpha_while_its_cost_exceeds_the_allowance() {
-    // The paper's cubic bulges east of the corner's column, 10.7 m at α0 =
-    // 0.4 (to x = 71.2), 9.3 m at 0.35: very expensive cells east of x = 71
-    // make the first factor fail the cost check and the second pass.
+fn bezier_takes_the_cheapest_passing_factor_on_the_exact_integral() {
+    // Very expensive cells east of x = 70 (where the rounder cubics bulge):
+    // an independent scan of the schedule (sampled cubics, their curvature
+    // on a parameter grid, the integral of cost.rs) names the cheapest factor
+    // that keeps κ_max, and the smoother takes that one.
     let keys = [(5, 5), (5, 60), (65, 60)];
     let v = Vehicle::default();
-    let map = corner_map(50.0, |r, c| (8..30).contains(&r) && (71..80).contains(&c));
-    let bulge = |r: &SmoothResult| r.x.iter().fold(f64::MIN, |m, &x| m.max(x)) - 60.5;
-    let run = |ratio: f64| {
-        let sp = SmoothParams { cost_ratio_max: ratio, ..SmoothParams::default() };
-        smooth_keys(&map.view(), &keys, &v, Smoother::Bezier, &sp).unwrap()
-    };
-    let loose = run(100.0);
-    assert!(loose.feasible && (bulge(&loose) - 4.0 / 9.0 * 0.4 * 60.0).abs() < 1e-3);
-    let tight = run(1.5);
-    assert!(tight.feasible && (bulge(&tight) - 4.0 / 9.0 * 0.35 * 60.0).abs() < 1e-3, "{}", bulge(&tight));
+    let map = corner_map(50.0, |r, c| (8..30).contains(&r) && (70..80).contains(&c));
+    let view = map.view();
+    let (p0, p3) = (cell_center(keys[1], view.cell), cell_center(keys[2], view.cell));
+    let (t0, t3) = ((1.0, 0.0), (0.0, -1.0));
+    let sp = SmoothParams::default();
+    let mut best: Option<(f64, f64)> = None; // (cost, bulge)
+    for k in 0..=6 {
+        let f = sp.alpha_start - f64::from(k) * sp.alpha_step;
+        let c = offroad_core::smooth::paper_cubic(p0, p3, t0, t3, f, f);
+        if (0..=2000).any(|s| c.curvature(f64::from(s) / 2000.0).abs() > v.max_curvature_per_m) {
+            continue;
+        }
+        let pts: Vec<Point> = (0..=4000).map(|s| c.point(f64::from(s) / 4000.0)).collect();
+        let cost = curve_costs(&view, &pts).unwrap().terrain;
+        let bulge = pts.iter().fold(f64::MIN, |m, p| m.max(p.0)) - 60.5;
+        if best.is_none_or(|(b, _)| cost < b) {
+            best = Some((cost, bulge));
+        }
+    }
+    let (_, want) = best.unwrap();
+    let r = smooth_keys(&view, &keys, &v, Smoother::Bezier, &sp).unwrap();
+    let got = r.x.iter().fold(f64::MIN, |m, &x| m.max(x)) - 60.5;
+    assert!(r.feasible && (got - want).abs() < 1e-2, "{got} vs {want}");
 }

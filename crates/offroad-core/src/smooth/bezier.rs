@@ -11,7 +11,7 @@
 //! fails; when no factor passes, the segment stays straight, which leaves a
 //! sharp corner at its start that the re-check reports.
 
-use super::check::{piece_ok, samples_cost, Limits};
+use super::check::{piece_cost, samples_cost, Limits};
 use super::cubic::{CubicBezier, Sample, Track};
 use super::params::SmoothParams;
 use crate::cost::polyline_cost;
@@ -49,11 +49,57 @@ pub(crate) fn factors(params: &SmoothParams) -> Vec<f64> {
     out
 }
 
+/// Turn-angle step of [`TurnTable`], degrees.
+const TABLE_STEP_DEG: f64 = 0.5;
+/// Parameter steps of [`TurnTable`]'s curvature estimate.
+const TABLE_T_STEPS: u32 = 96;
+
+/// The kinematic verdict of the paper's cubic on a corner, as a table: for a
+/// piece entered at a turn `θ`, the least over the factor schedule of the
+/// largest `|κ|·L` (`L` the chord; `κ` scales as `1/L`), so the piece fits
+/// `κ_max` when that value is at most `κ_max·L`. Used by the key choice of
+/// D11 when the smoother is Bézier (its corners need far longer legs than a
+/// G2 blend: about 57 m for 90°).
+pub(crate) struct TurnTable(Vec<f64>);
+
+impl TurnTable {
+    pub(crate) fn new(params: &SmoothParams) -> Self {
+        let n = (180.0 / TABLE_STEP_DEG).round() as usize;
+        let schedule = factors(params);
+        let table = (0..=n)
+            .map(|k| {
+                let theta = (k as f64 * TABLE_STEP_DEG).to_radians();
+                let t0 = (theta.cos(), -theta.sin());
+                schedule
+                    .iter()
+                    .map(|&f| {
+                        let c = paper_cubic((0.0, 0.0), (1.0, 0.0), t0, (1.0, 0.0), f, f);
+                        (0..=TABLE_T_STEPS)
+                            .map(|s| c.curvature(f64::from(s) / f64::from(TABLE_T_STEPS)).abs())
+                            .fold(0.0, f64::max)
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        Self(table)
+    }
+
+    /// Does a piece of chord `chord_m` entered at a turn of `theta_deg` keep
+    /// `|κ| ≤ max_curvature` for some factor? (The larger of the two table
+    /// entries around the angle: the curvature grows with the turn.)
+    pub(crate) fn fits(&self, theta_deg: f64, chord_m: f64, max_curvature: f64) -> bool {
+        let x = (theta_deg.abs() / TABLE_STEP_DEG).clamp(0.0, (self.0.len() - 1) as f64);
+        let need = self.0[x.floor() as usize].max(self.0[x.ceil() as usize]);
+        need <= max_curvature * chord_m * (1.0 + 1e-9)
+    }
+}
+
 /// The piece of segment `p0 → p3` entered along the direction from `prev`
-/// (`None` on the first segment, which is straight): the samples of the first
-/// factor of the schedule whose cubic passes every check, with the reference
-/// cost (the chord's total terrain cost), or `None` when no factor passes. Used by the smoother and,
-/// as its verdict on a corner, by the corner repair.
+/// (`None` on the first segment, which is straight): the samples of the
+/// cheapest cubic of the factor schedule among those that pass every check
+/// (ties: the first, the roundest), with the reference cost (the chord's
+/// total terrain cost), or `None` when no factor passes. Used by the smoother
+/// and, as its verdict on a corner, by the corner repair.
 pub(crate) fn fit_piece(
     view: &TerrainView<'_>,
     prev: Option<Point>,
@@ -65,10 +111,16 @@ pub(crate) fn fit_piece(
     let t3 = unit(p0, p3);
     let t0 = prev.map_or(t3, |q| unit(q, p0));
     let reference = polyline_cost(view, &[p0, p3], params.sample_spacing_m).0;
-    factors(params).into_iter().find_map(|f| {
+    let mut best: Option<(Vec<Sample>, f64)> = None;
+    for f in factors(params) {
         let samples = paper_cubic(p0, p3, t0, t3, f, f).sample(params.sample_spacing_m);
-        piece_ok(view, &samples, reference, lim).then_some((samples, reference))
-    })
+        if let Some(cost) = piece_cost(view, &samples, reference, lim) {
+            if best.as_ref().is_none_or(|(_, c)| cost < *c) {
+                best = Some((samples, cost));
+            }
+        }
+    }
+    best.map(|(samples, _)| (samples, reference))
 }
 
 /// Smooths the key points with one cubic per segment (D12).

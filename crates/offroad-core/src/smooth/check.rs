@@ -101,18 +101,24 @@ pub(crate) fn samples_cost(view: &TerrainView<'_>, samples: &[Sample]) -> f64 {
     polyline_cost(view, &pts, 0.0).0
 }
 
-/// True when a candidate piece passes every check (used while fitting);
-/// `reference` is the total cost of the polyline it replaces.
-pub(crate) fn piece_ok(view: &TerrainView<'_>, piece: &[Sample], reference: f64, lim: &Limits) -> bool {
+/// The total cost of a candidate piece when it passes every check (used
+/// while fitting); `reference` is the total cost of the polyline it replaces.
+pub(crate) fn piece_cost(
+    view: &TerrainView<'_>,
+    piece: &[Sample],
+    reference: f64,
+    lim: &Limits,
+) -> Option<f64> {
     let mut v = Vec::new();
     for (i, s) in piece.iter().enumerate() {
         let prev = i.checked_sub(1).map(|j| piece[j].p);
         sample_violations(view, prev, s, i, lim, &mut v);
         if !v.is_empty() {
-            return false;
+            return None;
         }
     }
-    cost_ok(samples_cost(view, piece), reference, lim)
+    let cost = samples_cost(view, piece);
+    cost_ok(cost, reference, lim).then_some(cost)
 }
 
 fn cost_ok(cost: f64, reference: f64, lim: &Limits) -> bool {

@@ -27,8 +27,10 @@
 //! exists; corners that still fail test 4 are left to the corner repair
 //! ([`super::repair_keys`]) and, failing that, are reported by the re-check.
 
+use super::bezier::TurnTable;
 use super::g2::blend_need;
 use super::keys::select_keys;
+use super::params::SmoothParams;
 use crate::clearance::segment_clear;
 use crate::cost::polyline_cost;
 use crate::error::{bad_param, Result};
@@ -231,8 +233,37 @@ pub fn filter_nodes(
     if cells.len() <= 2 {
         return Ok((0..cells.len()).collect());
     }
+    Ok(filter_for(view, cells, vehicle, params, None))
+}
+
+/// [`filter_nodes`] for a smoother: with `bezier` (its parameters), test 4
+/// is the paper cubic's own kinematic verdict ([`TurnTable`]: some factor of
+/// the schedule keeps `κ_max` on the piece after the corner) instead of the
+/// G2 blend's. Parameters are taken as validated.
+pub(crate) fn filter_for(
+    view: &TerrainView<'_>,
+    cells: &[Cell],
+    vehicle: &Vehicle,
+    params: &FilterParams,
+    bezier: Option<&SmoothParams>,
+) -> Vec<usize> {
+    if cells.len() <= 2 {
+        return (0..cells.len()).collect();
+    }
     let pass = Pass::new(view, params, vehicle);
     let pts: Vec<Point> = cells.iter().map(|&c| cell_center(c, view.cell)).collect();
     let (pc, pl) = pass.prefix(&pts);
-    Ok(select_keys(&pass, &pts, &pc, &pl))
+    match bezier {
+        None => select_keys(&pass, &pts, (&pc, &pl), &|a, b, c| pass.turn_ok_between(a, b, c)),
+        Some(sp) => {
+            let table = TurnTable::new(sp);
+            let turn_ok = |a: Point, b: Point, c: Point| {
+                let (u, v) = ((b.0 - a.0, b.1 - a.1), (c.0 - b.0, c.1 - b.1));
+                let deg = turn_deg(u, v);
+                pass.max_turn_deg.is_none_or(|t| deg <= t + 1e-9)
+                    && table.fits(deg, v.0.hypot(v.1), pass.max_curvature)
+            };
+            select_keys(&pass, &pts, (&pc, &pl), &turn_ok)
+        }
+    }
 }

@@ -16,7 +16,7 @@
 //! passes, the corner stays sharp and is reported. An inner leg is shared by
 //! its two corners in proportion to the sizes they need at `κ_max`.
 
-use super::check::{piece_ok, samples_cost, Limits};
+use super::check::{piece_cost, samples_cost, Limits};
 use super::cubic::{CubicBezier, Sample, Track};
 use super::params::SmoothParams;
 use crate::cost::polyline_cost;
@@ -137,7 +137,8 @@ pub(crate) fn kinematic_corner_ok(keys: &[Point], i: usize, max_curvature: f64) 
 }
 
 /// A corner's blend: `Ok(None)` where the keys are collinear (no blend
-/// needed), `Ok(Some((samples, reference)))` for the first passing size, and
+/// needed), `Ok(Some((samples, reference)))` for the passing size whose
+/// blend costs least above the legs it replaces (ties: the largest), and
 /// `Err(())` when no size passes every check (the corner stays sharp). Used by
 /// the smoother and, as its verdict on a corner, by the corner repair.
 #[allow(clippy::type_complexity)] // a local verdict, not worth a named type
@@ -166,16 +167,21 @@ pub(crate) fn fit_corner(
     if d_need <= d_max {
         sizes.push(d_need);
     }
-    sizes
-        .iter()
-        .find_map(|&d| {
-            let [a, b] = g2_blend(w, u1, u2, d);
-            let mut samples = a.sample(spacing);
-            samples.extend_from_slice(&b.sample(spacing)[1..]);
-            let reference = polyline_cost(view, &[a.p[0], w, b.p[3]], spacing).0;
-            piece_ok(view, &samples, reference, lim).then_some(Some((samples, reference)))
-        })
-        .ok_or(())
+    // Every size leaves the rest of the legs straight, so blends compare by
+    // their cost above the polyline they replace.
+    let mut best: Option<(Vec<Sample>, f64, f64)> = None; // samples, reference, excess
+    for &d in &sizes {
+        let [a, b] = g2_blend(w, u1, u2, d);
+        let mut samples = a.sample(spacing);
+        samples.extend_from_slice(&b.sample(spacing)[1..]);
+        let reference = polyline_cost(view, &[a.p[0], w, b.p[3]], spacing).0;
+        if let Some(cost) = piece_cost(view, &samples, reference, lim) {
+            if best.as_ref().is_none_or(|(_, _, e)| cost - reference < *e) {
+                best = Some((samples, reference, cost - reference));
+            }
+        }
+    }
+    best.map(|(samples, reference, _)| Some((samples, reference))).ok_or(())
 }
 
 /// Smooths the key points with G2 corner blends (sharp where none passes).

@@ -34,8 +34,15 @@ impl Score {
 }
 
 /// The key nodes (indices into `pts`, first and last included) of the grid
-/// path `pts` with prefix sums `pc`, `pl` ([`Pass::prefix`]).
-pub(crate) fn select_keys(pass: &Pass<'_, '_>, pts: &[Point], pc: &[f64], pl: &[f64]) -> Vec<usize> {
+/// path `pts` with prefix sums `pc`, `pl` ([`Pass::prefix`]); `turn_ok(a, b,
+/// c)` is test 4 at `b` for the key polyline `a → b → c` (the G2 reading, or
+/// the Bézier smoother's own kinematic verdict).
+pub(crate) fn select_keys(
+    pass: &Pass<'_, '_>,
+    pts: &[Point],
+    (pc, pl): (&[f64], &[f64]),
+    turn_ok: &dyn Fn(Point, Point, Point) -> bool,
+) -> Vec<usize> {
     let n = pts.len();
     if n <= 2 {
         return (0..n).collect();
@@ -62,7 +69,7 @@ pub(crate) fn select_keys(pass: &Pass<'_, '_>, pts: &[Point], pc: &[f64], pl: &[
         for &(l, c) in &edges[j] {
             let mut best: Option<(Score, usize)> = None;
             for (k, &(i, s, _)) in arrivals.iter().enumerate() {
-                let fail = u32::from(!pass.turn_ok_between(pts[i], pts[j], pts[l]));
+                let fail = u32::from(!turn_ok(pts[i], pts[j], pts[l]));
                 let cand = Score(s.0 + fail, s.1 + c);
                 if best.is_none_or(|(b, _)| cand.better(b)) {
                     best = Some((cand, k));

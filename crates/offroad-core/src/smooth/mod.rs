@@ -157,7 +157,10 @@ pub fn smooth_path(
     // bounds every sampling below, the corner repair's trial curves included.
     check_sample_count(view, cells, params)?;
     let t0 = Instant::now();
-    let mut key_idx = filter_nodes(view, cells, vehicle, filter)?;
+    filter.validate()?;
+    vehicle.validate()?;
+    let bezier = (smoother == Smoother::Bezier).then_some(params);
+    let mut key_idx = filter::filter_for(view, cells, vehicle, filter, bezier);
     if params.repair_corners {
         key_idx = repair_keys(view, cells, &key_idx, vehicle, smoother, filter, params)?;
     }
