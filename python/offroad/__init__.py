@@ -34,6 +34,7 @@ from offroad.io import load_dem, write_geotiff
 from offroad.metrics import PathMetrics, evaluate, evaluate_cells, evaluate_xy
 from offroad.planning import PLANNERS, PlanOptions, PlanResult, plan, plan_on_costmap
 from offroad.route import Route, WaypointBlockedError, WaypointOutsideMapError, plan_route
+from offroad.router import Router
 from offroad.smoothing import SMOOTHERS, FilterParams, SmoothedPath, SmoothParams, Violation, smooth
 from offroad.terrain import LAYER_NAMES, Terrain
 
@@ -59,6 +60,7 @@ __all__ = [
     "PlannerTimeoutError",
     "PlanningError",
     "Route",
+    "Router",
     "SmoothParams",
     "SmoothedPath",
     "StartBlockedError",

@@ -2,7 +2,7 @@
 # The dicts the functions return are TypedDicts named after what they hold;
 # `tests/test_stubs.py` runs mypy.stubtest against the built module (the
 # TypedDicts and private aliases exist for the type checker only).
-from typing import Any, Literal, TypedDict, type_check_only
+from typing import Any, Literal, TypedDict, final, type_check_only
 
 import numpy as np
 import numpy.typing as npt
@@ -93,6 +93,7 @@ __all__ = [
     "OffroadError",
     "PlannerTimeoutError",
     "PlanningError",
+    "Router",
     "StartBlockedError",
     "StartOutsideMapError",
     "TooLargeError",
@@ -185,3 +186,26 @@ def evaluate_points(
 ) -> RawMetrics: ...
 def parse_asc(data: bytes) -> RawAsc: ...
 def _panic_for_tests() -> None: ...
+
+@final
+class Router:
+    def __new__(
+        cls, terrain: Any, options: Any, vehicle: Any = None, landmarks: int = 8
+    ) -> Router: ...
+    def add_landmark(self, threads: int = 2) -> tuple[int, int] | None: ...
+    @property
+    def landmarks(self) -> list[tuple[int, int]]: ...
+    def distances(self, i: int) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]: ...
+    @property
+    def bytes_per_cell(self) -> int: ...
+    def plan(self, start: tuple[int, int], goal: tuple[int, int], options: Any) -> RawPlan: ...
+    def plan_many(
+        self,
+        pairs: list[tuple[tuple[int, int], tuple[int, int]]],
+        options: Any,
+        threads: int | None = None,
+    ) -> list[RawPlan]: ...
+    def block(self, mask: npt.NDArray[np.bool_]) -> None: ...
+    def save(self, path: str) -> None: ...
+    @staticmethod
+    def load(path: str, terrain: Any, options: Any, vehicle: Any = None) -> Router: ...

@@ -13,6 +13,7 @@ mod asc;
 mod config;
 mod errors;
 mod planning;
+mod router;
 mod smoothing;
 mod terrain;
 mod view;
@@ -33,6 +34,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(planning::plan, m)?)?;
     m.add_function(wrap_pyfunction!(planning::inflated_mask, m)?)?;
     m.add_function(wrap_pyfunction!(planning::plan_on_costmap, m)?)?;
+    m.add_class::<router::PyRouter>()?;
     m.add_function(wrap_pyfunction!(smoothing::smooth_path, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::evaluate_cells, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::evaluate_points, m)?)?;

@@ -14,7 +14,7 @@ use crate::errors::{guard, GoalOutsideMapError, InvalidInputError, StartOutsideM
 use crate::view::{cells_array, shape_of, slice2, to_2d, Layers};
 use offroad_core::params::Vehicle;
 
-fn cell_arg(what: &str, c: (i64, i64), shape: GridShape) -> PyResult<Cell> {
+pub(crate) fn cell_arg(what: &str, c: (i64, i64), shape: GridShape) -> PyResult<Cell> {
     let inside = |v: i64, n: usize| usize::try_from(v).ok().filter(|&u| u < n);
     if let (Some(r), Some(col)) = (inside(c.0, shape.rows), inside(c.1, shape.cols)) {
         Ok((r, col))
@@ -28,7 +28,7 @@ fn cell_arg(what: &str, c: (i64, i64), shape: GridShape) -> PyResult<Cell> {
     }
 }
 
-fn result_dict(py: Python<'_>, r: PlanResult, shape: GridShape) -> PyResult<Bound<'_, PyDict>> {
+pub(crate) fn result_dict(py: Python<'_>, r: PlanResult, shape: GridShape) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("cells", cells_array(py, &r.cells)?)?;
     d.set_item("search_nodes", r.search_nodes)?;

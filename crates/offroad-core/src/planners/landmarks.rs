@@ -108,10 +108,29 @@ impl Landmarks {
         Self { shape, capacity: cells.len(), cells, dist, score: Vec::new() }
     }
 
+    /// The map's shape.
+    #[must_use]
+    pub fn shape(&self) -> GridShape {
+        self.shape
+    }
+
     /// The landmark cells, in the order chosen.
     #[must_use]
     pub fn cells(&self) -> &[Cell] {
         &self.cells
+    }
+
+    /// The stored (rounded-up) distances of landmark `i`: from it to every
+    /// cell, and from every cell to it (row-major); `None` past the last.
+    #[must_use]
+    pub fn distances(&self, i: usize) -> Option<(Vec<f32>, Vec<f32>)> {
+        if i >= self.cells.len() {
+            return None;
+        }
+        let (stride, cap) = (self.stride(), self.capacity);
+        let fwd = (0..self.shape.len()).map(|v| self.dist[v * stride + i]).collect();
+        let bwd = (0..self.shape.len()).map(|v| self.dist[v * stride + cap + i]).collect();
+        Some((fwd, bwd))
     }
 
     /// How many more landmarks fit.

@@ -32,7 +32,7 @@ use crate::terrain::TerrainView;
 
 /// The searches a router runs on its kept graph, whatever its move count
 /// and step model.
-pub(super) trait Engine: Send + Sync {
+pub(super) trait Engine: Send + Sync + std::panic::RefUnwindSafe {
     fn flood(&self, root: Cell, backward: bool) -> Vec<f64>;
     fn astar(
         &self,
@@ -47,8 +47,8 @@ pub(super) trait Engine: Send + Sync {
 
 impl<const N: usize, M> Engine for Graph<N, M>
 where
-    M: StepModel + Send + Sync,
-    M::X: Send + Sync,
+    M: StepModel + Send + Sync + std::panic::RefUnwindSafe,
+    M::X: Send + Sync + std::panic::RefUnwindSafe,
 {
     fn flood(&self, root: Cell, backward: bool) -> Vec<f64> {
         Graph::flood(self, root, backward)

@@ -204,11 +204,7 @@ impl Router {
         }
         let grad = if vehicle.heading_limits().is_on() { gradient } else { None };
         let (layers_fp, options_fp) = (word()?, word()?);
-        if layers_fp != layers_fingerprint(view, grad) {
-            return Err(invalid(
-                "router file was built for other terrain layers (the layers' fingerprint differs)",
-            ));
-        }
+        // The options first (a vehicle with heading limits also fingerprints the gradient).
         let fields = option_fields(opts, vehicle);
         for &(name, want) in &fields {
             if word()? != want {
@@ -217,6 +213,11 @@ impl Router {
         }
         if options_fp != options_fingerprint(&fields) {
             return Err(invalid("router file: the options' fingerprint differs"));
+        }
+        if layers_fp != layers_fingerprint(view, grad) {
+            return Err(invalid(
+                "router file was built for other terrain layers (the layers' fingerprint differs)",
+            ));
         }
         let b = word()? as usize;
         let n = view.shape.len();

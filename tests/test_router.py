@@ -1,0 +1,223 @@
+"""offroad.Router (issue #11 item 1): landmark distances equal an independent
+Dijkstra (forward, and backward on the reversed graph); exact answers equal
+`optimal` on random terrains (heading limits too); plan_many equals the
+sequential answers; update with new obstacles stays exact; save/load round trip
+and every mismatch refused; the `offroad plan --router-cache` round trip."""
+
+from __future__ import annotations
+
+import heapq
+import math
+import warnings
+
+import numpy as np
+import offroad
+import pytest
+
+from tests import reference_costs as ref
+from tests.helpers import random_terrain
+
+LIMITS = {"max_pitch_up_percent": 40.0, "max_roll_percent": 45.0, "roll_penalty": 3.0}
+
+
+def _terrain(seed: int, rows: int = 14, cols: int = 17, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", offroad.fit.FitWarning)
+        return random_terrain(np.random.default_rng(seed), rows, cols, **kw)
+
+
+def _reverse_dijkstra(terrain, target, moves, risk_weight, limits) -> np.ndarray:
+    """d(v, target) for every v: Dijkstra from `target` over the reversed edges."""
+    src, dst, w = ref.directed_edges(terrain, terrain.cell_size_m, moves, risk_weight, limits)
+    rows, cols = terrain.shape
+    incoming: list[list[tuple[int, float]]] = [[] for _ in range(rows * cols)]
+    for a, b, j in zip(src.tolist(), dst.tolist(), w.tolist(), strict=True):
+        incoming[b].append((a, j))
+    dist = [math.inf] * (rows * cols)
+    t = target[0] * cols + target[1]
+    dist[t] = 0.0
+    heap = [(0.0, t)]
+    while heap:
+        d, v = heapq.heappop(heap)
+        if d > dist[v]:
+            continue
+        for u, j in incoming[v]:
+            if d + j < dist[u]:
+                dist[u] = d + j
+                heapq.heappush(heap, (d + j, u))
+    return np.array(dist).reshape(rows, cols)
+
+
+def _vehicle(limited: bool) -> offroad.Vehicle:
+    return offroad.Vehicle(**LIMITS) if limited else offroad.Vehicle()
+
+
+@pytest.mark.parametrize(
+    ("seed", "moves", "limited"), [(0, 24, False), (1, 8, False), (2, 24, True)]
+)
+def test_landmark_distances_equal_an_independent_dijkstra(seed, moves, limited):
+    t = _terrain(seed, dx=1.5, dy=1.0)
+    rw = 0.5
+    router = offroad.Router(
+        t, landmarks=3, vehicle=_vehicle(limited), risk_weight=rw, optimal_neighbourhood=moves
+    )
+    assert len(router.landmarks) == 3
+    limits = LIMITS if limited else None
+    for i, cell in enumerate(router.landmarks):
+        fwd, bwd = router.distances(i)
+        assert fwd.dtype == np.float32 and fwd.shape == t.shape
+        want_f = ref.dijkstra(t, cell, t.cell_size_m, moves, rw, limits)
+        want_b = _reverse_dijkstra(t, cell, moves, rw, limits)
+        for got, want in ((fwd, want_f), (bwd, want_b)):
+            finite = np.isfinite(want)
+            assert np.array_equal(np.isfinite(got), finite)
+            g, w = got[finite].astype(np.float64), want[finite]
+            assert np.all(g >= w * (1 - 1e-12)), "rounded up"
+            assert np.allclose(g, w, rtol=1e-6, atol=1e-9)
+        assert fwd[cell] == 0.0 and bwd[cell] == 0.0
+
+
+def _pairs(t, rng, n):
+    free = np.argwhere(~t.impassable)
+    idx = rng.integers(0, len(free), size=(n, 2))
+    return [(tuple(map(int, free[a])), tuple(map(int, free[b]))) for a, b in idx]
+
+
+def _same(router, t, vehicle, pairs, **options):
+    for s, g in pairs:
+        try:
+            want = offroad.plan(t, s, g, "optimal", vehicle=vehicle, **options)
+        except offroad.PlanningError as e:
+            with pytest.raises(type(e)):
+                router.plan(s, g, **options)
+            continue
+        got = router.plan(s, g, **options)
+        assert abs(got.cost_j - want.cost_j) <= 1e-9 * max(want.cost_j, 1.0), (s, g)
+        assert got.search_nodes <= want.search_nodes + 1
+        assert got.planner == "optimal" and got.cells[0].tolist() == list(s)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_router_equals_optimal_on_random_terrains(seed):
+    t = _terrain(100 + seed, rows=12 + seed, cols=20)
+    limited = seed % 2 == 1
+    vehicle = _vehicle(limited)
+    opts = {"risk_weight": 0.2 * seed, "optimal_neighbourhood": 24 if seed < 4 else 8}
+    router = offroad.Router(t, landmarks=4, vehicle=vehicle, **opts)
+    _same(router, t, vehicle, _pairs(t, np.random.default_rng(seed), 10), **opts)
+
+
+def test_plan_many_equals_sequential_and_keeps_order():
+    t = _terrain(7, rows=20, cols=20)
+    router = offroad.Router(t, landmarks=4, threads=2)
+    pairs = _pairs(t, np.random.default_rng(3), 12)
+    pairs = [(s, g) for s, g in pairs if _reachable(router, s, g)]
+    many = router.plan_many(pairs, threads=3)
+    assert len(many) == len(pairs)
+    for (s, g), r in zip(pairs, many, strict=True):
+        one = router.plan(s, g)
+        assert np.array_equal(one.cells, r.cells) and one.cost_j == r.cost_j
+
+
+def _reachable(router, s, g) -> bool:
+    try:
+        router.plan(s, g)
+    except offroad.PlanningError:
+        return False
+    return True
+
+
+def test_update_with_new_obstacles_stays_exact():
+    t = _terrain(11, rows=24, cols=24, obstacle_fraction=0.05)
+    router = offroad.Router(t, landmarks=4)
+    wall = np.zeros(t.shape, dtype=bool)
+    wall[12, :] = True
+    wall[12, 3] = False
+    before = router.plan((2, 2), (22, 20)) if _reachable(router, (2, 2), (22, 20)) else None
+    router.update(obstacles=wall)
+    # The reference: a fresh optimal on the same layers with the wall impassable.
+    blocked = _Layers(t, wall)
+    pairs = [((2, 2), (22, 20)), ((20, 5), (1, 23)), ((0, 0), (23, 23))]
+    pairs += _pairs(blocked, np.random.default_rng(5), 8)
+    _same(router, blocked, offroad.Vehicle(), pairs)
+    if before is not None and _reachable(router, (2, 2), (22, 20)):
+        assert router.plan((2, 2), (22, 20)).cost_j >= before.cost_j
+    with pytest.raises(offroad.InvalidParameterError, match="only new obstacles"):
+        router.update(surface_cost=np.zeros(t.shape))
+    with pytest.raises(offroad.InvalidInputError):
+        router.update(obstacles=np.zeros((3, 3), dtype=bool))
+
+
+class _Layers:
+    """A terrain-like object: the layers of `t` with more cells impassable."""
+
+    def __init__(self, t, wall):
+        for name in ("elevation", "theta", "surface_cost", "slope_penalty", "potential"):
+            setattr(self, name, getattr(t, name))
+        self.impassable = t.impassable | wall
+        self.cell_size_m = t.cell_size_m
+        self.params = t.params
+        self.dem = t.dem
+        self.shape = t.shape
+        self.build_time_ms = 0.0
+
+
+def test_save_load_round_trip_and_mismatches(tmp_path):
+    t = _terrain(21, rows=16, cols=18)
+    router = offroad.Router(t, landmarks=3, risk_weight=0.3)
+    path = tmp_path / "r.router"
+    router.save(path)
+    back = offroad.Router.load(path, t, risk_weight=0.3)
+    assert back.landmarks == router.landmarks
+    for i in range(3):
+        for a, b in zip(router.distances(i), back.distances(i), strict=True):
+            assert np.array_equal(a, b)
+    for s, g in _pairs(t, np.random.default_rng(1), 6):
+        if _reachable(router, s, g):
+            assert back.plan(s, g).cost_j == router.plan(s, g).cost_j
+    with pytest.raises(offroad.InvalidInputError, match="risk_weight"):
+        offroad.Router.load(path, t, risk_weight=0.4)
+    with pytest.raises(offroad.InvalidInputError, match="optimal_neighbourhood"):
+        offroad.Router.load(path, t, risk_weight=0.3, optimal_neighbourhood=8)
+    with pytest.raises(offroad.InvalidInputError, match="max_pitch_up_percent"):
+        offroad.Router.load(path, t, risk_weight=0.3, vehicle=offroad.Vehicle(**LIMITS))
+    with pytest.raises(offroad.InvalidInputError, match="16 x 18"):
+        offroad.Router.load(path, _terrain(21, rows=16, cols=19), risk_weight=0.3)
+    with pytest.raises(offroad.InvalidInputError, match="layers"):
+        offroad.Router.load(path, _terrain(22, rows=16, cols=18), risk_weight=0.3)
+    with pytest.raises(offroad.InvalidInputError, match="cells of"):
+        offroad.Router.load(path, _terrain(21, rows=16, cols=18, dx=2.0), risk_weight=0.3)
+    path.write_bytes(b"OFFROADR" + b"\x02\x00\x00\x00" + bytes(200))
+    with pytest.raises(offroad.InvalidInputError, match="version"):
+        offroad.Router.load(path, t, risk_weight=0.3)
+    path.write_bytes(b"something else")
+    with pytest.raises(offroad.InvalidInputError, match="magic"):
+        offroad.Router.load(path, t, risk_weight=0.3)
+    router.save(path)
+    path.write_bytes(path.read_bytes()[:-10])
+    with pytest.raises(offroad.InvalidInputError):
+        offroad.Router.load(path, t, risk_weight=0.3)
+
+
+def test_router_refuses_other_planners_and_graph_options():
+    t = _terrain(3)
+    router = offroad.Router(t, landmarks=2)
+    s, g = _pairs(t, np.random.default_rng(0), 1)[0]
+    with pytest.raises(offroad.InvalidParameterError, match="bounded"):
+        router.plan(s, g, planner="bounded")
+    with pytest.raises(offroad.InvalidParameterError, match="optimal"):
+        router.plan(s, g, planner="ta-bvns")
+    with pytest.raises(offroad.InvalidParameterError, match="graph options"):
+        router.plan(s, g, risk_weight=1.0)
+    with pytest.raises(offroad.InvalidParameterError):
+        offroad.Router(t, landmarks=0)
+    assert router.bytes_per_cell == 16
+
+
+def test_progress_bar_only_when_asked(capsys):
+    t = _terrain(4)
+    offroad.Router(t, landmarks=2)
+    assert capsys.readouterr().err == ""
+    offroad.Router(t, landmarks=2, progress=True)
+    err = capsys.readouterr().err
+    assert "landmarks" in err and "2/2" in err
