@@ -142,11 +142,12 @@ fn g2_takes_the_cheapest_blend_and_shrinks_one_whose_cost_exceeds_the_allowance(
 }
 
 #[test]
-fn bezier_takes_the_cheapest_passing_factor_on_the_exact_integral() {
+fn bezier_takes_the_roundest_factor_within_one_percent_of_the_cheapest() {
     // Very expensive cells east of x = 70 (where the rounder cubics bulge):
     // an independent scan of the schedule (sampled cubics, their curvature
-    // on a parameter grid, the integral of cost.rs) names the cheapest factor
-    // that keeps κ_max, and the smoother takes that one.
+    // on a parameter grid, the integral of cost.rs) names the roundest factor
+    // that keeps κ_max and costs at most 1 % of the chord's cost more than
+    // the cheapest such, and the smoother takes that one.
     let keys = [(5, 5), (5, 60), (65, 60)];
     let v = Vehicle::default();
     let map = corner_map(50.0, |r, c| (8..30).contains(&r) && (70..80).contains(&c));
@@ -154,7 +155,7 @@ fn bezier_takes_the_cheapest_passing_factor_on_the_exact_integral() {
     let (p0, p3) = (cell_center(keys[1], view.cell), cell_center(keys[2], view.cell));
     let (t0, t3) = ((1.0, 0.0), (0.0, -1.0));
     let sp = SmoothParams::default();
-    let mut best: Option<(f64, f64)> = None; // (cost, bulge)
+    let mut passing: Vec<(f64, f64)> = Vec::new(); // (cost, bulge), roundest first
     for k in 0..=6 {
         let f = sp.alpha_start - f64::from(k) * sp.alpha_step;
         let c = offroad_core::smooth::paper_cubic(p0, p3, t0, t3, f, f);
@@ -164,11 +165,11 @@ fn bezier_takes_the_cheapest_passing_factor_on_the_exact_integral() {
         let pts: Vec<Point> = (0..=4000).map(|s| c.point(f64::from(s) / 4000.0)).collect();
         let cost = curve_costs(&view, &pts).unwrap().terrain;
         let bulge = pts.iter().fold(f64::MIN, |m, p| m.max(p.0)) - 60.5;
-        if best.is_none_or(|(b, _)| cost < b) {
-            best = Some((cost, bulge));
-        }
+        passing.push((cost, bulge));
     }
-    let (_, want) = best.unwrap();
+    let chord = segment_cost(&view, p0, p3);
+    let least = passing.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let want = passing.iter().find(|p| p.0 <= least + 0.01 * chord).unwrap().1;
     let r = smooth_keys(&view, &keys, &v, Smoother::Bezier, &sp).unwrap();
     let got = r.x.iter().fold(f64::MIN, |m, &x| m.max(x)) - 60.5;
     assert!(r.feasible && (got - want).abs() < 1e-2, "{got} vs {want}");

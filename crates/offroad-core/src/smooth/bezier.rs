@@ -49,6 +49,12 @@ pub(crate) fn factors(params: &SmoothParams) -> Vec<f64> {
     out
 }
 
+/// A curve whose cost exceeds the cheapest passing one's by at most this
+/// fraction of the reference counts as just as cheap, and the roundest such
+/// (largest factor, largest G2 blend) is kept: a tighter curve that saves
+/// less than 1 % of the cost is not worth its curvature.
+pub(crate) const NEAR_CHEAPEST: f64 = 0.01;
+
 /// Turn-angle step of [`TurnTable`], degrees.
 const TABLE_STEP_DEG: f64 = 0.5;
 /// Parameter steps of [`TurnTable`]'s curvature estimate.
@@ -96,8 +102,9 @@ impl TurnTable {
 
 /// The piece of segment `p0 → p3` entered along the direction from `prev`
 /// (`None` on the first segment, which is straight): the samples of the
-/// cheapest cubic of the factor schedule among those that pass every check
-/// (ties: the first, the roundest), with the reference cost (the chord's
+/// roundest cubic of the factor schedule among those that pass every check
+/// and cost at most [`NEAR_CHEAPEST`] of the reference more than the cheapest
+/// of them, with the reference cost (the chord's
 /// total terrain cost), or `None` when no factor passes. Used by the smoother
 /// and, as its verdict on a corner, by the corner repair.
 pub(crate) fn fit_piece(
@@ -111,16 +118,19 @@ pub(crate) fn fit_piece(
     let t3 = unit(p0, p3);
     let t0 = prev.map_or(t3, |q| unit(q, p0));
     let reference = polyline_cost(view, &[p0, p3], params.sample_spacing_m).0;
-    let mut best: Option<(Vec<Sample>, f64)> = None;
-    for f in factors(params) {
-        let samples = paper_cubic(p0, p3, t0, t3, f, f).sample(params.sample_spacing_m);
-        if let Some(cost) = piece_cost(view, &samples, reference, lim) {
-            if best.as_ref().is_none_or(|(_, c)| cost < *c) {
-                best = Some((samples, cost));
-            }
-        }
-    }
-    best.map(|(samples, _)| (samples, reference))
+    let passing: Vec<(Vec<Sample>, f64)> = factors(params)
+        .into_iter()
+        .filter_map(|f| {
+            let samples = paper_cubic(p0, p3, t0, t3, f, f).sample(params.sample_spacing_m);
+            piece_cost(view, &samples, reference, lim).map(|c| (samples, c))
+        })
+        .collect();
+    // The roundest factor within NEAR_CHEAPEST of the cheapest one.
+    let least = passing.iter().map(|(_, c)| *c).fold(f64::INFINITY, f64::min);
+    passing
+        .into_iter()
+        .find(|(_, c)| *c <= least + NEAR_CHEAPEST * reference.abs())
+        .map(|(samples, _)| (samples, reference))
 }
 
 /// Smooths the key points with one cubic per segment (D12).

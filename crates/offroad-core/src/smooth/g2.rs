@@ -16,6 +16,7 @@
 //! passes, the corner stays sharp and is reported. An inner leg is shared by
 //! its two corners in proportion to the sizes they need at `κ_max`.
 
+use super::bezier::NEAR_CHEAPEST;
 use super::check::{piece_cost, samples_cost, Limits};
 use super::cubic::{CubicBezier, Sample, Track};
 use super::params::SmoothParams;
@@ -137,8 +138,9 @@ pub(crate) fn kinematic_corner_ok(keys: &[Point], i: usize, max_curvature: f64) 
 }
 
 /// A corner's blend: `Ok(None)` where the keys are collinear (no blend
-/// needed), `Ok(Some((samples, reference)))` for the passing size whose
-/// blend costs least above the legs it replaces (ties: the largest), and
+/// needed), `Ok(Some((samples, reference)))` for the largest passing size
+/// whose blend's cost above the legs it replaces is within [`NEAR_CHEAPEST`]
+/// of those legs' cost of the cheapest passing one's, and
 /// `Err(())` when no size passes every check (the corner stays sharp). Used by
 /// the smoother and, as its verdict on a corner, by the corner repair.
 #[allow(clippy::type_complexity)] // a local verdict, not worth a named type
@@ -168,20 +170,24 @@ pub(crate) fn fit_corner(
         sizes.push(d_need);
     }
     // Every size leaves the rest of the legs straight, so blends compare by
-    // their cost above the polyline they replace.
-    let mut best: Option<(Vec<Sample>, f64, f64)> = None; // samples, reference, excess
-    for &d in &sizes {
-        let [a, b] = g2_blend(w, u1, u2, d);
-        let mut samples = a.sample(spacing);
-        samples.extend_from_slice(&b.sample(spacing)[1..]);
-        let reference = polyline_cost(view, &[a.p[0], w, b.p[3]], spacing).0;
-        if let Some(cost) = piece_cost(view, &samples, reference, lim) {
-            if best.as_ref().is_none_or(|(_, _, e)| cost - reference < *e) {
-                best = Some((samples, reference, cost - reference));
-            }
-        }
-    }
-    best.map(|(samples, reference, _)| Some((samples, reference))).ok_or(())
+    // their cost above the polyline they replace; the largest within
+    // NEAR_CHEAPEST of the cheapest wins.
+    let passing: Vec<(Vec<Sample>, f64, f64)> = sizes
+        .iter()
+        .filter_map(|&d| {
+            let [a, b] = g2_blend(w, u1, u2, d);
+            let mut samples = a.sample(spacing);
+            samples.extend_from_slice(&b.sample(spacing)[1..]);
+            let reference = polyline_cost(view, &[a.p[0], w, b.p[3]], spacing).0;
+            piece_cost(view, &samples, reference, lim).map(|c| (samples, reference, c - reference))
+        })
+        .collect();
+    let least = passing.iter().map(|p| p.2).fold(f64::INFINITY, f64::min);
+    passing
+        .into_iter()
+        .find(|(_, reference, excess)| *excess <= least + NEAR_CHEAPEST * reference.abs())
+        .map(|(samples, reference, _)| Some((samples, reference)))
+        .ok_or(())
 }
 
 /// Smooths the key points with G2 corner blends (sharp where none passes).
