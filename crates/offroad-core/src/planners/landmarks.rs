@@ -25,6 +25,17 @@
 //! A non-finite term (a cell a landmark does not reach, or that does not
 //! reach it) gives no bound.
 //!
+//! **Consistency.** The goal's terms are the same for every cell, so only
+//! the cell's own rounded term varies: the bound of a cell `u` exceeds that
+//! of its neighbour `v` by at most `c(u, v) + ε`, `ε` =
+//! [`Landmarks::rounding_slack`] (two ulps of the largest stored
+//! distance). That small inconsistency re-opened up to half the closed
+//! cells on large maps with many near-equal paths (measured: 180,000 of
+//! 330,000 on a 1024² DEM), so the router scales the heuristic by `1 − δ`,
+//! `δ = ε / c_min` (`c_min` the least cost of a move): then `(1 − δ)(h(u) −
+//! h(v)) ≤ (1 − δ)(c + ε) ≤ c` for every move of cost `c ≥ c_min`, the
+//! heuristic is consistent again and stays admissible (it only shrinks).
+//!
 //! **Selection (farthest point).** A seed: the passable cell nearest the
 //! map centre whose forward flood reaches at least half the passable cells
 //! (else, of the [`SEED_TRIES`] nearest, the one reaching most: a seed in a
@@ -131,6 +142,20 @@ impl Landmarks {
         let fwd = (0..self.shape.len()).map(|v| self.dist[v * stride + i]).collect();
         let bwd = (0..self.shape.len()).map(|v| self.dist[v * stride + cap + i]).collect();
         Some((fwd, bwd))
+    }
+
+    /// `ε`: how much the rounding can make the bound of one cell exceed the
+    /// bound of a neighbour beyond the move's cost (two `f32` ulps of the
+    /// largest stored distance, plus a relative 1e-12 of it for the `f64`
+    /// sums of the floods).
+    #[must_use]
+    pub fn rounding_slack(&self) -> f64 {
+        let top = self.dist.iter().copied().filter(|d| d.is_finite()).fold(0.0f32, f32::max);
+        if top == 0.0 {
+            return 0.0;
+        }
+        let ulp = f64::from(f32::from_bits(top.to_bits() + 1)) - f64::from(top);
+        2.0 * ulp + 1e-12 * f64::from(top)
     }
 
     /// How many more landmarks fit.

@@ -129,6 +129,8 @@ pub struct Router {
     pub(super) blocked: Vec<usize>,
     /// The fingerprint of the layers at construction (`router_io`).
     pub(super) fingerprint: u64,
+    /// The landmarks' [`Landmarks::rounding_slack`].
+    pub(super) slack: f64,
 }
 
 impl Router {
@@ -158,6 +160,7 @@ impl Router {
         let fingerprint = layers_fingerprint(view, grad);
         Ok(Self {
             fingerprint,
+            slack: 0.0,
             marks: Landmarks::new(view.shape, landmarks),
             mask,
             engine,
@@ -213,6 +216,7 @@ impl Router {
             (engine.flood(cell, false), engine.flood(cell, true))
         };
         self.marks.push(cell, &fwd, &bwd);
+        self.slack = self.marks.rounding_slack();
         Some(cell)
     }
 
@@ -246,10 +250,19 @@ impl Router {
         } else {
             let grid = self.engine.grid();
             let bounds = self.marks.goal(t);
-            let (cell, rate) = (view.cell, self.h_per_m);
+            let (cell, rate, keep) = (view.cell, self.h_per_m, self.consistent_scale());
+            // A cell is pushed from several neighbours: its bound once (NaN = not yet).
+            let mut memo = vec![f64::NAN; grid.len()];
+            let memo = std::cell::Cell::from_mut(memo.as_mut_slice()).as_slice_of_cells();
             let h = |p: usize| {
+                let known = memo[p].get();
+                if !known.is_nan() {
+                    return known;
+                }
                 let c = grid.cell(p);
-                self.marks.bound(&bounds, shape.idx(c)).max(rate * cell.dist_m(c, goal))
+                let v = keep * self.marks.bound(&bounds, shape.idx(c)).max(rate * cell.dist_m(c, goal));
+                memo[p].set(v);
+                v
             };
             self.engine.astar((start, goal), &h, opts.limits(), opts.record_closed)?
         };
@@ -324,6 +337,19 @@ impl Router {
             }
         }
         Ok(())
+    }
+
+    /// `1 − δ` of the landmarks' notes: the factor that makes the rounded
+    /// bound consistent (`δ = ε / c_min`, `c_min` = the least per-metre
+    /// factor × the shortest move; 1 when every move may be free, then
+    /// re-openings keep the search exact).
+    fn consistent_scale(&self) -> f64 {
+        let c_min = self.h_per_m * self.layers.cell.dx.min(self.layers.cell.dy);
+        if c_min > 0.0 {
+            (1.0 - self.slack / c_min).max(0.0)
+        } else {
+            1.0
+        }
     }
 
     /// Refuses a query another graph would answer.
