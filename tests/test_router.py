@@ -7,6 +7,7 @@ and every mismatch refused; the `offroad plan --router-cache` round trip."""
 from __future__ import annotations
 
 import heapq
+import json
 import math
 import warnings
 
@@ -221,3 +222,30 @@ def test_progress_bar_only_when_asked(capsys):
     offroad.Router(t, landmarks=2, progress=True)
     err = capsys.readouterr().err
     assert "landmarks" in err and "2/2" in err
+
+
+def test_cli_router_cache_round_trip(tmp_path, capsys):
+    from offroad import cli
+
+    cache = tmp_path / "paper-50.router"
+    base = ["plan", "--scenario", "paper-50", "--no-smooth", "--json", "--router-cache", str(cache)]
+    assert cli.main(base) == 0
+    first = capsys.readouterr()
+    assert "built and saved" in first.err and cache.exists()
+    assert cli.main(base) == 0
+    second = capsys.readouterr()
+    assert "loaded" in second.err
+    assert (
+        cli.main(
+            ["plan", "--scenario", "paper-50", "--no-smooth", "--json", "--planner", "optimal"]
+        )
+        == 0
+    )
+    plain = capsys.readouterr()
+    j = [json.loads(out.out)["metrics"]["cost_j"] for out in (first, second, plain)]
+    assert j[0] == j[1] and abs(j[0] - j[2]) <= 1e-9 * j[2]
+    # Other graph options: the cache does not match, it is rebuilt.
+    assert cli.main([*base, "--risk-weight", "0.5"]) == 0
+    assert "does not match" in capsys.readouterr().err
+    # A router answers optimal only.
+    assert cli.main([*base, "--planner", "ta-bvns"]) == 2

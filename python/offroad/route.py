@@ -55,6 +55,7 @@ from offroad.planning import PlannerName, PlanOptions, PlanResult, inflated_mask
 from offroad.smoothing import SmoothedPath, SmootherName, Violation
 
 if TYPE_CHECKING:
+    from offroad.router import Router
     from offroad.terrain import Terrain
 
 __all__ = [
@@ -261,12 +262,15 @@ def plan_route(
     vehicle: Vehicle | None = None,
     smooth: bool = False,
     smoother: SmootherName = "bezier",
+    router: Router | None = None,
     **overrides: Any,
 ) -> Route:
     """Plans one route through ``waypoints`` ((row, col) cells, start first, goal
     last, at least two) in order, one :func:`offroad.plan` call per leg with the
     same ``planner``, ``options``, ``vehicle``, ``smooth``, ``smoother`` and
-    ``overrides``; returns the joined :class:`Route` (module docstring).
+    ``overrides``; returns the joined :class:`Route` (module docstring). With a
+    ``router`` (an :class:`offroad.Router` of this terrain and vehicle) each leg is
+    its exact ``optimal`` query instead.
 
     Raises:
         InvalidInputError: fewer than two waypoints, or not integer cells.
@@ -289,8 +293,10 @@ def plan_route(
             (int(points[i + 1][0]), int(points[i + 1][1])),
         )
         try:
-            leg = plan(
-                terrain, a, b, options=opts, vehicle=vehicle, smooth=smooth, smoother=smoother
+            leg = (
+                plan(terrain, a, b, options=opts, vehicle=vehicle, smooth=smooth, smoother=smoother)
+                if router is None
+                else router.plan(a, b, options=opts, smooth=smooth, smoother=smoother)
             )
         except PlanningError as e:
             if k == 2:

@@ -33,11 +33,13 @@ import numpy as np
 from offroad import _core
 from offroad._atomic import atomic_path
 from offroad.config import Vehicle
-from offroad.errors import InvalidParameterError
+from offroad.errors import InvalidInputError, InvalidParameterError
 from offroad.planning import PlanOptions, PlanResult, _cell, _result, options_from, path_length_m
+from offroad.smoothing import SmootherName
+from offroad.smoothing import smooth as smooth_path
 from offroad.terrain import Terrain
 
-__all__ = ["Router"]
+__all__ = ["Router", "cached_router"]
 
 
 def _threads(threads: int | None) -> int:
@@ -162,7 +164,11 @@ class Router:
         """The options the router was built with."""
         return self._options
 
-    def _query_options(self, planner: str, options: dict[str, Any]) -> PlanOptions:
+    def _query_options(
+        self, planner: str | None, options: dict[str, Any], base: PlanOptions | None = None
+    ) -> PlanOptions:
+        if planner is None:
+            planner = base.planner if base is not None else "optimal"
         if planner == "bounded":
             raise InvalidParameterError(
                 "planner='bounded' is not available on a Router yet; use planner='optimal' (exact)"
@@ -171,7 +177,7 @@ class Router:
             raise InvalidParameterError(
                 f"a Router answers planner='optimal' queries, not {planner!r}"
             )
-        return options_from("optimal", self._vehicle, options, base=self._options)
+        return options_from("optimal", self._vehicle, options, base=base or self._options)
 
     def _wrap(self, raw: Any, opts: PlanOptions) -> PlanResult:
         cells = raw["cells"]
@@ -184,13 +190,26 @@ class Router:
         self,
         start: tuple[int, int],
         goal: tuple[int, int],
-        planner: str = "optimal",
-        **options: Any,
+        planner: str | None = None,
+        *,
+        options: PlanOptions | None = None,
+        smooth: bool = False,
+        smoother: SmootherName = "bezier",
+        **overrides: Any,
     ) -> PlanResult:
         """The exact `optimal` route from `start` to `goal` ((row, col) cells), as
-        `offroad.plan(terrain, start, goal, "optimal", **options)` gives it."""
-        opts = self._query_options(planner, options)
-        return self._wrap(self._core.plan(_cell("start", start), _cell("goal", goal), opts), opts)
+        `offroad.plan(terrain, start, goal, "optimal", options=..., smooth=...,
+        **overrides)` gives it (`options`: a `PlanOptions` replacing the router's
+        query defaults; its graph fields must be the router's)."""
+        opts = self._query_options(planner, overrides, options)
+        result = self._wrap(self._core.plan(_cell("start", start), _cell("goal", goal), opts), opts)
+        if smooth:
+            sp = smooth_path(self._terrain, result, vehicle=self._vehicle, smoother=smoother)
+            result.smoothed = sp
+            result.key_cells = sp.key_cells
+            result.times_ms["filter"] = sp.filter_time_ms
+            result.times_ms["smooth"] = sp.smooth_time_ms
+        return result
 
     def plan_many(
         self,
@@ -220,3 +239,33 @@ class Router:
         if obstacles is None:
             return
         self._core.block(np.ascontiguousarray(obstacles, dtype=bool))
+
+
+def cached_router(
+    path: str | os.PathLike[str],
+    terrain: Terrain,
+    *,
+    vehicle: Vehicle | None = None,
+    landmarks: int = 8,
+    **options: Any,
+) -> tuple[Router, str]:
+    """The router cached at `path` for `terrain`, `vehicle` and `options`: loaded
+    when the file matches them, else built and saved there (atomically). Returns
+    the router and a line saying which (for the command line's stderr)."""
+    if os.path.exists(path):
+        try:
+            router = Router.load(path, terrain, vehicle=vehicle, **options)
+        except InvalidInputError as e:
+            reason = f"router cache {os.fspath(path)} does not match ({e}): rebuilt"
+        else:
+            return router, (
+                f"router cache {os.fspath(path)}: loaded ({len(router.landmarks)} landmarks, "
+                f"{router.preprocess_time_s:.2f} s)"
+            )
+    else:
+        reason = f"router cache {os.fspath(path)}: built"
+    router = Router(terrain, landmarks=landmarks, vehicle=vehicle, **options)
+    router.save(path)
+    return router, (
+        f"{reason} and saved ({len(router.landmarks)} landmarks, {router.preprocess_time_s:.2f} s)"
+    )
