@@ -46,6 +46,7 @@ from offroad.metrics import evaluate
 from offroad.planning import options_from
 from offroad.plot import write_route_figure
 from offroad.route import WaypointBlockedError, WaypointOutsideMapError, plan_route
+from offroad.router import cached_router
 
 __all__ = [
     "PLAN_OPTIONS",
@@ -296,6 +297,13 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         metavar = option[2:].upper().replace("-", "_")
         g.add_argument(option, dest=name, metavar=metavar, type=kind, default=None, help=text)
     g.add_argument(
+        "--router-cache",
+        metavar="PATH",
+        default=None,
+        help="exact optimal queries with landmarks (planner optimal): built and saved at PATH "
+        "on the first call, loaded on later calls with the same DEM and options",
+    )
+    g.add_argument(
         "--require-feasible",
         action="store_true",
         help="exit 3 when the smoothed route is not feasible (the outputs are still written)",
@@ -404,6 +412,11 @@ def cmd_plan(args: argparse.Namespace) -> int:
         if not (args.goal or args.goal_xy or args.goal_lonlat):
             args.goal = ",".join(map(str, scenario.goal))
     waypoints = [resolve_point(terrain.dem, point) for point in point_args(args)]
+    router = None
+    if args.router_cache:
+        planner = args.planner or "optimal"
+        router, line = cached_router(args.router_cache, terrain, vehicle=vehicle, **options)
+        print(line, file=sys.stderr)
     try:
         result = plan_route(
             terrain,
@@ -412,6 +425,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
             vehicle=vehicle,
             smooth=smooth,
             smoother=smoother,  # type: ignore[arg-type]
+            router=router,
             **options,
         )
     except PlanningError as e:
