@@ -279,3 +279,38 @@ fn two_threads_keep_the_driving_direction() {
     assert_eq!(bi.backward_nodes > 0, two);
     assert!((bi.cost_j - uni.cost_j).abs() <= 1e-9 * uni.cost_j, "{} vs {}", bi.cost_j, uni.cost_j);
 }
+
+/// The smoother checks the same limits along its samples: a straight run
+/// across the 30 % ramp breaks `max_roll_percent = 20` on every segment (a
+/// `Roll` violation of 30 %, infeasible); with the limit at 35 % or no
+/// limit it is feasible.
+#[test]
+fn the_smoother_reports_roll_across_the_ramp() {
+    use offroad_core::heading::Heading;
+    use offroad_core::smooth::{smooth_path_with_heading, FilterParams, SmoothParams, Smoother, ViolationKind};
+
+    let mut m = ramp(9, 30, 0.3);
+    for c in 0..30 {
+        m.blocked[m.shape.idx((0, c))] = true;
+        m.blocked[m.shape.idx((8, c))] = true;
+    }
+    let g = gradient(&m);
+    let view = m.view();
+    let cells: Vec<Cell> = (2..28).map(|c| (4, c)).collect();
+    let smooth = |v: &Vehicle| {
+        let h = Heading { gradient: Gradient { east: &g.0, north: &g.1 }, limits: v.heading_limits() };
+        let (f, p) = (FilterParams::default(), SmoothParams::default());
+        smooth_path_with_heading(&view, Some(&h), &cells, v, Smoother::G2, &f, &p).unwrap()
+    };
+    let tight = smooth(&Vehicle { max_roll_percent: Some(20.0), width_m: 1.0, ..Vehicle::default() });
+    assert!(!tight.feasible);
+    let rolls: Vec<_> = tight.violations.iter().filter(|v| v.kind == ViolationKind::Roll).collect();
+    assert!(!rolls.is_empty());
+    for v in rolls {
+        assert!((v.value - 30.0).abs() < 1e-9 && v.limit == 20.0, "{v:?}");
+    }
+    let loose = smooth(&Vehicle { max_roll_percent: Some(35.0), width_m: 1.0, ..Vehicle::default() });
+    assert!(loose.feasible, "{:?}", loose.violations);
+    let off = smooth(&Vehicle { width_m: 1.0, ..Vehicle::default() });
+    assert!(off.feasible && off.violations.is_empty());
+}

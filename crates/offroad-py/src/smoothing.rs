@@ -2,7 +2,6 @@
 //! filtering, smoothing and metrics → dicts.
 
 use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
-use offroad_core::cost::{self, HeadingLimitKind};
 use offroad_core::grid::{Cell, GridShape};
 use offroad_core::heading::{Gradient, Heading};
 use offroad_core::metrics::{self, PathMetrics};
@@ -39,6 +38,9 @@ fn kind_name(k: ViolationKind) -> &'static str {
         ViolationKind::Clearance => "clearance",
         ViolationKind::Cost => "cost",
         ViolationKind::Collision => "collision",
+        ViolationKind::PitchUp => "pitch_up",
+        ViolationKind::PitchDown => "pitch_down",
+        ViolationKind::Roll => "roll",
     }
 }
 
@@ -62,18 +64,24 @@ pub fn smooth_path<'py>(
     let smoother = Smoother::parse(smoother).map_err(to_py)?;
     let filter = crate::config::filter_params(filter_params)?;
     let params = crate::config::smooth_params(smooth_params)?;
-    let mut r =
-        py.detach(|| guard(|| smooth::smooth_path(&view, &path, &vehicle, smoother, &filter, &params)))?;
-    // The vehicle's heading limits, checked on every segment of the samples.
-    let mut heading_violations = Vec::new();
-    if vehicle.heading_limits().limits_on() {
-        let (east, north) = layers.gradient(terrain)?;
-        let h =
-            Heading { gradient: Gradient { east: &east, north: &north }, limits: vehicle.heading_limits() };
-        let pts: Vec<(f64, f64)> = r.x.iter().zip(&r.y).map(|(&x, &y)| (x, y)).collect();
-        heading_violations = cost::heading_violations(&view, &h, &pts);
-        r.feasible &= heading_violations.is_empty();
-    }
+    let gradient = if vehicle.heading_limits().limits_on() { Some(layers.gradient(terrain)?) } else { None };
+    let heading = gradient.as_ref().map(|(east, north)| Heading {
+        gradient: Gradient { east, north },
+        limits: vehicle.heading_limits(),
+    });
+    let r = py.detach(|| {
+        guard(|| {
+            smooth::smooth_path_with_heading(
+                &view,
+                heading.as_ref(),
+                &path,
+                &vehicle,
+                smoother,
+                &filter,
+                &params,
+            )
+        })
+    })?;
     let d = PyDict::new(py);
     d.set_item("key_cells", cells_array(py, &r.key_cells)?)?;
     d.set_item("x", array1(py, r.x))?;
@@ -83,16 +91,8 @@ pub fn smooth_path<'py>(
     d.set_item("curvature", array1(py, r.curvature))?;
     d.set_item("s", array1(py, r.s))?;
     d.set_item("feasible", r.feasible)?;
-    let mut v: Vec<(usize, &str, f64, f64)> =
+    let v: Vec<(usize, &str, f64, f64)> =
         r.violations.iter().map(|v| (v.sample, kind_name(v.kind), v.value, v.limit)).collect();
-    v.extend(heading_violations.into_iter().map(|(i, kind, value, limit)| {
-        let name = match kind {
-            HeadingLimitKind::PitchUp => "pitch_up",
-            HeadingLimitKind::PitchDown => "pitch_down",
-            HeadingLimitKind::Roll => "roll",
-        };
-        (i, name, value, limit)
-    }));
     d.set_item("violations", v)?;
     d.set_item("filter_time_ms", r.filter_time_ms)?;
     d.set_item("smooth_time_ms", r.smooth_time_ms)?;

@@ -25,6 +25,13 @@ pub enum ViolationKind {
     Cost,
     /// The sample lies on an impassable cell or off the map.
     Collision,
+    /// The segment ending at the sample climbs more steeply along its heading
+    /// than the vehicle's `max_pitch_up_percent` on a cell it crosses.
+    PitchUp,
+    /// The segment descends more steeply than `max_pitch_down_percent`.
+    PitchDown,
+    /// The slope across the segment's heading exceeds `max_roll_percent`.
+    Roll,
 }
 
 /// One failed check at one sample.

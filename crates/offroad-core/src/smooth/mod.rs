@@ -54,9 +54,11 @@ pub use g2::{g2_blend, g2_c4};
 pub use params::{SmoothParams, Smoother};
 pub use repair::repair_keys;
 
+use crate::cost::{heading_violations, HeadingLimitKind};
 use crate::error::{invalid, OffroadError, Result};
 use crate::geom::{cell_center, elevation_at, Point};
 use crate::grid::Cell;
+use crate::heading::Heading;
 use crate::params::Vehicle;
 use crate::terrain::TerrainView;
 use std::time::Instant;
@@ -168,6 +170,40 @@ pub fn smooth_path(
     let key_cells: Vec<Cell> = key_idx.iter().map(|&i| cells[i]).collect();
     let mut out = smooth_keys(view, &key_cells, vehicle, smoother, params)?;
     out.filter_time_ms = filter_time_ms;
+    Ok(out)
+}
+
+/// [`smooth_path`], then the vehicle's heading limits checked along the
+/// samples on the DEM gradient (every segment's crossed cells, as the
+/// planners check their moves): each breach is a [`ViolationKind::PitchUp`],
+/// [`ViolationKind::PitchDown`] or [`ViolationKind::Roll`] violation at the
+/// segment's end sample and makes the result infeasible. With no limit on
+/// (or no gradient) it is [`smooth_path`].
+///
+/// # Errors
+/// As [`smooth_path`]; `InvalidInput` when the gradient does not match the map.
+pub fn smooth_path_with_heading(
+    view: &TerrainView<'_>,
+    heading: Option<&Heading<'_>>,
+    cells: &[Cell],
+    vehicle: &Vehicle,
+    smoother: Smoother,
+    filter: &FilterParams,
+    params: &SmoothParams,
+) -> Result<SmoothResult> {
+    let mut out = smooth_path(view, cells, vehicle, smoother, filter, params)?;
+    let Some(h) = heading.filter(|h| h.limits.limits_on()) else { return Ok(out) };
+    h.validate(view.shape)?;
+    let pts: Vec<Point> = out.x.iter().zip(&out.y).map(|(&x, &y)| (x, y)).collect();
+    for (sample, kind, value, limit) in heading_violations(view, h, &pts) {
+        let kind = match kind {
+            HeadingLimitKind::PitchUp => ViolationKind::PitchUp,
+            HeadingLimitKind::PitchDown => ViolationKind::PitchDown,
+            HeadingLimitKind::Roll => ViolationKind::Roll,
+        };
+        out.violations.push(Violation { sample, kind, value, limit });
+        out.feasible = false;
+    }
     Ok(out)
 }
 
