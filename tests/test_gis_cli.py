@@ -277,3 +277,31 @@ def test_plan_help_and_readme_list_every_option() -> None:
     assert missing == [], f"options not in the README's command-line section: {missing}"
     for new in ("--via", "--config", "--require-feasible", "--cell-size-m", "--rho-und-m"):
         assert new in help_text
+
+
+def test_inflate_by_vehicle_flag_keeps_the_route_off_the_footprint(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    import offroad
+
+    sc = offroad.scenarios.paper(50)
+    common = ["--scenario", "paper-50", "--planner", "optimal", "--no-smooth", "--json"]
+    runs = {}
+    for flag in ([], ["--inflate-by-vehicle"]):
+        p = subprocess.run(
+            [sys.executable, "-m", "offroad", "plan", *common, "--vehicle-width-m", "3", *flag],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert p.returncode == 0, p.stderr
+        runs[bool(flag)] = json.loads(p.stdout)
+    mask = offroad.planning.inflated_mask(sc.terrain, offroad.Vehicle(width_m=3.0))
+    cells = np.array(runs[True]["path"]["cells"])
+    assert mask.any() and not mask[cells[:, 0], cells[:, 1]].any()
+    plain = np.array(runs[False]["path"]["cells"])
+    assert mask[plain[:, 0], plain[:, 1]].any()  # without the flag the route cuts the footprint
+    # Avoiding more cells never makes the optimum cheaper.
+    assert runs[True]["metrics"]["cost_j"] >= runs[False]["metrics"]["cost_j"]

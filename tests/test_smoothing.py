@@ -277,3 +277,14 @@ def test_smoothed_optimal_paths_stay_feasible_and_within_ten_percent(seed, smoot
     # The key polyline alone never costs more than the filter's allowance over the grid path.
     keys = offroad.evaluate_xy(sc.terrain, sc.terrain.dem.cell_to_xy(sp.key_cells)).cost_j
     assert keys <= offroad.FilterParams().cost_ratio_max * grid * (1 + 1e-9)
+
+
+def test_cost_step_cells_is_deprecated_and_changes_nothing(paper_scenarios):
+    sc = paper_scenarios[50]
+    r = offroad.plan(sc.terrain, sc.start, sc.goal, planner="optimal")
+    base = offroad.smooth(sc.terrain, r, filter_params=offroad.FilterParams())
+    with pytest.warns(DeprecationWarning, match="cost_step_cells"):
+        coarse = offroad.FilterParams(cost_step_cells=2.0)
+    again = offroad.smooth(sc.terrain, r, filter_params=coarse)
+    np.testing.assert_array_equal(again.key_cells, base.key_cells)
+    np.testing.assert_array_equal(again.xy, base.xy)

@@ -45,13 +45,27 @@ def _warn_clearance_cells(owner: str, value: float) -> None:
         )
 
 
+#: The default of the deprecated `cost_step_cells` (0.1 sampled the cost with it).
+_COST_STEP_CELLS = 0.25
+
+
+def _warn_cost_step_cells(value: float) -> None:
+    if value != _COST_STEP_CELLS:
+        warnings.warn(
+            "FilterParams.cost_step_cells is deprecated and has no effect: the cost of a "
+            "segment is integrated exactly over the cells it crosses (docs/design.md, D4)",
+            DeprecationWarning,
+            stacklevel=4,
+        )
+
+
 @dataclass(frozen=True)
 class FilterParams:
-    """Node filtering (D11): cost ratio, an optional extra hard turn limit in degrees
-    (None = off; the turn test itself is kinematic, see docs/smoothing.md) and the
-    sampling step of the cost integral. The clearance of test 2 is the vehicle's
-    footprint (`Vehicle.required_clearance_m`); `clearance_cells` is deprecated and
-    has no effect (a non-default value warns)."""
+    """Node filtering (D11): cost ratio and an optional extra hard turn limit in degrees
+    (None = off; the turn test itself is kinematic, see docs/smoothing.md). The
+    clearance of test 2 is the vehicle's footprint (`Vehicle.required_clearance_m`);
+    `clearance_cells` and `cost_step_cells` (the sampling step of the cost before it was
+    integrated exactly) are deprecated and have no effect (a non-default value warns)."""
 
     clearance_cells: float = 1.0
     cost_ratio_max: float = 1.5
@@ -61,6 +75,7 @@ class FilterParams:
     def __post_init__(self) -> None:
         _core.validate_filter_params(self)
         _warn_clearance_cells("FilterParams", self.clearance_cells)
+        _warn_cost_step_cells(self.cost_step_cells)
 
 
 @dataclass(frozen=True)

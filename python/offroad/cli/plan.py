@@ -304,6 +304,13 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         "on the first call, loaded on later calls with the same DEM and options",
     )
     g.add_argument(
+        "--inflate-by-vehicle",
+        action="store_true",
+        default=None,
+        help="plan around the vehicle's footprint: cells whose centre is closer than half the "
+        "width plus --safety-distance-m to an impassable cell are avoided",
+    )
+    g.add_argument(
         "--require-feasible",
         action="store_true",
         help="exit 3 when the smoothed route is not feasible (the outputs are still written)",
@@ -368,6 +375,8 @@ def _plan_settings(args: argparse.Namespace) -> tuple[str, dict[str, Any], bool,
     for _, name, _, _ in PLAN_OPTIONS:
         if getattr(args, name) is not None:
             options[name] = getattr(args, name)
+    if args.inflate_by_vehicle:
+        options["inflate_by_vehicle"] = True
     smooth = args.smooth
     if smooth is None:
         smooth = config.smooth if config is not None and config.smooth is not None else True
