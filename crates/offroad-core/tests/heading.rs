@@ -307,7 +307,7 @@ fn the_smoother_reports_roll_across_the_ramp() {
     let rolls: Vec<_> = tight.violations.iter().filter(|v| v.kind == ViolationKind::Roll).collect();
     assert!(!rolls.is_empty());
     for v in rolls {
-        assert!((v.value - 30.0).abs() < 1e-9 && v.limit == 20.0, "{v:?}");
+        assert!((v.value - 30.0).abs() < 1e-9 && (v.limit - 20.0).abs() < 1e-12, "{v:?}");
     }
     let loose = smooth(&Vehicle { max_roll_percent: Some(35.0), width_m: 1.0, ..Vehicle::default() });
     assert!(loose.feasible, "{:?}", loose.violations);
