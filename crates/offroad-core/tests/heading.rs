@@ -287,7 +287,9 @@ fn two_threads_keep_the_driving_direction() {
 #[test]
 fn the_smoother_reports_roll_across_the_ramp() {
     use offroad_core::heading::Heading;
-    use offroad_core::smooth::{smooth_path_with_heading, FilterParams, SmoothParams, Smoother, ViolationKind};
+    use offroad_core::smooth::{
+        smooth_path_with_heading, FilterParams, SmoothParams, Smoother, ViolationKind,
+    };
 
     let mut m = ramp(9, 30, 0.3);
     for c in 0..30 {
