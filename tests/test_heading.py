@@ -40,7 +40,7 @@ def test_a_30_percent_ramp_up_and_down_but_not_across():
         m = offroad.evaluate_cells(t, up.cells, vehicle=roll20)
         assert m.max_pitch_up_percent == pytest.approx(30.0, rel=1e-12)
         assert m.max_roll_percent == pytest.approx(0.0, abs=1e-12)
-        if planner in ("optimal", "ta-bvns"):
+        if planner in ("optimal", "bounded", "ta-bvns"):
             continue  # their knight moves (±2, ±1) roll 13.4 %: a switchback can cross
         with pytest.raises(offroad.NoPathError):
             offroad.plan(t, (4, 0), (4, 8), planner, vehicle=roll20)

@@ -12,6 +12,7 @@ import offroad
 import pytest
 from offroad import paper, routes
 from offroad.paper import measure
+from offroad.planning import PAPER_PLANNERS
 
 ROW_FIELDS = {
     "map_size_m",
@@ -72,7 +73,7 @@ def _rows(results, seed):
 
 def test_every_row_on_every_map(results):
     assert [r["planner"] for r in results.rows] == list(paper.ROWS)
-    assert list(paper.ROWS[: len(offroad.PLANNERS) + 1]) == [*offroad.PLANNERS, paper.FILTERED]
+    assert list(paper.ROWS[: len(PAPER_PLANNERS) + 1]) == [*PAPER_PLANNERS, paper.FILTERED]
     assert [(r["seed"], r["planner"]) for r in results.map_rows] == [
         (s, p) for s in (0, 1) for p in paper.ROWS
     ]
@@ -90,7 +91,7 @@ def test_rows_match_a_fresh_plan(results):
     for seed in (0, 1):
         sc = offroad.scenarios.paper(50, seed=seed)
         rows = _rows(results, seed)
-        for p in offroad.PLANNERS:
+        for p in PAPER_PLANNERS:
             res = offroad.plan(sc.terrain, sc.start, sc.goal, planner=p)
             m = offroad.evaluate(sc.terrain, res)
             r = rows[p]

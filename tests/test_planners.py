@@ -11,7 +11,7 @@ import pytest
 
 from tests.helpers import check_path, d4_cost, dijkstra_reference, random_terrain
 
-LONG_MOVES = {"ta-bvns": True, "optimal": True}
+LONG_MOVES = {"ta-bvns": True, "optimal": True, "bounded": True}
 
 
 def _endpoints(terrain, rng):

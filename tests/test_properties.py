@@ -38,7 +38,7 @@ SETTINGS = settings(
     derandomize=True,
     suppress_health_check=[HealthCheck.too_slow],
 )
-LONG_MOVES = {"ta-bvns", "optimal"}
+LONG_MOVES = {"ta-bvns", "optimal", "bounded"}
 
 
 @st.composite

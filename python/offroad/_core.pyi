@@ -40,6 +40,8 @@ class RawPlan(TypedDict):
     search_cost: float
     meeting_cell: tuple[int, int] | None
     search_time_ms: float
+    lower_bound: float | None
+    gap_bound: float | None
     closed_by: npt.NDArray[np.uint8] | None
 
 @type_check_only

@@ -31,9 +31,12 @@ if TYPE_CHECKING:
     from offroad.terrain import Terrain
 
 #: A planner name (for type checkers).
-PlannerName = Literal["astar-2d", "astar-3d", "ta-astar", "ta-bvns", "optimal"]
-#: The planner names, in the order of the paper's tables.
+PlannerName = Literal["astar-2d", "astar-3d", "ta-astar", "ta-bvns", "optimal", "bounded"]
+#: Every planner name: the paper's five, then `bounded`.
 PLANNERS: tuple[PlannerName, ...] = get_args(PlannerName)
+#: The planners of the paper's tables (and `optimal`), in their order: the
+#: ones `offroad paper` reproduces.
+PAPER_PLANNERS: tuple[PlannerName, ...] = PLANNERS[:5]
 
 
 @dataclass(frozen=True)
@@ -57,6 +60,8 @@ class PlanOptions:
     (`Vehicle.required_clearance_m`) to an impassable cell's edge
     (`inflated_mask`), so the route keeps the clearance the smoother checks
     (docs/planners.md); off by default and in the paper scenarios.
+    `suboptimality` is the ε of `planner="bounded"`: its route costs at most
+    (1 + ε) times the optimum, proven (`PlanResult.gap_bound` <= ε).
     """
 
     planner: PlannerName = "ta-bvns"
@@ -76,6 +81,7 @@ class PlanOptions:
     optimal_neighbourhood: int = 24
     parallel: bool = False
     inflate_by_vehicle: bool = False
+    suboptimality: float = 0.05
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -99,7 +105,11 @@ class PlanResult:
     (`forward_nodes` + `backward_nodes`). `closed` is the boolean mask of closed
     cells (`closed_by`: 1 forward, 2 backward, 3 both). `search_cost` is the cost
     the planner's own search accumulated (Euclidean metres for astar-2d, the 3D
-    cost for astar-3d, D4 for the TA planners).
+    cost for astar-3d, D4 for the TA planners). `lower_bound` is a proven
+    lower bound on the optimum J* (J itself for `optimal` and
+    `plan_on_costmap`, the least open g + h for `bounded`, the admissible
+    h(start) for the paper planners; 0 when start == goal) and `gap_bound`
+    = cost_j / lower_bound - 1 the gap it proves (None for a zero bound).
     """
 
     planner: str
@@ -118,6 +128,8 @@ class PlanResult:
     search_cost: float
     meeting_cell: tuple[int, int] | None
     closed_by: np.ndarray | None
+    lower_bound: float | None = None
+    gap_bound: float | None = None
     options: PlanOptions | None = None
     key_cells: np.ndarray | None = None
     smoothed: SmoothedPath | None = None
@@ -269,6 +281,8 @@ def _result(
         search_cost=raw["search_cost"],
         meeting_cell=None if mc is None else (int(mc[0]), int(mc[1])),
         closed_by=raw["closed_by"],
+        lower_bound=raw["lower_bound"],
+        gap_bound=raw["gap_bound"],
         options=opts,
     )
 

@@ -2,10 +2,10 @@
 //! Dijkstra, path validity of every planner, the D9/D10 mechanisms, golden
 //! numbers on a hand-made map, errors and limits.
 
-use offroad_core::cost::MoveCells;
+use offroad_core::cost::{climb_cost, MoveCells};
 use offroad_core::planners::moves::{compile, crossed_cells, move_allowed, EIGHT};
 use offroad_core::planners::{
-    plan, plan_on_costmap, OptimalNeighbourhood, PlanOptions, PlanResult, PlannerKind,
+    plan, plan_on_costmap, MoveMetric, OptimalNeighbourhood, PlanOptions, PlanResult, PlannerKind,
 };
 use offroad_core::search::{best_first, Limits, SearchConfig};
 use offroad_core::{Cell, CellSize, GridShape, OffroadError, TerrainView};
@@ -260,7 +260,18 @@ fn generic_optimal(m: &Map, start: Cell, goal: Cell, neigh: OptimalNeighbourhood
         }
         cost
     };
-    let h = |c: Cell| h_per_m * m.cell.dist_m(c, goal);
+    // The engine's heuristic (optimal.rs `Bound`): the move set's norm at
+    // the least rate plus the net climb at the least k0, same expressions.
+    let metric = MoveMetric::new(&neigh.moves(), m.cell);
+    let k0 = passable().map(|i| m.k0[i]).fold(f64::INFINITY, f64::min);
+    let h = |c: Cell| {
+        let h = h_per_m * metric.dist(c, goal);
+        if k0 > 0.0 {
+            h + climb_cost(k0, m.elev[m.i(goal)] - m.elev[m.i(c)])
+        } else {
+            h
+        }
+    };
     generic_search(m, (start, goal), &neigh.moves(), m.cell, &m.imp, step, h)
 }
 
@@ -549,7 +560,7 @@ fn golden_numbers_on_the_hand_made_map() {
         (PlannerKind::Astar3d, 36, 36, 0, 12, 10.0 + 2f64.sqrt(), 32.898_480),
         (PlannerKind::TaAstar, 23, 23, 0, 12, 10.0 + 2f64.sqrt(), 32.898_480),
         (PlannerKind::TaBvns, 21, 11, 10, 12, 14.307_136, 46.321_496),
-        (PlannerKind::Optimal, 36, 36, 0, 7, 11.236_068, 32.431_111),
+        (PlannerKind::Optimal, 33, 33, 0, 7, 11.236_068, 32.431_111),
     ];
     if std::env::var("OFFROAD_PRINT_GOLDEN").is_ok() {
         for p in ALL {

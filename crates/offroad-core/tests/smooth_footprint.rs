@@ -109,10 +109,10 @@ fn inflating_by_the_footprint_makes_the_smoothed_route_keep_the_clearance() {
         )
     };
     for sm in [Smoother::Bezier, Smoother::G2] {
-        // The grid path hugs the block (a knight move passes its corner
-        // 0.22 m away): reported, not feasible.
+        // The grid path hugs the block (it passes a corner at most 0.5 m
+        // away, the vehicle needs 1 m): reported, not feasible.
         let (raw, hits) = clearance_hits(false, sm);
-        assert!(raw < 0.5 && hits > 0, "{sm:?}: {raw} {hits}");
+        assert!(raw <= 0.5 && hits > 0, "{sm:?}: {raw} {hits}");
         // Inflated: the grid path and its smoothed version keep 1 m.
         let (raw, hits) = clearance_hits(true, sm);
         assert!(raw >= 1.0 && hits == 0, "{sm:?}: {raw} {hits}");

@@ -126,6 +126,7 @@ pub fn plan_options(obj: &Bound<'_, PyAny>) -> PyResult<PlanOptions> {
         optimal_neighbourhood: optimal_neighbourhood(obj)?,
         parallel: param(obj, "parallel")?,
         inflate_by_vehicle: param(obj, "inflate_by_vehicle")?,
+        suboptimality: param(obj, "suboptimality")?,
     })
 }
 

@@ -42,6 +42,8 @@ pub(crate) fn result_dict(py: Python<'_>, r: PlanResult, shape: GridShape) -> Py
     d.set_item("search_cost", r.search_cost)?;
     d.set_item("meeting_cell", r.meeting_cell)?;
     d.set_item("search_time_ms", r.search_time_ms)?;
+    d.set_item("lower_bound", r.lower_bound)?;
+    d.set_item("gap_bound", r.gap_bound)?;
     if r.closed.is_empty() {
         d.set_item("closed_by", py.None())?;
     } else {

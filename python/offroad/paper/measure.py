@@ -54,7 +54,7 @@ from offroad.paper.rows import (
     label,
     path_row,
 )
-from offroad.planning import PLANNERS, PlannerName, PlanResult, plan
+from offroad.planning import PAPER_PLANNERS, PlannerName, PlanResult, plan
 from offroad.scenarios import Scenario
 from offroad.smoothing import SmoothedPath, smooth
 
@@ -132,7 +132,7 @@ class _Job:
 
 
 _JOBS: tuple[_Job, ...] = (
-    *(_Job(p, p, {}) for p in PLANNERS),
+    *(_Job(p, p, {}) for p in PAPER_PLANNERS),
     _Job(FILTERED, "ta-bvns", {}, smoothed=True),
     *(_Job(name, "ta-bvns", o) for name, o in ABLATIONS.items()),
 )

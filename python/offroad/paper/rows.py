@@ -20,7 +20,7 @@ import numpy as np
 from offroad.config import Vehicle
 from offroad.metrics import evaluate
 from offroad.paper.published import FILTERED, LABELS
-from offroad.planning import PLANNERS, PlanResult
+from offroad.planning import PAPER_PLANNERS, PlanResult
 from offroad.scenarios import Scenario
 from offroad.smoothing import SmoothedPath
 
@@ -56,7 +56,7 @@ ABLATIONS: dict[str, dict[str, bool]] = {
 }
 
 #: The rows of Tables 2-4: every planner, then the filtered TA-BVNS-A*.
-TABLE_ROWS: tuple[str, ...] = (*PLANNERS, FILTERED)
+TABLE_ROWS: tuple[str, ...] = (*PAPER_PLANNERS, FILTERED)
 #: Every row measured on each map, in this order.
 ROWS: tuple[str, ...] = (*TABLE_ROWS, *ABLATIONS)
 

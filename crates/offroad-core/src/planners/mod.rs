@@ -1,6 +1,6 @@
 //! The planners of the paper and the exact yardstick, selected by name
 //! (DESIGN "The planners"): `astar-2d`, `astar-3d`, `ta-astar`, `ta-bvns`,
-//! `optimal`; and [`plan_on_costmap`] for a user's own cost raster. This
+//! `optimal`, `bounded`; and [`plan_on_costmap`] for a user's own cost raster. This
 //! module is the facade: [`plan`], [`plan_on_costmap`] and the re-exported
 //! plain data. Underneath, one module per job, none importing this one:
 //!
@@ -33,6 +33,7 @@ use std::time::Instant;
 
 pub use footprint::inflated_mask;
 pub use landmarks::Landmarks;
+pub use optimal::MoveMetric;
 pub use router::Router;
 pub use types::{validate_options, OptimalNeighbourhood, PlanOptions, PlanResult, PlannerKind};
 
@@ -178,14 +179,20 @@ fn search(
     checks::check_endpoints(shape, start, goal, |i| view.impassable[i])?;
     let (min_surface, min_potential) = checks::check_layers(view)?;
     let clock = Instant::now();
+    let mins = (min_surface, min_potential);
+    // The proven lower bound of an exact or bounded search (below: the
+    // paper planners' admissible h(start)).
+    let mut lower_bound = None;
     let searched = if start == goal {
         Searched::trivial(shape, start, opts.record_closed)
     } else {
         match opts.planner {
             PlannerKind::Astar2d => baselines::astar_2d(view, heading, start, goal, opts)?,
             PlannerKind::Astar3d => baselines::astar_3d(view, heading, start, goal, opts)?,
-            PlannerKind::Optimal => {
-                optimal::optimal(view, heading, (start, goal), opts, min_surface, min_potential)?
+            PlannerKind::Optimal | PlannerKind::Bounded => {
+                let (searched, bound) = optimal::optimal(view, heading, (start, goal), opts, mins)?;
+                lower_bound = Some(bound);
+                searched
             }
             PlannerKind::TaAstar => ta::run(view, heading, (start, goal), opts, ta::Mechanisms::NONE)?,
             PlannerKind::TaBvns => ta::run(
@@ -206,7 +213,24 @@ fn search(
     res.terrain_cost = costs.terrain;
     res.risk = costs.risk;
     res.cost_j = costs.j;
+    let bound = match (start == goal, opts.planner, lower_bound) {
+        (true, ..) => 0.0,
+        (false, PlannerKind::Optimal, _) => res.cost_j,
+        (false, _, Some(b)) => b,
+        (false, _, None) => optimal::start_bound(view, (start, goal), opts, mins),
+    };
+    set_gap(&mut res, bound);
     Ok(res)
+}
+
+/// Records a proven lower bound on the optimum and the gap it proves,
+/// `J / bound − 1` (none for a zero bound, as for a zero-cost optimum). The
+/// bound is capped at the re-summed `J` (a rounding below the search's own
+/// sum), so the gap is never negative.
+pub(super) fn set_gap(res: &mut PlanResult, bound: f64) {
+    let bound = bound.min(res.cost_j);
+    res.lower_bound = Some(bound);
+    res.gap_bound = (bound > 0.0).then(|| res.cost_j / bound - 1.0);
 }
 
 /// Exact least-cost path on a user's cost raster with cells of `cell`
@@ -248,5 +272,9 @@ pub fn plan_on_costmap(
             "inflate_by_vehicle is for plan on a terrain; plan_on_costmap has no vehicle: block the cells in cost",
         ));
     }
-    costmap::run(cost, shape, (start, goal), cell, corner_cutting, opts)
+    let mut res = costmap::run(cost, shape, (start, goal), cell, corner_cutting, opts)?;
+    // Exact: the optimum is its own lower bound.
+    let j = res.cost_j;
+    set_gap(&mut res, j);
+    Ok(res)
 }

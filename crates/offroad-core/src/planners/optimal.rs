@@ -9,16 +9,31 @@
 //! move's link, every crossed cell for its length and the start cell's share
 //! on the end cell, plus the climb over the crossed cells (D4, the rule of
 //! [`crate::cost::move_cost`]; a one-cell move is
-//! [`crate::cost::charged_step_cost`] to the bit). The heuristic `(min
-//! surface_cost + risk_weight·min P)·Euclid` is admissible and consistent:
-//! every move costs at least that rate times its length (its charged metres
-//! sum to its length, `sec θ ≥ 1`, the climb is non-negative).
+//! [`crate::cost::charged_step_cost`] to the bit).
+//!
+//! **The heuristic** ([`Bound`]) is `h(v) = r·‖t − v‖ + k0_min·max(0, H(t)
+//! − H(v))` toward the goal `t`: `r = min surface_cost + risk_weight·min P`
+//! over passable cells, `‖·‖` the least length of a path of the move set
+//! ([`MoveMetric`]: octile for 8 moves, the 16-gon of the 5×5 ring for 24,
+//! with the cells' `dx`, `dy`), `k0_min` the least climb penalty of the
+//! passable cells. Admissible: a move's charged metres sum to its length and
+//! every rate is at least `r` (`sec θ ≥ 1`, the roll penalty only adds), so
+//! the rate part of a path is at least `r` times its length, at least `r·‖t
+//! − v‖`; the climb part is `Σ k0(c_i)·max(0, H(c_i) − H(c_{i−1}))` over the
+//! consecutive crossed cells (all passable), at least `k0_min` times the sum
+//! of the positive rises, at least `k0_min·max(0, H(t) − H(v))` (the rises
+//! telescope). Consistent: each part alone satisfies `h(u) ≤ c(u, v) + h(v)`
+//! (the triangle inequality of the norm; `max(0, a − b) ≤ max(0, a − c) +
+//! max(0, c − b)`), so their sum does. The climb term is directed (downhill
+//! is free), so the two-thread search, whose average potentials need `|h_f −
+//! h_b| ≤ h_f(start)`, keeps the rate part alone (`k0_min = 0` with
+//! `parallel`).
 
-use super::exact::{self, Link, MoveTable, Padded, Problem, StepModel, STOP_TEST_EVERY};
-use super::types::{OptimalNeighbourhood, PlanOptions, Searched};
+use super::exact::{self, Link, MoveTable, Node, Padded, Problem, StepModel, STOP_TEST_EVERY};
+use super::types::{OptimalNeighbourhood, PlanOptions, PlannerKind, Searched};
 use crate::cost::{climb_cost, cost_per_m};
 use crate::error::Result;
-use crate::grid::Cell;
+use crate::grid::{Cell, CellSize, GridShape};
 use crate::heading::Heading;
 use crate::terrain::TerrainView;
 
@@ -32,6 +47,148 @@ fn rate_part<X>(link: &Link, at: &impl Fn(u8) -> (f64, X)) -> f64 {
         cost += at(link.cells[i]).0 * link.charged[i];
     }
     cost
+}
+
+/// The least length of a path of moves of a symmetric move set (closed under
+/// `dr → −dr` and `dc → −dc`) between two cells: the norm whose unit ball is
+/// the convex hull `K` of the moves' unit vectors. Kept as the normals `n` of
+/// the facets of `K` (`n·p ≤ 1` for every unit move `p`, equality on two):
+/// any such `n` has `n·x ≤` the length of every path of displacement `x`
+/// (each move `v` has `n·v ≤ |v|`), and the largest over the facets is the
+/// norm.
+///
+/// ```
+/// use offroad_core::planners::MoveMetric;
+/// use offroad_core::CellSize;
+/// let eight = MoveMetric::new(&[(-1, 0), (-1, 1), (0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1)], CellSize::square(1.0).unwrap());
+/// // Octile: one diagonal and one straight step.
+/// assert!((eight.dist((0, 0), (2, 1)) - (1.0 + 2f64.sqrt())).abs() < 1e-12);
+/// let knight = MoveMetric::new(&[(-1, 0), (0, 1), (1, 0), (0, -1), (2, 1), (-2, 1), (2, -1), (-2, -1), (1, 2), (-1, 2), (1, -2), (-1, -2)], CellSize::square(1.0).unwrap());
+/// assert!((knight.dist((0, 0), (2, 1)) - 5f64.sqrt()).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone)]
+pub struct MoveMetric {
+    /// Facet normals with non-negative components (enough for `|x|`).
+    normals: Vec<(f64, f64)>,
+    cell: CellSize,
+}
+
+impl MoveMetric {
+    /// The metric of `moves` (closed under sign changes) on cells of `cell` metres.
+    #[must_use]
+    pub fn new(moves: &[(isize, isize)], cell: CellSize) -> Self {
+        let unit: Vec<(f64, f64)> = moves
+            .iter()
+            .map(|&(dr, dc)| {
+                let len = cell.step_m(dr, dc);
+                (dc as f64 * cell.dx / len, dr as f64 * cell.dy / len)
+            })
+            .collect();
+        let mut normals: Vec<(f64, f64)> = Vec::new();
+        for (i, &(ax, ay)) in unit.iter().enumerate() {
+            for &(bx, by) in &unit[i + 1..] {
+                let det = ax * by - ay * bx;
+                if det.abs() < 1e-12 {
+                    continue;
+                }
+                let n = ((by - ay) / det, (ax - bx) / det);
+                let facet = unit.iter().all(|&(px, py)| n.0 * px + n.1 * py <= 1.0 + 1e-12);
+                if facet && n.0 >= -1e-12 && n.1 >= -1e-12 && !normals.contains(&n) {
+                    normals.push((n.0.max(0.0), n.1.max(0.0)));
+                }
+            }
+        }
+        Self { normals, cell }
+    }
+
+    /// The least path length between the centres of `a` and `b`, metres.
+    #[inline]
+    #[must_use]
+    pub fn dist(&self, a: Cell, b: Cell) -> f64 {
+        let x = a.1.abs_diff(b.1) as f64 * self.cell.dx;
+        let y = a.0.abs_diff(b.0) as f64 * self.cell.dy;
+        self.normals.iter().fold(0.0, |m, n| f64::max(m, n.0 * x + n.1 * y))
+    }
+}
+
+/// The admissible, consistent heuristic of `optimal` and `bounded` (module
+/// notes): `r·‖b − a‖` plus, toward the goal, `k0_min·max(0, H(goal) −
+/// H(a))` (from the start, for the backward search, `k0_min·max(0, H(a) −
+/// H(start))`).
+#[derive(Debug, Clone)]
+pub(super) struct Bound<'v> {
+    metric: MoveMetric,
+    per_m: f64,
+    k0: f64,
+    elevation: &'v [f64],
+    shape: GridShape,
+    ends: (Cell, Cell),
+}
+
+impl<'v> Bound<'v> {
+    /// The bound of `opts` on the view from `start` to `goal`; `directed`
+    /// adds the climb term (not for the two-thread search).
+    pub fn new(
+        view: &TerrainView<'v>,
+        ends: (Cell, Cell),
+        opts: &PlanOptions,
+        mins: (f64, f64),
+        directed: bool,
+    ) -> Self {
+        let mut per_m = mins.0 + opts.risk_weight * mins.1;
+        if !per_m.is_finite() {
+            per_m = 0.0;
+        }
+        let k0 = if directed && climbs(view) { min_climb_penalty(view) } else { 0.0 };
+        Self {
+            metric: MoveMetric::new(&opts.optimal_neighbourhood.moves(), view.cell),
+            per_m,
+            k0,
+            elevation: view.elevation,
+            shape: view.shape,
+            ends,
+        }
+    }
+
+    /// The bound on the cost from `a` to the goal (`b` = goal), or from the
+    /// start to `a` (`b` = start).
+    #[inline]
+    pub fn between(&self, a: Cell, b: Cell) -> f64 {
+        let h = self.per_m * self.metric.dist(a, b);
+        if self.k0 > 0.0 {
+            let rise = |from: Cell, to: Cell| {
+                self.elevation[self.shape.idx(to)] - self.elevation[self.shape.idx(from)]
+            };
+            let up = if b == self.ends.1 { rise(a, b) } else { rise(b, a) };
+            h + climb_cost(self.k0, up)
+        } else {
+            h
+        }
+    }
+}
+
+/// The least climb penalty `k0` over passable cells (0 when none).
+fn min_climb_penalty(view: &TerrainView<'_>) -> f64 {
+    let k = (0..view.shape.len()).filter(|&i| !view.impassable[i]).map(|i| view.slope_penalty[i]);
+    let k0 = k.fold(f64::INFINITY, f64::min);
+    if k0.is_finite() {
+        k0
+    } else {
+        0.0
+    }
+}
+
+/// The admissible `h(start)` of [`Bound`] over the 24 moves: a lower bound
+/// on the least `J` any planner can reach (every planner's moves are among
+/// them), reported as the `lower_bound` of the paper planners.
+pub(super) fn start_bound(
+    view: &TerrainView<'_>,
+    ends: (Cell, Cell),
+    opts: &PlanOptions,
+    mins: (f64, f64),
+) -> f64 {
+    let opts = PlanOptions { optimal_neighbourhood: OptimalNeighbourhood::TwentyFour, ..opts.clone() };
+    Bound::new(view, ends, &opts, mins, true).between(ends.0, ends.1)
 }
 
 /// `optimal`'s D4 step with the climb term: `(H, k0)` in every node; the
@@ -116,29 +273,52 @@ impl StepModel for Steered {
     }
 }
 
-/// `optimal` from `start` to `goal` (with the vehicle's heading limits and
-/// roll penalty when `heading` is given); `min_surface` and `min_potential`
-/// are the least layer values over passable cells (the heuristic's slopes:
-/// the roll penalty only adds, and a refused move only removes an edge, so
-/// the heuristic stays consistent).
+/// `optimal` (or `bounded`, with `opts.suboptimality`, when `opts.planner`
+/// is [`PlannerKind::Bounded`]) from `start` to `goal` (with the vehicle's
+/// heading limits and roll penalty when `heading` is given); `mins` are the
+/// least surface cost and potential over passable cells (the heuristic's
+/// slopes: the roll penalty only adds, and a refused move only removes an
+/// edge, so the heuristic stays consistent). Returns the search and its
+/// proven lower bound on the optimum (the optimum itself for `optimal`).
 ///
 /// # Errors
 /// `Timeout` when a limit is hit first; `TooLarge` for a raster beyond `u32` indices.
 pub(super) fn optimal(
     view: &TerrainView<'_>,
     heading: Option<&Heading<'_>>,
-    (start, goal): (Cell, Cell),
+    ends: (Cell, Cell),
     opts: &PlanOptions,
-    min_surface: f64,
-    min_potential: f64,
-) -> Result<Searched> {
-    let mut h_per_m = min_surface + opts.risk_weight * min_potential;
-    if !h_per_m.is_finite() {
-        h_per_m = 0.0;
-    }
+    mins: (f64, f64),
+) -> Result<(Searched, f64)> {
+    let eps = (opts.planner == PlannerKind::Bounded).then_some(opts.suboptimality);
+    // The two-thread search (only for `optimal` with `parallel`) needs a
+    // symmetric bound; the one-thread searches take the directed one.
+    let bound = Bound::new(view, ends, opts, mins, eps.is_some() || !opts.parallel);
     match opts.optimal_neighbourhood {
-        OptimalNeighbourhood::TwentyFour => optimal_n::<24>(view, heading, (start, goal), opts, h_per_m),
-        OptimalNeighbourhood::Eight => optimal_n::<8>(view, heading, (start, goal), opts, h_per_m),
+        OptimalNeighbourhood::TwentyFour => optimal_n::<24>(view, heading, ends, opts, (&bound, eps)),
+        OptimalNeighbourhood::Eight => optimal_n::<8>(view, heading, ends, opts, (&bound, eps)),
+    }
+}
+
+/// The exact search of `problem`, or the bounded one with suboptimality `eps`.
+fn run<const N: usize, M, H, S>(
+    problem: &Problem<N, M, H, S>,
+    build: impl FnOnce() -> (Vec<Node<M::X>>, f64),
+    eps: Option<f64>,
+) -> Result<(Searched, f64)>
+where
+    M: StepModel + Sync,
+    M::X: Send + Sync,
+    H: Fn(Cell, Cell) -> f64 + Sync,
+    S: Fn(f64) -> f64 + Sync,
+{
+    match eps {
+        None => {
+            let searched = exact::search(problem, build)?;
+            let cost = searched.cost;
+            Ok((searched, cost))
+        }
+        Some(eps) => exact::bounded::search(problem, build(), eps),
     }
 }
 
@@ -148,8 +328,8 @@ fn optimal_n<const N: usize>(
     heading: Option<&Heading<'_>>,
     (start, goal): (Cell, Cell),
     opts: &PlanOptions,
-    h_per_m: f64,
-) -> Result<Searched> {
+    (bound, eps): (&Bound<'_>, Option<f64>),
+) -> Result<(Searched, f64)> {
     let rw = opts.risk_weight;
     let cell = view.cell;
     let grid = Padded::new(view.shape, if N == 24 { 2 } else { 1 })?;
@@ -163,11 +343,11 @@ fn optimal_n<const N: usize>(
     };
     // The heuristic to the goal, and to the start for the backward half of
     // the two-thread search.
-    let heuristic = |a: Cell, b: Cell| h_per_m * cell.dist_m(a, b);
+    let heuristic = |a: Cell, b: Cell| bound.between(a, b);
     // The queue's window: the longest move's surface step plus its change of
     // h (climbs, rarer and unbounded here, wrap around the queue).
     let max_d = moves.max_dist();
-    let span = |max_w: f64| max_d * (max_w + h_per_m);
+    let span = |max_w: f64| max_d * (max_w + bound.per_m);
     // Floating-point rounding can make a consistent heuristic very slightly
     // inconsistent; the engine re-opens, so the result stays exact (it never
     // happens in exact arithmetic and is counted in `reopenings`).
@@ -187,18 +367,22 @@ fn optimal_n<const N: usize>(
             stop_test_every: STOP_TEST_EVERY,
         };
         let border = Steer { h: 0.0, k0: 0.0, east: 0.0, north: 0.0, bad: 0 };
-        return exact::search(&problem, || {
-            grid.nodes(border, |i| {
-                let bad = if h.limits.limits_on() {
-                    (0..N).fold(0u32, |m, k| m | u32::from(!h.allows(i, headings[k])) << k)
-                } else {
-                    0
-                };
-                let (east, north) = (h.gradient.east[i], h.gradient.north[i]);
-                let x = Steer { h: view.elevation[i], k0: view.slope_penalty[i], east, north, bad };
-                (factor(i), x)
-            })
-        });
+        return run(
+            &problem,
+            || {
+                grid.nodes(border, |i| {
+                    let bad = if h.limits.limits_on() {
+                        (0..N).fold(0u32, |m, k| m | u32::from(!h.allows(i, headings[k])) << k)
+                    } else {
+                        0
+                    };
+                    let (east, north) = (h.gradient.east[i], h.gradient.north[i]);
+                    let x = Steer { h: view.elevation[i], k0: view.slope_penalty[i], east, north, bad };
+                    (factor(i), x)
+                })
+            },
+            eps,
+        );
     }
     if climbs(view) {
         let problem = Problem {
@@ -214,9 +398,11 @@ fn optimal_n<const N: usize>(
             parallel: opts.parallel,
             stop_test_every: STOP_TEST_EVERY,
         };
-        exact::search(&problem, || {
-            grid.nodes([0.0; 2], |i| (factor(i), [view.elevation[i], view.slope_penalty[i]]))
-        })
+        run(
+            &problem,
+            || grid.nodes([0.0; 2], |i| (factor(i), [view.elevation[i], view.slope_penalty[i]])),
+            eps,
+        )
     } else {
         let problem = Problem {
             grid,
@@ -231,7 +417,7 @@ fn optimal_n<const N: usize>(
             parallel: opts.parallel,
             stop_test_every: STOP_TEST_EVERY,
         };
-        exact::search(&problem, || grid.nodes((), |i| (factor(i), ())))
+        run(&problem, || grid.nodes((), |i| (factor(i), ())), eps)
     }
 }
 

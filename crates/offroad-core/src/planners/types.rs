@@ -25,11 +25,15 @@ pub enum PlannerKind {
     TaBvns,
     /// Exact least-cost path of `J` (D4 + optional risk term).
     Optimal,
+    /// Bounded-suboptimal search on `optimal`'s moves and costs: `J ≤
+    /// (1 + suboptimality)·J*`, with a proven lower bound on `J*`.
+    Bounded,
 }
 
 impl PlannerKind {
     /// Every planner name, in table order.
-    pub const NAMES: [&'static str; 5] = ["astar-2d", "astar-3d", "ta-astar", "ta-bvns", "optimal"];
+    pub const NAMES: [&'static str; 6] =
+        ["astar-2d", "astar-3d", "ta-astar", "ta-bvns", "optimal", "bounded"];
 
     /// Parses a planner name.
     ///
@@ -42,6 +46,7 @@ impl PlannerKind {
             "ta-astar" => Ok(Self::TaAstar),
             "ta-bvns" => Ok(Self::TaBvns),
             "optimal" => Ok(Self::Optimal),
+            "bounded" => Ok(Self::Bounded),
             _ => Err(OffroadError::UnknownName {
                 kind: "planner",
                 name: name.to_string(),
@@ -58,6 +63,7 @@ impl PlannerKind {
             Self::TaAstar => "ta-astar",
             Self::TaBvns => "ta-bvns",
             Self::Optimal => "optimal",
+            Self::Bounded => "bounded",
         }
     }
 }
@@ -161,6 +167,9 @@ pub struct PlanOptions {
     /// ([`super::inflated_mask`]), so the path keeps the clearance the
     /// smoother checks. Off by default (and in the paper scenarios).
     pub inflate_by_vehicle: bool,
+    /// `bounded`: the suboptimality ε of its guarantee `J ≤ (1 + ε)·J*`
+    /// (0 gives the optimum).
+    pub suboptimality: f64,
 }
 
 impl Default for PlanOptions {
@@ -183,6 +192,7 @@ impl Default for PlanOptions {
             optimal_neighbourhood: OptimalNeighbourhood::TwentyFour,
             parallel: false,
             inflate_by_vehicle: false,
+            suboptimality: 0.05,
         }
     }
 }
@@ -198,7 +208,7 @@ impl PlanOptions {
 ///
 /// # Errors
 /// [`OffroadError::InvalidParameter`]: a negative or non-finite weight,
-/// `G` or safety distance, `max_time_ms <= 0`, `max_expansions = 0`.
+/// `G`, safety distance or suboptimality, `max_time_ms <= 0`, `max_expansions = 0`.
 pub fn validate_options(opts: &PlanOptions) -> Result<()> {
     for (name, v) in [
         ("alpha", opts.alpha),
@@ -208,6 +218,7 @@ pub fn validate_options(opts: &PlanOptions) -> Result<()> {
         ("safety_distance_m", opts.safety_distance_m),
         ("risk_weight", opts.risk_weight),
         ("g_balance", opts.g_balance.unwrap_or(0.0)),
+        ("suboptimality", opts.suboptimality),
     ] {
         if !(v.is_finite() && v >= 0.0) {
             return Err(bad_param(format!("{name} must be a finite number >= 0, got {v}")));
@@ -312,6 +323,8 @@ impl Searched {
             meeting_cell: self.meeting.map(|m| shape.cell(m)),
             closed: self.closed,
             search_time_ms: clock.elapsed().as_secs_f64() * 1e3,
+            lower_bound: None,
+            gap_bound: None,
         })
     }
 }
@@ -353,4 +366,12 @@ pub struct PlanResult {
     pub closed: Vec<u8>,
     /// Wall time of the search alone, milliseconds.
     pub search_time_ms: f64,
+    /// A proven lower bound on `J*`, the least `J` over the 24 moves of
+    /// `optimal` (over its own move set for `optimal` itself): `J` for
+    /// `optimal`, the final least `g + h` over the open cells for `bounded`,
+    /// the admissible `h(start)` for the paper planners.
+    pub lower_bound: Option<f64>,
+    /// `cost_j / lower_bound − 1` (0 for `optimal`, at most the suboptimality
+    /// for `bounded`); `None` without a bound or with a zero bound.
+    pub gap_bound: Option<f64>,
 }

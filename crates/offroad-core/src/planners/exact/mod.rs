@@ -39,6 +39,7 @@
 //! cost (to the bit) and the counters are those of the generic search
 //! (`tests/planners.rs` checks it).
 
+pub(super) mod bounded;
 mod graph;
 mod one_thread;
 mod relax;

@@ -12,8 +12,8 @@ use crate::planners::types::Searched;
 use crate::search::Limiter;
 
 /// Labels inside the nodes.
-struct InNodes<X> {
-    nodes: Vec<Node<X>>,
+pub(super) struct InNodes<X> {
+    pub nodes: Vec<Node<X>>,
 }
 
 impl<X: Copy> Labels<X> for InNodes<X> {
