@@ -12,7 +12,7 @@
 //! inflation (`planners/footprint.rs`) all measure with these functions.
 //! Cells off the map are not obstacles.
 
-use crate::geom::{point_segment_distance, Point};
+use crate::geom::{point_segment_distance, v_range, Point};
 use crate::grid::Cell;
 use crate::terrain::TerrainView;
 
@@ -89,21 +89,6 @@ impl Square {
     }
 }
 
-/// The `y` range of the segment `a → b` over `x ∈ [lo, hi]`, if it has one.
-fn y_range(a: Point, b: Point, lo: f64, hi: f64) -> Option<(f64, f64)> {
-    let (lo, hi) = (lo.max(a.0.min(b.0)), hi.min(a.0.max(b.0)));
-    if lo > hi {
-        return None;
-    }
-    let dx = b.0 - a.0;
-    if dx.abs() < 1e-12 {
-        return Some((a.1.min(b.1), a.1.max(b.1)));
-    }
-    let y_at = |x: f64| a.1 + (x - a.0) / dx * (b.1 - a.1);
-    let (y1, y2) = (y_at(lo), y_at(hi));
-    Some((y1.min(y2), y1.max(y2)))
-}
-
 /// The least distance from the segment `a → b` to an impassable square
 /// among the cells of the map whose squares can lie within `radius_m` of it
 /// (a band around the segment, column by column); `f64::INFINITY` when there
@@ -122,7 +107,7 @@ fn band_min(view: &TerrainView<'_>, a: Point, b: Point, radius_m: f64, stop_belo
     }
     for c in c_first as usize..=c_last as usize {
         let (x0, x1) = (c as f64 * dx, (c + 1) as f64 * dx);
-        let Some((ylo, yhi)) = y_range(a, b, x0 - radius_m, x1 + radius_m) else { continue };
+        let Some((ylo, yhi)) = v_range(a, b, x0 - radius_m, x1 + radius_m) else { continue };
         // Cell row r spans y ∈ [−(r+1)·dy, −r·dy].
         let r_first = (-(yhi + radius_m) / dy).floor().max(0.0);
         let r_last = (-(ylo - radius_m) / dy).floor().min(rows - 1.0);

@@ -84,8 +84,9 @@ fn to_units(view: &TerrainView<'_>, p: Point) -> (f64, f64) {
     (p.0 / view.cell.dx, -p.1 / view.cell.dy)
 }
 
-/// The `v` range of the segment `a → b` (cell units) restricted to `u ∈ [lo, hi]`.
-fn v_range(a: (f64, f64), b: (f64, f64), lo: f64, hi: f64) -> Option<(f64, f64)> {
+/// The `v` range of the segment `a → b` restricted to `u ∈ [lo, hi]` (any
+/// axis pair: cell units here, metres in [`crate::clearance`]), if it has one.
+pub(crate) fn v_range(a: (f64, f64), b: (f64, f64), lo: f64, hi: f64) -> Option<(f64, f64)> {
     let (umin, umax) = (a.0.min(b.0), a.0.max(b.0));
     let (lo, hi) = (lo.max(umin), hi.min(umax));
     if lo > hi {
