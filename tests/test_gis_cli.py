@@ -86,7 +86,7 @@ def test_route_through_via_points_on_a_projected_geotiff(gis: Path, tmp_path: Pa
     assert p.returncode == 0, p.stderr
     doc = loads(p.stdout)
     jsonschema.validate(doc, routes.schema("plan"))
-    assert doc["schema_version"] == "2.1" and doc["crs"] == "EPSG:32614"
+    assert doc["schema_version"] == "2.2" and doc["crs"] == "EPSG:32614"
     assert doc["waypoints"] == [[5, 5], [8, 40], [50, 40], [55, 75]]
     legs = doc["legs"]
     assert [(leg["from"], leg["to"]) for leg in legs] == [

@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 
 #: Version of the JSON documents (`plan` and `paper --json`); bumped on any change
 #: that could break a reader.
-SCHEMA_VERSION = "2.1"
+SCHEMA_VERSION = "2.2"
 
 
 def schema(name: str) -> dict[str, Any]:
@@ -238,6 +238,8 @@ def plan_document(
         "search_nodes": int(result.search_nodes),
         "forward_nodes": int(result.forward_nodes),
         "backward_nodes": int(result.backward_nodes),
+        "lower_bound": None if result.lower_bound is None else _finite(result.lower_bound),
+        "gap_bound": None if result.gap_bound is None else _finite(result.gap_bound),
         "times_ms": {k: float(v) for k, v in result.times_ms.items()},
         "metrics": {k: _finite(v) for k, v in metrics.as_dict().items()},
         "feasible": bool(smoothed.feasible) if smoothed is not None else None,
