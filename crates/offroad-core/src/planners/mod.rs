@@ -25,6 +25,7 @@ mod landmarks;
 pub mod moves;
 mod optimal;
 mod router;
+mod router_graph;
 mod router_io;
 mod ta;
 mod types;

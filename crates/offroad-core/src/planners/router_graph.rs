@@ -1,0 +1,167 @@
+//! The kept graph of a [`super::router::Router`]: owned copies of the
+//! layers, the searched mask, and `optimal`'s padded nodes and step model
+//! behind one object-safe [`Engine`] (whatever the move count and model).
+
+use super::exact::{Graph, MoveTable, Padded, StepModel};
+use super::optimal::{climbs, Climbing, Level, Steer, Steered};
+use super::types::{OptimalNeighbourhood, PlanOptions, Searched};
+use super::{checks, footprint};
+use crate::cost::cost_per_m;
+use crate::error::Result;
+use crate::grid::{Cell, CellSize, GridShape};
+use crate::heading::{Gradient, Heading};
+use crate::params::Vehicle;
+use crate::search::Limits;
+use crate::terrain::TerrainView;
+
+/// The searches a router runs on its kept graph, whatever its move count
+/// and step model.
+pub(super) trait Engine: Send + Sync + std::panic::RefUnwindSafe {
+    fn flood(&self, root: Cell, backward: bool) -> Vec<f64>;
+    fn astar(
+        &self,
+        ends: (Cell, Cell),
+        h: &dyn Fn(usize) -> f64,
+        limits: Limits,
+        record: bool,
+    ) -> Result<Searched>;
+    fn block(&mut self, o: usize);
+    fn grid(&self) -> Padded;
+}
+
+impl<const N: usize, M> Engine for Graph<N, M>
+where
+    M: StepModel + Send + Sync + std::panic::RefUnwindSafe,
+    M::X: Send + Sync + std::panic::RefUnwindSafe,
+{
+    fn flood(&self, root: Cell, backward: bool) -> Vec<f64> {
+        Graph::flood(self, root, backward)
+    }
+    fn astar(
+        &self,
+        ends: (Cell, Cell),
+        h: &dyn Fn(usize) -> f64,
+        limits: Limits,
+        record: bool,
+    ) -> Result<Searched> {
+        Graph::astar(self, ends, h, limits, record)
+    }
+    fn block(&mut self, o: usize) {
+        Graph::block(self, o);
+    }
+    fn grid(&self) -> Padded {
+        Graph::grid(self)
+    }
+}
+
+/// Owned copies of the layers a router reads (the view of its queries).
+#[derive(Debug, Clone)]
+pub(super) struct OwnedLayers {
+    pub shape: GridShape,
+    pub cell: CellSize,
+    pub elevation: Vec<f64>,
+    pub theta: Vec<f64>,
+    pub impassable: Vec<bool>,
+    pub surface_cost: Vec<f64>,
+    pub slope_penalty: Vec<f64>,
+    pub potential: Vec<f64>,
+    pub gradient: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+impl OwnedLayers {
+    pub(super) fn of(view: &TerrainView<'_>, gradient: Option<Gradient<'_>>) -> Self {
+        Self {
+            shape: view.shape,
+            cell: view.cell,
+            elevation: view.elevation.to_vec(),
+            theta: view.theta.to_vec(),
+            impassable: view.impassable.to_vec(),
+            surface_cost: view.surface_cost.to_vec(),
+            slope_penalty: view.slope_penalty.to_vec(),
+            potential: view.potential.to_vec(),
+            gradient: gradient.map(|g| (g.east.to_vec(), g.north.to_vec())),
+        }
+    }
+
+    pub fn view(&self) -> TerrainView<'_> {
+        TerrainView {
+            shape: self.shape,
+            cell: self.cell,
+            elevation: &self.elevation,
+            theta: &self.theta,
+            impassable: &self.impassable,
+            surface_cost: &self.surface_cost,
+            slope_penalty: &self.slope_penalty,
+            potential: &self.potential,
+        }
+    }
+}
+
+/// The mask the graph blocks: the impassable layer, inflated with `inflate_by_vehicle`.
+pub(super) fn mask_of(view: &TerrainView<'_>, opts: &PlanOptions, vehicle: &Vehicle) -> Vec<bool> {
+    if opts.inflate_by_vehicle {
+        footprint::inflated_mask(view, vehicle.required_clearance_m())
+    } else {
+        view.impassable.to_vec()
+    }
+}
+
+/// The searched mask, the kept graph and `optimal`'s rate slope of the layers.
+pub(super) fn graph_of(
+    layers: &OwnedLayers,
+    opts: &PlanOptions,
+    vehicle: &Vehicle,
+) -> Result<(Vec<bool>, Box<dyn Engine>, f64)> {
+    let view = layers.view();
+    let (min_surface, min_potential) = checks::check_layers(&view)?;
+    let h = min_surface + opts.risk_weight * min_potential;
+    let mask = mask_of(&view, opts, vehicle);
+    let limits = vehicle.heading_limits();
+    let heading =
+        layers.gradient.as_ref().map(|(east, north)| Heading { gradient: Gradient { east, north }, limits });
+    let masked = TerrainView { impassable: &mask, ..view };
+    let engine = match opts.optimal_neighbourhood {
+        OptimalNeighbourhood::TwentyFour => engine::<24>(&masked, heading.as_ref(), opts)?,
+        OptimalNeighbourhood::Eight => engine::<8>(&masked, heading.as_ref(), opts)?,
+    };
+    Ok((mask, engine, if h.is_finite() { h } else { 0.0 }))
+}
+
+/// The kept graph of `optimal` over `N` moves: the nodes and step model of
+/// `optimal_n` (same factors, same heading masks, same model choice).
+fn engine<const N: usize>(
+    view: &TerrainView<'_>,
+    heading: Option<&Heading<'_>>,
+    opts: &PlanOptions,
+) -> Result<Box<dyn Engine>> {
+    let rw = opts.risk_weight;
+    let grid = Padded::new(view.shape, if N == 24 { 2 } else { 1 })?;
+    let moves = MoveTable::<N>::new(&opts.optimal_neighbourhood.moves(), grid.width, view.cell, false);
+    let factor = |i: usize| {
+        if view.impassable[i] {
+            f64::INFINITY
+        } else {
+            cost_per_m(view, i) + rw * view.potential[i]
+        }
+    };
+    if let Some(h) = heading {
+        let headings: [(f64, f64); N] = std::array::from_fn(|k| moves.link[k].u);
+        let border = Steer { h: 0.0, k0: 0.0, east: 0.0, north: 0.0, bad: 0 };
+        let nodes = grid.nodes(border, |i| {
+            let bad = if h.limits.limits_on() {
+                (0..N).fold(0u32, |m, k| m | u32::from(!h.allows(i, headings[k])) << k)
+            } else {
+                0
+            };
+            let (east, north) = (h.gradient.east[i], h.gradient.north[i]);
+            (factor(i), Steer { h: view.elevation[i], k0: view.slope_penalty[i], east, north, bad })
+        });
+        return Ok(Box::new(Graph::new(grid, moves, Steered { penalty: h.limits.roll_penalty }, nodes)));
+    }
+    if climbs(view) {
+        let nodes = grid.nodes([0.0; 2], |i| (factor(i), [view.elevation[i], view.slope_penalty[i]]));
+        Ok(Box::new(Graph::new(grid, moves, Climbing, nodes)))
+    } else {
+        Ok(Box::new(Graph::new(grid, moves, Level, grid.nodes((), |i| (factor(i), ())))))
+    }
+}
