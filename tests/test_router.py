@@ -204,8 +204,6 @@ def test_router_refuses_other_planners_and_graph_options():
     t = _terrain(3)
     router = offroad.Router(t, landmarks=2)
     s, g = _pairs(t, np.random.default_rng(0), 1)[0]
-    with pytest.raises(offroad.InvalidParameterError, match="bounded"):
-        router.plan(s, g, planner="bounded")
     with pytest.raises(offroad.InvalidParameterError, match="optimal"):
         router.plan(s, g, planner="ta-bvns")
     with pytest.raises(offroad.InvalidParameterError, match="graph options"):
@@ -249,3 +247,19 @@ def test_cli_router_cache_round_trip(tmp_path, capsys):
     assert "does not match" in capsys.readouterr().err
     # A router answers optimal only.
     assert cli.main([*base, "--planner", "ta-bvns"]) == 2
+
+
+def test_bounded_on_a_router_proves_its_gap():
+    t = _terrain(41, rows=30, cols=30, obstacle_fraction=0.1)
+    router = offroad.Router(t, landmarks=4)
+    for s, g in _pairs(t, np.random.default_rng(2), 8):
+        if not _reachable(router, s, g):
+            continue
+        exact = router.plan(s, g)
+        assert exact.gap_bound == 0.0 and exact.lower_bound == exact.cost_j
+        for eps in (0.0, 0.05, 0.5):
+            r = router.plan(s, g, planner="bounded", suboptimality=eps)
+            assert r.planner == "bounded"
+            assert r.cost_j <= (1 + eps) * exact.cost_j * (1 + 1e-12)
+            assert r.lower_bound <= exact.cost_j * (1 + 1e-12)
+            assert r.gap_bound <= eps + 1e-9

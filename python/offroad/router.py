@@ -169,15 +169,11 @@ class Router:
     ) -> PlanOptions:
         if planner is None:
             planner = base.planner if base is not None else "optimal"
-        if planner == "bounded":
+        if planner not in ("optimal", "bounded"):
             raise InvalidParameterError(
-                "planner='bounded' is not available on a Router yet; use planner='optimal' (exact)"
+                f"a Router answers planner='optimal' or 'bounded' queries, not {planner!r}"
             )
-        if planner != "optimal":
-            raise InvalidParameterError(
-                f"a Router answers planner='optimal' queries, not {planner!r}"
-            )
-        return options_from("optimal", self._vehicle, options, base=base or self._options)
+        return options_from(planner, self._vehicle, options, base=base or self._options)
 
     def _wrap(self, raw: Any, opts: PlanOptions) -> PlanResult:
         cells = raw["cells"]
@@ -200,7 +196,9 @@ class Router:
         """The exact `optimal` route from `start` to `goal` ((row, col) cells), as
         `offroad.plan(terrain, start, goal, "optimal", options=..., smooth=...,
         **overrides)` gives it (`options`: a `PlanOptions` replacing the router's
-        query defaults; its graph fields must be the router's)."""
+        query defaults; its graph fields must be the router's). With
+        `planner="bounded"`, the bounded search with the landmark bound: `J <= (1 +
+        suboptimality)·J*`, proven by `lower_bound` / `gap_bound`."""
         opts = self._query_options(planner, overrides, options)
         result = self._wrap(self._core.plan(_cell("start", start), _cell("goal", goal), opts), opts)
         if smooth:

@@ -220,3 +220,28 @@ fn save_and_load_round_trip_and_mismatches() {
     assert!(msg(Router::load(&path, &m.view(), None, &o, &vehicle)).contains("magic"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn bounded_on_a_router_keeps_its_guarantee() {
+    for seed in [31u64, 32, 33] {
+        let m = terrain(seed, 40, 44);
+        let o = opts(OptimalNeighbourhood::TwentyFour, false);
+        let vehicle = Vehicle::default();
+        let mut router = Router::new(&m.view(), None, &o, &vehicle, 4).unwrap();
+        router.build(Some(2));
+        for eps in [0.0, 0.05, 0.3] {
+            let b = PlanOptions { planner: PlannerKind::Bounded, suboptimality: eps, ..o.clone() };
+            for (s, t) in free_cells(&m, &m.blocked, &mut SplitMix64::new(seed), 8) {
+                let Ok(exact) = router.plan(s, t, &o) else { continue };
+                let r = router.plan(s, t, &b).unwrap();
+                let star = exact.cost_j;
+                assert!(r.cost_j <= (1.0 + eps) * star * (1.0 + 1e-12), "{} vs {star}", r.cost_j);
+                let lb = r.lower_bound.unwrap();
+                assert!(lb <= star * (1.0 + 1e-12), "{lb} vs {star}");
+                assert!(r.gap_bound.is_none_or(|g| g <= eps + 1e-9), "{:?}", r.gap_bound);
+                assert!(r.search_nodes <= exact.search_nodes + 1);
+                assert_eq!(exact.gap_bound.unwrap_or(0.0), 0.0);
+            }
+        }
+    }
+}

@@ -20,7 +20,7 @@ use super::landmarks::{Landmarks, SEED_TRIES};
 use super::router_graph::{graph_of, mask_of, Engine, OwnedLayers};
 use super::router_io::layers_fingerprint;
 use super::types::{validate_options, PlanOptions, PlanResult, PlannerKind, Searched};
-use super::{checks, footprint};
+use super::{checks, footprint, set_gap};
 use crate::cost::path_costs_heading;
 use crate::error::{bad_param, invalid, Result};
 use crate::grid::Cell;
@@ -142,7 +142,9 @@ impl Router {
     }
 
     /// The exact query of `optimal` from `start` to `goal` with the landmark
-    /// bound. `opts` must be an `optimal` query with the router's graph
+    /// bound, or with `planner = bounded` the bounded search of
+    /// `exact::bounded` with it (`J ≤ (1 + suboptimality)·J*`, its proven
+    /// lower bound in `lower_bound`). `opts` must have the router's graph
     /// options; its limits and `record_closed` apply.
     ///
     /// # Errors
@@ -160,8 +162,9 @@ impl Router {
             return Err(invalid("an endpoint is blocked by the inflated mask"));
         }
         let clock = Instant::now();
-        let searched = if start == goal {
-            Searched::trivial(shape, start, opts.record_closed)
+        let eps = (opts.planner == PlannerKind::Bounded).then_some(opts.suboptimality);
+        let (searched, bound) = if start == goal {
+            (Searched::trivial(shape, start, opts.record_closed), Some(0.0))
         } else {
             let grid = self.engine.grid();
             let bounds = self.marks.goal(t);
@@ -179,7 +182,7 @@ impl Router {
                 memo[p].set(v);
                 v
             };
-            self.engine.astar((start, goal), &h, opts.limits(), opts.record_closed)?
+            self.engine.astar((start, goal), &h, (opts.limits(), eps), opts.record_closed)?
         };
         let mut res = searched.into_result(shape, start, goal, clock)?;
         let limits = self.vehicle.heading_limits();
@@ -190,6 +193,9 @@ impl Router {
             .map(|(east, north)| Heading { gradient: Gradient { east, north }, limits });
         let costs = path_costs_heading(&view, heading.as_ref(), &res.cells, opts.risk_weight);
         (res.terrain_cost, res.risk, res.cost_j) = (costs.terrain, costs.risk, costs.j);
+        // optimal proves its own J; bounded the least open f when it stopped.
+        let bound = bound.unwrap_or(res.cost_j);
+        set_gap(&mut res, bound);
         Ok(res)
     }
 
@@ -270,9 +276,9 @@ impl Router {
     /// Refuses a query another graph would answer.
     fn check_query(&self, opts: &PlanOptions) -> Result<()> {
         validate_options(opts)?;
-        if opts.planner != PlannerKind::Optimal {
+        if !matches!(opts.planner, PlannerKind::Optimal | PlannerKind::Bounded) {
             return Err(bad_param(format!(
-                "a Router answers planner=\"optimal\" queries, not {:?}",
+                "a Router answers planner=\"optimal\" or \"bounded\" queries, not {:?}",
                 opts.planner
             )));
         }

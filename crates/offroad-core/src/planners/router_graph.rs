@@ -22,9 +22,9 @@ pub(super) trait Engine: Send + Sync + std::panic::RefUnwindSafe {
         &self,
         ends: (Cell, Cell),
         h: &dyn Fn(usize) -> f64,
-        limits: Limits,
+        stop: (Limits, Option<f64>),
         record: bool,
-    ) -> Result<Searched>;
+    ) -> Result<(Searched, Option<f64>)>;
     fn block(&mut self, o: usize);
     fn grid(&self) -> Padded;
 }
@@ -41,10 +41,10 @@ where
         &self,
         ends: (Cell, Cell),
         h: &dyn Fn(usize) -> f64,
-        limits: Limits,
+        stop: (Limits, Option<f64>),
         record: bool,
-    ) -> Result<Searched> {
-        Graph::astar(self, ends, h, limits, record)
+    ) -> Result<(Searched, Option<f64>)> {
+        Graph::astar(self, ends, h, stop, record)
     }
     fn block(&mut self, o: usize) {
         Graph::block(self, o);

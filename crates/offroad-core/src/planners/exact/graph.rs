@@ -11,6 +11,7 @@
 //!   admissible heuristic of the cell (re-openings keep it exact when the
 //!   heuristic is only nearly consistent).
 
+use super::bounded;
 use super::relax::{Labels, Wavefront};
 use super::two_threads::reversed;
 use super::{walk_back, MoveTable, Node, Padded, StepModel};
@@ -96,7 +97,9 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
 
     /// A* from `start` to `goal` with priority `g + h(padded index)` (`h`
     /// admissible, 0 at the goal), the labels of its own; the limits as the
-    /// one-thread search.
+    /// one-thread search. With `eps`, the bounded search of `bounded` (stops
+    /// once the goal's label is within `1 + eps` of the least open `f`) and
+    /// its proven lower bound.
     ///
     /// # Errors
     /// [`crate::OffroadError::Timeout`] when a limit is hit first.
@@ -104,32 +107,38 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
         &self,
         (start, goal): (Cell, Cell),
         h: impl Fn(usize) -> f64,
-        limits: Limits,
+        (limits, eps): (Limits, Option<f64>),
         record_closed: bool,
-    ) -> Result<Searched> {
+    ) -> Result<(Searched, Option<f64>)> {
         let grid = self.grid;
         let (s, t) = (grid.idx(start), grid.idx(goal));
         let key = |g: f64, c: Cell| g + h(grid.idx(c));
         let labels = Split { nodes: &self.nodes, g: vec![f64::INFINITY; grid.len()] };
         let mut front = Wavefront::new(grid, (&self.moves, &self.model), labels, key, self.span(1.0), s);
-        let limiter = Limiter::new(limits);
-        let mut next_check = 0;
-        let found = loop {
-            let closed = front.counters.closed;
-            if closed >= next_check {
-                limiter.check(closed)?;
-                next_check = limiter.next_check(closed);
-            }
-            let Some((i, gi)) = front.pop() else { break false };
-            front.close(i, gi);
-            if i == t {
-                break true;
-            }
-            front.expand(i, gi);
+        let (found, bound) = if let Some(eps) = eps {
+            let stop = bounded::run(&mut front, t, eps, limits)?;
+            (stop.found, Some(stop.lower_bound))
+        } else {
+            let limiter = Limiter::new(limits);
+            let mut next_check = 0;
+            let found = loop {
+                let closed = front.counters.closed;
+                if closed >= next_check {
+                    limiter.check(closed)?;
+                    next_check = limiter.next_check(closed);
+                }
+                let Some((i, gi)) = front.pop() else { break false };
+                front.close(i, gi);
+                if i == t {
+                    break true;
+                }
+                front.expand(i, gi);
+            };
+            (found, None)
         };
         let g = &front.labels.g;
         let path = found.then(|| walk_back(&front.parent, &self.moves, t));
-        Ok(Searched {
+        let searched = Searched {
             path: path.map(|p| p.into_iter().map(|q| grid.unpad_index(q)).collect()),
             forward: front.counters,
             backward: Counters::default(),
@@ -138,7 +147,8 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
                 u8::from(g[grid.pad_index(o)].is_sign_negative())
             }),
             cost: if found { g[t].abs() } else { f64::INFINITY },
-        })
+        };
+        Ok((searched, bound))
     }
 
     /// The padded layout.
@@ -187,11 +197,15 @@ mod tests {
     #[test]
     fn astar_and_block() {
         let mut g = column();
-        let out = g.astar(((2, 0), (0, 0)), |_| 0.0, Limits::default(), true).unwrap();
+        let out = g.astar(((2, 0), (0, 0)), |_| 0.0, (Limits::default(), None), true).unwrap().0;
         assert_eq!((out.cost, out.path), (4.0, Some(vec![2, 1, 0])));
         g.block(1);
         assert_eq!(g.flood((2, 0), false), vec![f64::INFINITY, f64::INFINITY, 0.0]);
-        let out = g.astar(((2, 0), (0, 0)), |_| 0.0, Limits::default(), false).unwrap();
+        let out = g.astar(((2, 0), (0, 0)), |_| 0.0, (Limits::default(), None), false).unwrap().0;
         assert_eq!(out.path, None);
+        // Bounded with eps = 0 is exact, and proves its cost.
+        let g = column();
+        let (out, bound) = g.astar(((2, 0), (0, 0)), |_| 0.0, (Limits::default(), Some(0.0)), false).unwrap();
+        assert_eq!((out.cost, bound), (4.0, Some(4.0)));
     }
 }
