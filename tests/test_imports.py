@@ -5,7 +5,8 @@ A → B means A imports the offroad module B when A itself is imported: module-l
 `import` / `from … import` statements, including `from offroad import x` of a
 submodule x; imports under `if TYPE_CHECKING:` are for the type checker only and
 do not count. Function-local imports are allowed only for rasterio and matplotlib,
-the two heavy dependencies, so that `import offroad` stays light.
+the two heavy dependencies, and fiona and shapely (the optional `vector` extra), so
+that `import offroad` stays light.
 """
 
 from __future__ import annotations
@@ -19,11 +20,13 @@ from pathlib import Path
 import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "python" / "offroad"
-#: The only packages a function may import lazily.
-LAZY_OK = frozenset({"rasterio", "matplotlib"})
+#: The only packages a function may import lazily (fiona and shapely: the `vector` extra).
+LAZY_OK = frozenset({"rasterio", "matplotlib", "fiona", "shapely"})
 #: Which offroad modules may import each heavy package (lazily, inside functions).
 HEAVY_HOMES = {
     "rasterio": frozenset({"offroad.io"}),
+    "fiona": frozenset({"offroad.io"}),
+    "shapely": frozenset({"offroad.io"}),
     "matplotlib": frozenset(
         {"offroad._figure", "offroad.plot", "offroad.plot_layers", "offroad.paper.figures"}
     ),
@@ -219,10 +222,11 @@ def test_heavy_imports_stay_in_their_corners(offroad_modules: dict[str, str]) ->
         assert not [m for m, module_level in users if module_level], package
 
 
-def test_importing_the_package_loads_neither_matplotlib_nor_rasterio() -> None:
+def test_importing_the_package_loads_no_heavy_dependency() -> None:
     code = (
         "import sys, offroad, offroad.cli, offroad.paper, offroad.plot, offroad.io\n"
-        "print(sorted({m.split('.')[0] for m in sys.modules} & {'matplotlib', 'rasterio'}))"
+        "heavy = {'matplotlib', 'rasterio', 'fiona', 'shapely'}\n"
+        "print(sorted({m.split('.')[0] for m in sys.modules} & heavy))"
     )
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120

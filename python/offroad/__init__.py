@@ -30,7 +30,8 @@ from offroad.errors import (
     UnknownNameError,
 )
 from offroad.fit import CellSizeWarning, FitWarning
-from offroad.io import load_dem, write_geotiff
+from offroad.io import load_dem, rasterize_obstacles, write_geotiff
+from offroad.landcover import landcover_layers
 from offroad.metrics import PathMetrics, evaluate, evaluate_cells, evaluate_xy
 from offroad.planning import PLANNERS, PlanOptions, PlanResult, plan, plan_on_costmap
 from offroad.route import Route, WaypointBlockedError, WaypointOutsideMapError, plan_route
@@ -77,10 +78,12 @@ __all__ = [
     "evaluate",
     "evaluate_cells",
     "evaluate_xy",
+    "landcover_layers",
     "load_dem",
     "plan",
     "plan_on_costmap",
     "plan_route",
+    "rasterize_obstacles",
     "scenarios",
     "smooth",
     "write_geotiff",

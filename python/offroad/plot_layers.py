@@ -136,6 +136,14 @@ def _water(terrain: Terrain) -> np.ndarray:
     return water
 
 
+def _obstacles(terrain: Terrain) -> np.ndarray:
+    """Obstacle cells: surface code 7, or blocked by an obstacle mask (``--obstacles``,
+    vector obstacles), i.e. impassable for no other reason."""
+    surface = np.asarray(terrain.surface)
+    other = _water(terrain) | _too_steep(terrain) | np.isnan(terrain.elevation)
+    return (surface == OBSTACLE_CODE) | (np.asarray(terrain.impassable) & ~other)
+
+
 def _style_axes(terrain: Terrain, ax: Axes) -> None:
     """Labels the axes in the plot frame (CRS or cells) and draws the map to scale."""
     xlabel, ylabel = terrain.dem.plot_labels
@@ -165,8 +173,10 @@ def map_rgb(terrain: Terrain) -> np.ndarray:
         rgb[surface == code] = to_rgb(colour)
     water = _water(terrain)
     rgb[water] = to_rgb(SURFACE_COLOURS[WATER_CODE])
+    obstacles = _obstacles(terrain)
+    rgb[obstacles] = to_rgb(SURFACE_COLOURS[OBSTACLE_CODE])
     shade = _hillshade(terrain)[..., None]
-    flat = water | (surface == OBSTACLE_CODE) | np.isnan(terrain.elevation)
+    flat = water | obstacles | np.isnan(terrain.elevation)
     rgb = np.where(flat[..., None], rgb, rgb * (0.45 + 0.65 * shade))
     rgb[_too_steep(terrain) & ~flat] *= 0.45
     rgb[np.isnan(terrain.elevation)] = to_rgb(NODATA_COLOUR)
@@ -222,9 +232,12 @@ def legend_handles(terrain: Terrain) -> list[Any]:
     names = terrain.params.surface_names()
     nodata = np.isnan(terrain.elevation)
     water = _water(terrain) & ~nodata
-    codes = {int(c) for c in np.unique(np.asarray(terrain.surface)[~nodata & ~water])}
+    obstacles = _obstacles(terrain) & ~nodata & ~water
+    codes = {int(c) for c in np.unique(np.asarray(terrain.surface)[~nodata & ~water & ~obstacles])}
     if water.any():
         codes.add(WATER_CODE)
+    if obstacles.any():
+        codes.add(OBSTACLE_CODE)
     handles: list[Any] = [
         Patch(
             facecolor=SURFACE_COLOURS.get(c, _UNKNOWN_COLOUR),

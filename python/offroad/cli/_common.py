@@ -10,7 +10,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, NoReturn
 
-from offroad import configfile, io, scenarios
+from offroad import configfile, io, landcover, scenarios
 from offroad.config import CostParams
 from offroad.configfile import RunConfig
 from offroad.scenarios import Scenario
@@ -117,6 +117,44 @@ def add_terrain_options(p: argparse.ArgumentParser) -> None:
         "--obstacles", type=Path, default=None, help="raster of obstacles (non-zero = blocked)"
     )
     g.add_argument(
+        "--landcover",
+        type=Path,
+        metavar="FILE",
+        default=None,
+        help="raster of land-cover class codes in any CRS and resolution (reprojected onto the "
+        "DEM grid, nearest neighbour); replaces --surface; needs --landcover-table",
+    )
+    g.add_argument(
+        "--landcover-table",
+        metavar="worldcover|nlcd|TABLE.toml",
+        default=None,
+        help="class table of --landcover: a preset (worldcover: ESA WorldCover, nlcd: USGS NLCD) "
+        'or a TOML file whose [landcover] table maps codes to classes (30 = "dirt")',
+    )
+    g.add_argument(
+        "--obstacles-vector",
+        type=Path,
+        metavar="FILE",
+        action="append",
+        default=None,
+        help="vector obstacles (GeoJSON, GeoPackage, Shapefile; polygons, lines, points) in any "
+        "CRS, rasterized with every touched cell blocked; repeatable; needs offroad[vector]",
+    )
+    g.add_argument(
+        "--obstacle-buffer-m",
+        type=float,
+        metavar="M",
+        default=0.0,
+        help="grow every vector obstacle by this many metres (default 0)",
+    )
+    g.add_argument(
+        "--obstacle-point-radius-m",
+        type=float,
+        metavar="R",
+        default=io.DEFAULT_POINT_RADIUS_M,
+        help=f"radius of point obstacles (trees, posts), metres (default {io.DEFAULT_POINT_RADIUS_M:g})",
+    )
+    g.add_argument(
         "--config",
         type=Path,
         metavar="FILE",
@@ -201,6 +239,9 @@ def terrain_from_args(args: argparse.Namespace) -> tuple[Terrain, Scenario | Non
             )
         if getattr(args, "cell_size_m", None) is not None:
             raise UsageError("--cell-size-m is for a DEM file; a scenario has 1 m cells")
+        for option in ("landcover", "obstacles_vector"):
+            if getattr(args, option, None):
+                raise UsageError(f"--{option.replace('_', '-')} is for a DEM file, not a scenario")
         sc = scenarios.paper(int(name[6:]), seed=seed)
         params = cost_params_from_args(args, sc.terrain.params)
         if params == sc.terrain.params:
@@ -219,11 +260,35 @@ def terrain_from_args(args: argparse.Namespace) -> tuple[Terrain, Scenario | Non
         raise UsageError("give a DEM file or --scenario")
     dem = io.load_dem(args.dem, cell_size_m=getattr(args, "cell_size_m", None))
     surface = io.load_raster_like(args.surface, dem, "surface") if args.surface else None
-    obstacles = io.load_raster_like(args.obstacles, dem, "obstacles") if args.obstacles else None
-    return Terrain(
-        dem,
-        surface=surface,
-        obstacles=None if obstacles is None else obstacles != 0,
-        params=cost_params_from_args(args),
-        seed=seed,
-    ), None
+    raster = io.load_raster_like(args.obstacles, dem, "obstacles") if args.obstacles else None
+    obstacles = None if raster is None else raster != 0
+    cover = getattr(args, "landcover", None)
+    table = getattr(args, "landcover_table", None)
+    if cover is not None and surface is not None:
+        raise UsageError("give --surface or --landcover, not both")
+    if (cover is None) != (table is None):
+        raise UsageError(
+            "--landcover needs --landcover-table (worldcover, nlcd or a TOML file)"
+            if table is None
+            else "--landcover-table is given without --landcover"
+        )
+    for path in getattr(args, "obstacles_vector", None) or ():
+        for option in ("obstacle_buffer_m", "obstacle_point_radius_m"):
+            value = getattr(args, option)
+            if not (math.isfinite(value) and value >= 0):
+                raise UsageError(f"--{option.replace('_', '-')} must be >= 0, got {value:g}")
+        try:
+            mask = io.rasterize_obstacles(
+                dem,
+                path,
+                buffer_m=args.obstacle_buffer_m,
+                point_radius_m=args.obstacle_point_radius_m,
+            )
+        except io.MissingExtraError as exc:
+            raise UsageError(f"--obstacles-vector: {exc}") from None
+        obstacles = mask if obstacles is None else obstacles | mask
+    params = cost_params_from_args(args)
+    if cover is not None:
+        surface, blocked = landcover.landcover_layers(dem, cover, str(table), params)
+        obstacles = blocked if obstacles is None else obstacles | blocked
+    return Terrain(dem, surface=surface, obstacles=obstacles, params=params, seed=seed), None
