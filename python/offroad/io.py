@@ -490,7 +490,9 @@ def reproject_to_dem(
     path: str | os.PathLike[str], dem: Dem, what: str = "raster"
 ) -> tuple[np.ndarray, np.ndarray]:
     """Reads band 1 of a raster of class codes in any CRS and resolution onto
-    ``dem``'s grid with nearest-neighbour resampling (rasterio/GDAL's ``reproject``).
+    ``dem``'s grid with nearest-neighbour resampling (rasterio/GDAL's ``reproject``
+    with the exact transformer): each DEM cell takes the code of the land-cover
+    cell that contains its centre.
 
     Returns ``(values, valid)``: int64 codes of ``dem.shape`` and a bool mask, False
     at the raster's nodata cells and at DEM cells outside its extent (``values`` is 0
@@ -556,6 +558,9 @@ def reproject_to_dem(
                 dst_crs=dst_crs,
                 dst_nodata=None,
                 resampling=Resampling.nearest,
+                # The exact transformer: GDAL's default approximation (0.125 pixel)
+                # may move a class boundary by a cell.
+                tolerance=0.0,
             )
     except RasterioError as exc:
         raise InvalidInputError(f"{p}: cannot reproject the {what} raster ({exc})") from None
