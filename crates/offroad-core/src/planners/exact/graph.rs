@@ -1,8 +1,11 @@
 //! The exact engine on a *kept* graph, for many searches over one raster
 //! (the `Router` of `planners::router`): the padded nodes are built once and
-//! shared read-only, each search keeps its own cost-to-come labels in an
-//! array of its own ([`Split`]), so several searches run at once. Two modes
-//! of the same relaxation kernel ([`Wavefront::expand`]):
+//! kept read-only; each search starts from its own copy of them (the labels
+//! inside the nodes, as `one_thread`: a neighbour's factor and `g` on one
+//! cache line — measured faster than labels in an array beside shared
+//! nodes, 8.8 s against 9.7 s of floods on a 1024² DEM), so several
+//! searches run at once. Two modes of the same relaxation kernel
+//! ([`Wavefront::expand`]):
 //!
 //! - [`Graph::flood`]: no goal, run to exhaustion, keep the labels — the
 //!   exact distances from one root over the directed moves (forward), or to
@@ -12,38 +15,14 @@
 //!   heuristic is only nearly consistent).
 
 use super::bounded;
-use super::relax::{Labels, Wavefront};
+use super::one_thread::InNodes;
+use super::relax::Wavefront;
 use super::two_threads::reversed;
 use super::{walk_back, MoveTable, Node, Padded, StepModel};
 use crate::error::Result;
 use crate::grid::Cell;
 use crate::planners::types::Searched;
 use crate::search::{Counters, Limiter, Limits};
-
-/// Labels in an array of their own beside shared read-only nodes.
-struct Split<'n, X> {
-    nodes: &'n [Node<X>],
-    g: Vec<f64>,
-}
-
-impl<X: Copy> Labels<X> for Split<'_, X> {
-    #[inline]
-    fn node(&self, j: usize) -> (f64, X) {
-        (self.nodes[j].w, self.nodes[j].x)
-    }
-    #[inline]
-    fn g(&self, j: usize) -> f64 {
-        self.g[j]
-    }
-    #[inline]
-    fn improve(&mut self, j: usize, g: f64) {
-        self.g[j] = g;
-    }
-    #[inline]
-    fn close(&mut self, j: usize, g: f64) {
-        self.g[j] = -g;
-    }
-}
 
 /// A padded raster with its moves (both directions), step model and nodes,
 /// kept for many searches.
@@ -83,7 +62,7 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
     pub fn flood(&self, root: Cell, backward: bool) -> Vec<f64> {
         let grid = self.grid;
         let moves = if backward { &self.back } else { &self.moves };
-        let labels = Split { nodes: &self.nodes, g: vec![f64::INFINITY; grid.len()] };
+        let labels = InNodes { nodes: self.nodes.clone() };
         let key = |g: f64, _: Cell| g;
         let mut front =
             Wavefront::new(grid, (moves, &self.model), labels, key, self.span(0.0), grid.idx(root));
@@ -91,8 +70,8 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
             front.close(i, gi);
             front.expand(i, gi);
         }
-        let g = front.labels.g;
-        (0..grid.shape.len()).map(|o| g[grid.pad_index(o)].abs()).collect()
+        let nodes = front.labels.nodes;
+        (0..grid.shape.len()).map(|o| nodes[grid.pad_index(o)].g.abs()).collect()
     }
 
     /// A* from `start` to `goal` with priority `g + h(padded index)` (`h`
@@ -113,7 +92,7 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
         let grid = self.grid;
         let (s, t) = (grid.idx(start), grid.idx(goal));
         let key = |g: f64, c: Cell| g + h(grid.idx(c));
-        let labels = Split { nodes: &self.nodes, g: vec![f64::INFINITY; grid.len()] };
+        let labels = InNodes { nodes: self.nodes.clone() };
         let mut front = Wavefront::new(grid, (&self.moves, &self.model), labels, key, self.span(1.0), s);
         let (found, bound) = if let Some(eps) = eps {
             let stop = bounded::run(&mut front, t, eps, limits)?;
@@ -136,7 +115,7 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
             };
             (found, None)
         };
-        let g = &front.labels.g;
+        let g = |p: usize| front.labels.nodes[p].g;
         let path = found.then(|| walk_back(&front.parent, &self.moves, t));
         let searched = Searched {
             path: path.map(|p| p.into_iter().map(|q| grid.unpad_index(q)).collect()),
@@ -144,9 +123,9 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
             backward: Counters::default(),
             meeting: None,
             closed: Searched::mask(grid.shape, record_closed, |o| {
-                u8::from(g[grid.pad_index(o)].is_sign_negative())
+                u8::from(g(grid.pad_index(o)).is_sign_negative())
             }),
-            cost: if found { g[t].abs() } else { f64::INFINITY },
+            cost: if found { g(t).abs() } else { f64::INFINITY },
         };
         Ok((searched, bound))
     }
