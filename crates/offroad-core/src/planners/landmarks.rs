@@ -83,7 +83,7 @@ pub(super) fn lower(u: f32) -> f64 {
 
 /// The landmarks of a graph: their cells and, per cell (row-major, a stride
 /// of `2·capacity`), the forward distances from each landmark then the
-/// backward distances to each, as [`up`] values (`inf` where none).
+/// backward distances to each, as `up` values (`inf` where none).
 #[derive(Debug, Clone)]
 pub struct Landmarks {
     shape: GridShape,
