@@ -1,7 +1,6 @@
 //! `planner = "bounded"` and the lower bounds of every planner (issue #11
 //! item 2): J ≤ (1 + ε)·J*, lower_bound ≤ J*, gap_bound = J / lower_bound − 1,
-//! ε = 0 exact, never more closed cells than `optimal`; golden numbers on a
-//! 1×5 ramp by hand.
+//! ε = 0 exact; golden numbers on a 1×5 ramp by hand.
 
 use offroad_core::planners::{plan, OptimalNeighbourhood, PlanOptions, PlannerKind};
 use offroad_core::{CellSize, GridShape, TerrainView};
@@ -88,7 +87,7 @@ fn golden_numbers_on_a_ramp_by_hand() {
     // (0,2) at 4 + 6 = 10), which labels the goal 10; the goal pops at 10.
     let bounded = plan(&m.view(), start, goal, &opts(PlannerKind::Bounded)).unwrap();
     assert!((bounded.cost_j - 10.0).abs() < 1e-12);
-    assert_eq!(bounded.search_nodes, 4);
+    assert_eq!((bounded.forward_nodes, bounded.backward_nodes), (4, 0));
     assert!((bounded.lower_bound.unwrap() - 10.0).abs() < 1e-12);
     assert!(bounded.gap_bound.unwrap().abs() < 1e-12);
     // start == goal: a zero bound, no gap.
@@ -112,8 +111,8 @@ proptest! {
 
     /// On random maps (non-square cells, a risk term, both move sets):
     /// `bounded` is within (1 + ε) of `optimal` and proves it, ε = 0 is the
-    /// optimum, it never closes more cells than `optimal` (it pops a prefix of
-    /// the same queue), and every planner's lower bound is at most J*.
+    /// optimum, it never closes more cells than `optimal`, and every planner's
+    /// lower bound is at most J*.
     #[test]
     fn bounded_proves_its_gap(
         rows in 2usize..13, cols in 2usize..13, seed in any::<u64>(), blocked in 0.0f64..0.3,
@@ -139,6 +138,7 @@ proptest! {
         if eps == 0.0 {
             prop_assert!((b.cost_j - j_star).abs() <= 1e-12 * j_star);
         }
+        // The same queue and heuristic: a prefix of the exact search's pops.
         prop_assert!(b.search_nodes <= best.search_nodes);
         prop_assert_eq!(best.gap_bound, Some(0.0));
         // The paper planners: their admissible h(start) bounds the 24-move optimum.

@@ -300,7 +300,8 @@ pub(super) fn optimal(
     }
 }
 
-/// The exact search of `problem`, or the bounded one with suboptimality `eps`.
+/// The exact search of `problem`, or the bounded one with suboptimality
+/// `eps` (on the same heuristic: it pops a prefix of the exact search's pops).
 fn run<const N: usize, M, H, S>(
     problem: &Problem<N, M, H, S>,
     build: impl FnOnce() -> (Vec<Node<M::X>>, f64),
@@ -318,7 +319,10 @@ where
             let cost = searched.cost;
             Ok((searched, cost))
         }
-        Some(eps) => exact::bounded::search(problem, build(), eps),
+        Some(eps) => {
+            let (grid, goal) = (problem.grid, problem.goal);
+            exact::bounded::search(problem, build(), eps, |p| (problem.heuristic)(grid.cell(p), goal))
+        }
     }
 }
 

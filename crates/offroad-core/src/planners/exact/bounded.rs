@@ -86,7 +86,7 @@ where
         };
         let f_min = (front.key)(gi, front.grid.cell(i));
         let incumbent = front.labels.g(t).abs();
-        if i == t || incumbent <= factor * f_min {
+        if i == t || (incumbent < f64::INFINITY && incumbent <= factor * f_min) {
             if i == t {
                 front.close(i, gi);
             }
@@ -98,7 +98,8 @@ where
 }
 
 /// `bounded` on a [`Problem`] (one thread, labels in the nodes, priority
-/// `g + heuristic(cell, goal)`): the search and its lower bound.
+/// `g + h(padded index)`, `h` admissible, e.g. [`super::ball`]'s bound): the
+/// search and its lower bound.
 ///
 /// # Errors
 /// [`crate::OffroadError::Timeout`] when a limit is hit first.
@@ -106,6 +107,7 @@ pub(in crate::planners) fn search<const N: usize, M, H, S>(
     problem: &Problem<N, M, H, S>,
     (nodes, max_w): (Vec<Node<M::X>>, f64),
     eps: f64,
+    h: impl Fn(usize) -> f64,
 ) -> Result<(Searched, f64)>
 where
     M: StepModel,
@@ -115,7 +117,7 @@ where
     assert!(problem.moves.reach() <= problem.grid.pad, "the border must cover every move");
     let grid = problem.grid;
     let (s, t) = (grid.idx(problem.start), grid.idx(problem.goal));
-    let key = |g: f64, cell: Cell| g + (problem.heuristic)(cell, problem.goal);
+    let key = |g: f64, cell: Cell| g + h(grid.idx(cell));
     let labels = InNodes { nodes };
     let span = (problem.span)(max_w);
     let mut front = Wavefront::new(grid, (&problem.moves, &problem.model), labels, key, span, s);
