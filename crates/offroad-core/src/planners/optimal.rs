@@ -320,8 +320,8 @@ where
             Ok((searched, cost))
         }
         Some(eps) => {
-            let (grid, goal) = (problem.grid, problem.goal);
-            exact::bounded::search(problem, build(), eps, |p| (problem.heuristic)(grid.cell(p), goal))
+            let goal = problem.goal;
+            exact::bounded::search(problem, build(), eps, |c| (problem.heuristic)(c, goal))
         }
     }
 }

@@ -84,13 +84,17 @@ where
         let Some((i, gi)) = front.pop() else {
             return Ok(Stop { found: false, lower_bound: f64::INFINITY });
         };
-        let f_min = (front.key)(gi, front.grid.cell(i));
+        // The key is recomputed only once the goal has a label (the last
+        // few levels of `f`): before, the pops cost what the exact search's do.
         let incumbent = front.labels.g(t).abs();
-        if i == t || (incumbent < f64::INFINITY && incumbent <= factor * f_min) {
-            if i == t {
-                front.close(i, gi);
+        if incumbent < f64::INFINITY {
+            let f_min = (front.key)(gi, front.grid.cell(i));
+            if i == t || incumbent <= factor * f_min {
+                if i == t {
+                    front.close(i, gi);
+                }
+                return Ok(Stop { found: true, lower_bound: f_min.min(incumbent) });
             }
-            return Ok(Stop { found: true, lower_bound: f_min.min(incumbent) });
         }
         front.close(i, gi);
         front.expand(i, gi);
@@ -98,8 +102,8 @@ where
 }
 
 /// `bounded` on a [`Problem`] (one thread, labels in the nodes, priority
-/// `g + h(padded index)`, `h` admissible, e.g. [`super::ball`]'s bound): the
-/// search and its lower bound.
+/// `g + h(cell)`, `h` admissible toward the goal): the search and its lower
+/// bound.
 ///
 /// # Errors
 /// [`crate::OffroadError::Timeout`] when a limit is hit first.
@@ -107,7 +111,7 @@ pub(in crate::planners) fn search<const N: usize, M, H, S>(
     problem: &Problem<N, M, H, S>,
     (nodes, max_w): (Vec<Node<M::X>>, f64),
     eps: f64,
-    h: impl Fn(usize) -> f64,
+    h: impl Fn(Cell) -> f64,
 ) -> Result<(Searched, f64)>
 where
     M: StepModel,
@@ -117,7 +121,7 @@ where
     assert!(problem.moves.reach() <= problem.grid.pad, "the border must cover every move");
     let grid = problem.grid;
     let (s, t) = (grid.idx(problem.start), grid.idx(problem.goal));
-    let key = |g: f64, cell: Cell| g + h(grid.idx(cell));
+    let key = |g: f64, cell: Cell| g + h(cell);
     let labels = InNodes { nodes };
     let span = (problem.span)(max_w);
     let mut front = Wavefront::new(grid, (&problem.moves, &problem.model), labels, key, span, s);
