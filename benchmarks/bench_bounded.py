@@ -134,7 +134,9 @@ def main() -> int:
     if not args.no_paper:
         for size in (50, 100, 200):
             sc = offroad.scenarios.paper(size)
-            out["maps"].append(run_map(f"paper-{size}", sc.terrain, args.queries, args.suboptimality))
+            out["maps"].append(
+                run_map(f"paper-{size}", sc.terrain, args.queries, args.suboptimality)
+            )
     if args.size > 0:
         t = time.perf_counter()
         terrain = realistic(args.size)
