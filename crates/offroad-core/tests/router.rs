@@ -240,7 +240,7 @@ fn bounded_on_a_router_keeps_its_guarantee() {
                 assert!(lb <= star * (1.0 + 1e-12), "{lb} vs {star}");
                 assert!(r.gap_bound.is_none_or(|g| g <= eps + 1e-9), "{:?}", r.gap_bound);
                 assert!(r.search_nodes <= exact.search_nodes + 1);
-                assert_eq!(exact.gap_bound.unwrap_or(0.0), 0.0);
+                assert!(exact.gap_bound.is_some_and(|g| g.abs() < 1e-15), "{:?}", exact.gap_bound);
             }
         }
     }
