@@ -1,5 +1,5 @@
 //! `planner = "bounded"` and the lower bounds of every planner (issue #11
-//! item 2): J ≤ (1 + ε)·J*, lower_bound ≤ J*, gap_bound = J / lower_bound − 1,
+//! item 2): J ≤ (1 + ε)·J*, `lower_bound` ≤ J*, `gap_bound` = J / `lower_bound` − 1,
 //! ε = 0 exact; golden numbers on a 1×5 ramp by hand.
 
 use offroad_core::planners::{plan, OptimalNeighbourhood, PlanOptions, PlannerKind};
@@ -62,7 +62,7 @@ fn opts(planner: PlannerKind) -> PlanOptions {
 
 /// The 1×5 ramp: unit cells, surface cost 1, θ = 0, k0 = 2, heights 0 1 0 1 2.
 /// Every path drives 4 m and climbs 1 + 1 + 1 m: J* = 4 + 2·3 = 10. The
-/// bound at the start: 1 per metre × 4 m + k0_min·(2 − 0) = 8.
+/// bound at the start: 1 per metre × 4 m + `k0_min`·(2 − 0) = 8.
 #[test]
 fn golden_numbers_on_a_ramp_by_hand() {
     let m = Layers {
