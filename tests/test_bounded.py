@@ -107,3 +107,15 @@ def test_suboptimality_is_an_option():
     assert "bounded" not in offroad.planning.PAPER_PLANNERS
     with pytest.raises(offroad.InvalidParameterError, match="suboptimality"):
         offroad.PlanOptions(suboptimality=-0.01)
+
+
+def test_a_route_through_waypoints_sums_the_legs_bounds():
+    sc = offroad.scenarios.paper(50)
+    free = np.argwhere(~sc.terrain.impassable)
+    via = tuple(map(int, free[len(free) // 2]))
+    points = [sc.start, via, sc.goal]
+    r = offroad.plan_route(sc.terrain, points, planner="bounded")
+    assert r.lower_bound == sum(leg.lower_bound for leg in r.legs)
+    assert r.gap_bound == r.cost_j / r.lower_bound - 1 <= 0.05 + 1e-12
+    best = offroad.plan_route(sc.terrain, points, planner="optimal")
+    assert r.lower_bound <= best.cost_j * (1 + TOL) and best.gap_bound == 0

@@ -4,8 +4,8 @@ consecutive waypoints with :func:`offroad.plan` and joins them into a
 
 A :class:`Route` is a :class:`~offroad.PlanResult` of the whole route (its cells
 joined, the shared waypoint cells once; ``length_m``, ``cost_j``,
-``terrain_cost``, ``risk``, ``search_cost`` and the search counts summed over the
-legs), so every function that takes a plan result (``evaluate``, the plots, the
+``terrain_cost``, ``risk``, ``search_cost``, ``lower_bound`` and the search counts
+summed over the legs), so every function that takes a plan result (``evaluate``, the plots, the
 writers of :mod:`offroad.routes`) takes a route. ``legs`` keeps each leg's
 result and ``leg_metrics`` its :class:`~offroad.PathMetrics`.
 
@@ -327,6 +327,11 @@ def plan_route(
         parts = [leg.smoothed for leg in legs]
         assert all(p is not None for p in parts)
         smoothed = join_smoothed([p for p in parts if p is not None], vehicle.max_curvature_per_m)
+    # The optimum through the waypoints in order is the sum of the legs' optima,
+    # so the sum of the legs' proven lower bounds bounds it.
+    bounds = [leg.lower_bound for leg in legs]
+    lower = None if any(b is None for b in bounds) else sum(b for b in bounds if b is not None)
+    cost_j = sum(leg.cost_j for leg in legs)
     return Route(
         planner=legs[0].planner,
         cells=cells,
@@ -338,12 +343,14 @@ def plan_route(
         pushes=sum(leg.pushes for leg in legs),
         reopenings=sum(leg.reopenings for leg in legs),
         search_time_ms=sum(leg.search_time_ms for leg in legs),
-        cost_j=sum(leg.cost_j for leg in legs),
+        cost_j=cost_j,
         terrain_cost=sum(leg.terrain_cost for leg in legs),
         risk=sum(leg.risk for leg in legs),
         search_cost=sum(leg.search_cost for leg in legs),
         meeting_cell=legs[0].meeting_cell if len(legs) == 1 else None,
         closed_by=_or_closed(legs),
+        lower_bound=lower,
+        gap_bound=cost_j / lower - 1 if lower else None,
         options=legs[0].options,
         key_cells=None if smoothed is None else smoothed.key_cells,
         smoothed=smoothed,

@@ -93,6 +93,12 @@ PLAN_OPTIONS: tuple[tuple[str, str, type, str], ...] = (
     ("--risk-weight", "risk_weight", float, "weight of the risk term in J (default 0)"),
     ("--max-time-ms", "max_time_ms", float, "search time limit per leg, ms (default none)"),
     ("--max-expansions", "max_expansions", int, "search expansion limit per leg (default none)"),
+    (
+        "--suboptimality",
+        "suboptimality",
+        float,
+        "bounded: proven J <= (1 + this) x optimum (default 0.05)",
+    ),
 )
 
 #: The point options: option suffix → (what the value is, its parser kind).
@@ -280,7 +286,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     g.add_argument(
         "--planner",
         default=None,
-        help="astar-2d, astar-3d, ta-astar, ta-bvns (default), optimal",
+        help="astar-2d, astar-3d, ta-astar, ta-bvns (default), optimal, bounded",
     )
     g.add_argument(
         "--smooth",
