@@ -24,9 +24,9 @@ PACKAGE = Path(__file__).resolve().parents[1] / "python" / "offroad"
 LAZY_OK = frozenset({"rasterio", "matplotlib", "fiona", "shapely"})
 #: Which offroad modules may import each heavy package (lazily, inside functions).
 HEAVY_HOMES = {
-    "rasterio": frozenset({"offroad.io"}),
-    "fiona": frozenset({"offroad.io"}),
-    "shapely": frozenset({"offroad.io"}),
+    "rasterio": frozenset({"offroad.io", "offroad.vector_io"}),
+    "fiona": frozenset({"offroad.vector_io"}),
+    "shapely": frozenset({"offroad.vector_io"}),
     "matplotlib": frozenset(
         {"offroad._figure", "offroad.plot", "offroad.plot_layers", "offroad.paper.figures"}
     ),
