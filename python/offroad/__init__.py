@@ -37,6 +37,7 @@ from offroad.planning import PLANNERS, PlanOptions, PlanResult, plan, plan_on_co
 from offroad.route import Route, WaypointBlockedError, WaypointOutsideMapError, plan_route
 from offroad.router import Router
 from offroad.smoothing import SMOOTHERS, FilterParams, SmoothedPath, SmoothParams, Violation, smooth
+from offroad.surface import CostSurface, corridor, cost_surface, cost_surface_on_costmap
 from offroad.terrain import LAYER_NAMES, Terrain
 
 __all__ = [
@@ -45,6 +46,7 @@ __all__ = [
     "SMOOTHERS",
     "CellSizeWarning",
     "CostParams",
+    "CostSurface",
     "Dem",
     "FilterParams",
     "FitWarning",
@@ -75,6 +77,9 @@ __all__ = [
     "WaypointBlockedError",
     "WaypointOutsideMapError",
     "__version__",
+    "corridor",
+    "cost_surface",
+    "cost_surface_on_costmap",
     "evaluate",
     "evaluate_cells",
     "evaluate_xy",

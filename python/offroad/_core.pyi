@@ -109,6 +109,8 @@ __all__ = [
     "parse_asc",
     "plan",
     "plan_on_costmap",
+    "cost_surface",
+    "cost_surface_on_costmap",
     "smooth_path",
     "terrain_bytes_estimate",
     "validate_cost_params",
@@ -166,6 +168,26 @@ def plan_on_costmap(
     options: Any,
     cell_size_m: tuple[float, float] = ...,
 ) -> RawPlan: ...
+def cost_surface(
+    terrain: Any,
+    sources: list[tuple[int, int]],
+    targets: list[tuple[int, int]],
+    max_cost: float | None,
+    backward: bool,
+    allocation: bool,
+    options: Any,
+    vehicle: Any = ...,
+) -> dict[str, Any]: ...
+def cost_surface_on_costmap(
+    cost: npt.NDArray[np.float64],
+    sources: list[tuple[int, int]],
+    targets: list[tuple[int, int]],
+    max_cost: float | None,
+    backward: bool,
+    allocation: bool,
+    corner_cutting: bool,
+    cell_size_m: tuple[float, float] = ...,
+) -> dict[str, Any]: ...
 def smooth_path(
     terrain: Any,
     cells: npt.NDArray[np.int64],

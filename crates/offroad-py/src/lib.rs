@@ -15,6 +15,7 @@ mod errors;
 mod planning;
 mod router;
 mod smoothing;
+mod surface;
 mod terrain;
 mod view;
 
@@ -35,6 +36,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(planning::inflated_mask, m)?)?;
     m.add_function(wrap_pyfunction!(planning::plan_on_costmap, m)?)?;
     m.add_class::<router::PyRouter>()?;
+    m.add_function(wrap_pyfunction!(surface::cost_surface, m)?)?;
+    m.add_function(wrap_pyfunction!(surface::cost_surface_on_costmap, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::smooth_path, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::evaluate_cells, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::evaluate_points, m)?)?;

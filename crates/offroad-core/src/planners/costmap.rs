@@ -5,7 +5,7 @@
 //! of `exact` with the heuristic `min finite cost × octile distance`.
 
 use super::checks::check_endpoints;
-use super::exact::{self, Link, MoveTable, Padded, Problem, StepModel, STOP_TEST_EVERY};
+use super::exact::{self, Link, MoveTable, Node, Padded, Problem, StepModel, STOP_TEST_EVERY};
 use super::moves::EIGHT;
 use super::types::{validate_options, PlanOptions, PlanResult};
 use crate::error::{invalid, Result};
@@ -25,7 +25,7 @@ pub(super) fn octile_m(a: Cell, b: Cell, cell: CellSize, diagonal_m: f64) -> f64
 
 /// `MCP_Geometric`'s step `d·(c_a + c_b)/2`, from the stored halves of the
 /// move's start and end cells (8 moves: no other cell has a length).
-struct HalfSum;
+pub(super) struct HalfSum;
 
 impl StepModel for HalfSum {
     type X = ();
@@ -38,7 +38,7 @@ impl StepModel for HalfSum {
 /// Least finite cost of a cost raster (a NaN or infinite cost blocks its
 /// cell; the search reads blockage straight from the raster, no mask), on two
 /// threads for a large raster (halves; the first negative cost is reported).
-fn min_cost(cost: &[f64]) -> Result<f64> {
+pub(super) fn min_cost(cost: &[f64]) -> Result<f64> {
     if cost.len() < PARALLEL_FROM {
         return min_cost_of(cost, 0);
     }
@@ -65,6 +65,12 @@ fn min_cost_of(cost: &[f64], base: usize) -> Result<f64> {
         }
     }
     Ok(min)
+}
+
+/// The padded nodes of a cost raster: step factor = half the cost (the
+/// move costs `d·(c_a/2 + c_b/2)`), `inf` where the cost is NaN or `inf`.
+pub(super) fn half_cost_nodes(grid: Padded, cost: &[f64]) -> (Vec<Node<()>>, f64) {
+    grid.nodes((), |i| (if cost[i].is_finite() { 0.5 * cost[i] } else { f64::INFINITY }, ()))
 }
 
 /// See [`super::plan_on_costmap`].
@@ -103,8 +109,7 @@ pub(super) fn run(
         parallel: opts.parallel,
         stop_test_every: STOP_TEST_EVERY,
     };
-    // Step factor = half the cost: the move costs `d·(c_a/2 + c_b/2)`.
-    let build = || grid.nodes((), |i| (if cost[i].is_finite() { 0.5 * cost[i] } else { f64::INFINITY }, ()));
+    let build = || half_cost_nodes(grid, cost);
     let searched = exact::search(&problem, build)?;
     let mut res = searched.into_result(shape, start, goal, clock)?;
     let total = res.search_cost;

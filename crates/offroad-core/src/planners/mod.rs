@@ -12,7 +12,9 @@
 //! - `baselines`: `astar-2d`, `astar-3d` on the generic search;
 //! - `ta`: `ta-astar` / `ta-bvns` (D7–D10);
 //! - `optimal` and `costmap`: the two exact searches, on the padded engine of
-//!   `exact/` (one thread, or both ends on two threads).
+//!   `exact/` (one thread, or both ends on two threads);
+//! - `surface`: accumulated-cost surfaces (floods from sources) on either graph;
+//! - `router`, `router_graph`, `router_io`, `landmarks`: exact repeated queries (ALT).
 //!
 //! The D4 cost itself lives in [`crate::cost`].
 
@@ -27,6 +29,7 @@ mod optimal;
 mod router;
 mod router_graph;
 mod router_io;
+mod surface;
 mod ta;
 mod types;
 
@@ -36,6 +39,9 @@ pub use footprint::inflated_mask;
 pub use landmarks::Landmarks;
 pub use optimal::MoveMetric;
 pub use router::Router;
+pub use surface::{
+    cost_surface, cost_surface_on_costmap, CostSurface, SurfaceQuery, NO_DIRECTION, NO_SOURCE,
+};
 pub use types::{validate_options, OptimalNeighbourhood, PlanOptions, PlanResult, PlannerKind};
 
 use crate::cost::path_costs_heading;

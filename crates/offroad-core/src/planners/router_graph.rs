@@ -2,6 +2,7 @@
 //! layers, the searched mask, and `optimal`'s padded nodes and step model
 //! behind one object-safe [`Engine`] (whatever the move count and model).
 
+use super::exact::flood::{Flooded, Stop};
 use super::exact::{Graph, MoveTable, Padded, StepModel};
 use super::optimal::{climbs, Climbing, Level, Steer, Steered};
 use super::types::{OptimalNeighbourhood, PlanOptions, Searched};
@@ -27,6 +28,10 @@ pub(super) trait Engine: Send + Sync + std::panic::RefUnwindSafe {
     ) -> Result<(Searched, Option<f64>)>;
     fn block(&mut self, o: usize);
     fn grid(&self) -> Padded;
+    /// A flood on the graph's own nodes, consuming it (`planners::surface`).
+    fn into_flood(self: Box<Self>, roots: &[usize], backward: bool, stop: &Stop) -> Result<Flooded>;
+    /// The forward move steps, in the order of the parent indices.
+    fn steps(&self) -> Vec<(isize, isize)>;
 }
 
 impl<const N: usize, M> Engine for Graph<N, M>
@@ -51,6 +56,12 @@ where
     }
     fn grid(&self) -> Padded {
         Graph::grid(self)
+    }
+    fn into_flood(self: Box<Self>, roots: &[usize], backward: bool, stop: &Stop) -> Result<Flooded> {
+        Graph::into_flood(*self, roots, backward, stop)
+    }
+    fn steps(&self) -> Vec<(isize, isize)> {
+        Graph::steps(self)
     }
 }
 
@@ -112,14 +123,24 @@ pub(super) fn graph_of(
     opts: &PlanOptions,
     vehicle: &Vehicle,
 ) -> Result<(Vec<bool>, Box<dyn Engine>, f64)> {
-    let view = layers.view();
-    let (min_surface, min_potential) = checks::check_layers(&view)?;
+    let gradient = layers.gradient.as_ref().map(|(east, north)| Gradient { east, north });
+    graph_of_view(&layers.view(), gradient, opts, vehicle)
+}
+
+/// [`graph_of`] on a borrowed view and gradient (the gradient read only
+/// when the vehicle's heading limits are on).
+pub(super) fn graph_of_view(
+    view: &TerrainView<'_>,
+    gradient: Option<Gradient<'_>>,
+    opts: &PlanOptions,
+    vehicle: &Vehicle,
+) -> Result<(Vec<bool>, Box<dyn Engine>, f64)> {
+    let (min_surface, min_potential) = checks::check_layers(view)?;
     let h = min_surface + opts.risk_weight * min_potential;
-    let mask = mask_of(&view, opts, vehicle);
+    let mask = mask_of(view, opts, vehicle);
     let limits = vehicle.heading_limits();
-    let heading =
-        layers.gradient.as_ref().map(|(east, north)| Heading { gradient: Gradient { east, north }, limits });
-    let masked = TerrainView { impassable: &mask, ..view };
+    let heading = gradient.map(|gradient| Heading { gradient, limits });
+    let masked = TerrainView { impassable: &mask, ..*view };
     let engine = match opts.optimal_neighbourhood {
         OptimalNeighbourhood::TwentyFour => engine::<24>(&masked, heading.as_ref(), opts)?,
         OptimalNeighbourhood::Eight => engine::<8>(&masked, heading.as_ref(), opts)?,

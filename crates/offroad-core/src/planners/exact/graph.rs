@@ -15,6 +15,7 @@
 //!   heuristic is only nearly consistent).
 
 use super::bounded;
+use super::flood::{self, Flooded, Stop};
 use super::one_thread::InNodes;
 use super::relax::Wavefront;
 use super::two_threads::reversed;
@@ -60,18 +61,41 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
     /// to `root`, the cost of driving toward it), per original row-major
     /// cell; `inf` where unreachable. Dijkstra run until the queue is empty.
     pub fn flood(&self, root: Cell, backward: bool) -> Vec<f64> {
-        let grid = self.grid;
+        let roots = [self.grid.idx(root)];
+        let out = self.flood_from(self.nodes.clone(), &roots, backward, &Stop::default());
+        out.expect("a flood without limits does not time out").cost
+    }
+
+    /// The flood of [`flood::run`] from the padded `roots` over the forward
+    /// (or, `backward`, the reversed) moves, on `nodes` (these graph's, or a
+    /// copy of them).
+    ///
+    /// # Errors
+    /// [`crate::OffroadError::Timeout`] when a limit of `stop` is hit first.
+    pub fn flood_from(
+        &self,
+        nodes: Vec<Node<M::X>>,
+        roots: &[usize],
+        backward: bool,
+        stop: &Stop,
+    ) -> Result<Flooded> {
         let moves = if backward { &self.back } else { &self.moves };
-        let labels = InNodes { nodes: self.nodes.clone() };
-        let key = |g: f64, _: Cell| g;
-        let mut front =
-            Wavefront::new(grid, (moves, &self.model), labels, key, self.span(0.0), grid.idx(root));
-        while let Some((i, gi)) = front.pop() {
-            front.close(i, gi);
-            front.expand(i, gi);
-        }
-        let nodes = front.labels.nodes;
-        (0..grid.shape.len()).map(|o| nodes[grid.pad_index(o)].g.abs()).collect()
+        flood::run(self.grid, (moves, &self.model), nodes, self.span(0.0), roots, stop)
+    }
+
+    /// [`Graph::flood_from`] on the graph's own nodes, consuming it (a
+    /// one-off surface needs no copy of them); the forward move steps too.
+    ///
+    /// # Errors
+    /// As [`Graph::flood_from`].
+    pub fn into_flood(mut self, roots: &[usize], backward: bool, stop: &Stop) -> Result<Flooded> {
+        let nodes = std::mem::take(&mut self.nodes);
+        self.flood_from(nodes, roots, backward, stop)
+    }
+
+    /// The forward move steps `(dr, dc)`, in the order of the parent indices.
+    pub fn steps(&self) -> Vec<(isize, isize)> {
+        self.moves.steps.to_vec()
     }
 
     /// A* from `start` to `goal` with priority `g + h(padded index)` (`h`

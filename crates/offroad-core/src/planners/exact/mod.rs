@@ -40,6 +40,7 @@
 //! (`tests/planners.rs` checks it).
 
 pub(super) mod bounded;
+pub(super) mod flood;
 mod graph;
 mod one_thread;
 mod relax;

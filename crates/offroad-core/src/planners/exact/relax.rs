@@ -81,6 +81,17 @@ where
         front
     }
 
+    /// Adds another root at cost 0 (a flood from several sources; a root
+    /// already seeded is not pushed twice).
+    pub fn seed(&mut self, root: usize) {
+        if self.labels.g(root) <= 0.0 {
+            return;
+        }
+        self.labels.improve(root, 0.0);
+        self.heap.push((self.key)(0.0, self.grid.cell(root)), root as u32);
+        self.counters.pushes += 1;
+    }
+
     /// The next open cell and its cost-to-come (lazy deletion: closed
     /// entries are skipped); `None` when the queue ran dry.
     #[inline]

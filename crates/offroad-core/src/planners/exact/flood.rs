@@ -1,0 +1,226 @@
+//! Goal-free floods of the exact engine: Dijkstra from one or more roots
+//! (cost 0 each) over a move table, run until the queue is empty, until
+//! every target is settled, or until the next cell would cost more than a
+//! budget. The one kernel of [`super::Graph::flood`] (the landmarks of the
+//! router) and of the accumulated-cost surfaces of `planners::surface`.
+//!
+//! What a flood returns is taken out of the padded nodes *in place*: the
+//! settled costs are packed into the first half of the node array and the
+//! parent moves into the first cells of the parent array, so the peak
+//! memory is the search's own (16 bytes of node and 1 of parent per padded
+//! cell on a cost raster), not the search's plus the outputs'.
+
+use super::one_thread::InNodes;
+use super::relax::Wavefront;
+use super::{MoveTable, Node, Padded, StepModel, ROOT};
+use crate::error::Result;
+use crate::grid::Cell;
+use crate::search::{Counters, Limiter, Limits};
+
+/// When a flood stops, besides an empty queue.
+#[derive(Debug, Clone, Default)]
+pub(in crate::planners) struct Stop {
+    /// Padded indices of cells that end the flood once all are settled
+    /// (sorted, no duplicates; empty = none).
+    pub targets: Vec<usize>,
+    /// Settle no cell costing more (`None` = no budget).
+    pub max_cost: Option<f64>,
+    /// Expansion and time limits.
+    pub limits: Limits,
+}
+
+/// The settled part of a flood, per original row-major cell.
+#[derive(Debug, Clone)]
+pub(in crate::planners) struct Flooded {
+    /// Least cost from the nearest root (to it, backward); `inf` where the
+    /// flood settled nothing (unreachable, over the budget, or not reached
+    /// before every target was settled).
+    pub cost: Vec<f64>,
+    /// Parent move index of each cell in the flood's own table ([`ROOT`]
+    /// for the roots and the unsettled).
+    pub parent: Vec<u8>,
+    /// Closed cells, pushes, re-openings.
+    pub counters: Counters,
+}
+
+/// Dijkstra over `moves` from every padded index of `roots` on `nodes`
+/// (consumed), with a queue window `span`, until `stop` says so.
+///
+/// # Errors
+/// [`crate::OffroadError::Timeout`] when a limit is hit first.
+pub(super) fn run<const N: usize, M: StepModel>(
+    grid: Padded,
+    (moves, model): (&MoveTable<N>, &M),
+    nodes: Vec<Node<M::X>>,
+    span: f64,
+    roots: &[usize],
+    stop: &Stop,
+) -> Result<Flooded> {
+    let key = |g: f64, _: Cell| g;
+    let labels = InNodes { nodes };
+    let Some((&first, others)) = roots.split_first() else {
+        let n = grid.shape.len();
+        return Ok(Flooded {
+            cost: vec![f64::INFINITY; n],
+            parent: vec![ROOT; n],
+            counters: Counters::default(),
+        });
+    };
+    let mut front = Wavefront::new(grid, (moves, model), labels, key, span, first);
+    for &root in others {
+        front.seed(root);
+    }
+    let limiter = Limiter::new(stop.limits);
+    let mut next_check = 0;
+    let budget = stop.max_cost.unwrap_or(f64::INFINITY);
+    let mut unsettled = stop.targets.len();
+    loop {
+        let closed = front.counters.closed;
+        if closed >= next_check {
+            limiter.check(closed)?;
+            next_check = limiter.next_check(closed);
+        }
+        let Some((i, gi)) = front.pop() else { break };
+        if gi > budget {
+            break;
+        }
+        front.close(i, gi);
+        if unsettled > 0 && stop.targets.binary_search(&i).is_ok() {
+            unsettled -= 1;
+            if unsettled == 0 {
+                break;
+            }
+        }
+        front.expand(i, gi);
+    }
+    let counters = front.counters;
+    let (cost, parent) = unpad(grid, front.labels.nodes, front.parent);
+    Ok(Flooded { cost, parent, counters })
+}
+
+/// The settled costs (`|g|` of the closed nodes, `inf` of the others) and
+/// the parents of the original cells, in row-major order, packed in place.
+/// Cell `o` lives at padded index `p(o) > o` (the border comes first), so
+/// writing entry `o` only overwrites what an earlier cell already read:
+/// the costs into the two `f64` of node `o / 2`, the parents into byte `o`.
+fn unpad<X: Copy>(grid: Padded, mut nodes: Vec<Node<X>>, mut parent: Vec<u8>) -> (Vec<f64>, Vec<u8>) {
+    let n = grid.shape.len();
+    for o in 0..n {
+        let p = grid.pad_index(o);
+        let g = nodes[p].g;
+        let settled = if g.is_sign_negative() { -g } else { f64::INFINITY };
+        let node = &mut nodes[o / 2];
+        if o % 2 == 0 {
+            node.g = settled;
+        } else {
+            node.w = settled;
+        }
+        parent[o] = if settled.is_finite() { parent[p] } else { ROOT };
+    }
+    nodes.truncate(n.div_ceil(2));
+    nodes.shrink_to_fit();
+    parent.truncate(n);
+    parent.shrink_to_fit();
+    let mut cost = Vec::with_capacity(n);
+    for node in &nodes {
+        cost.push(node.g);
+        cost.push(node.w);
+    }
+    drop(nodes);
+    cost.truncate(n);
+    (cost, parent)
+}
+
+#[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values on hand-checkable inputs
+mod tests {
+    use super::super::{Link, MoveTable};
+    use super::*;
+    use crate::grid::{CellSize, GridShape};
+    use crate::planners::moves::EIGHT;
+
+    /// Pays the end cell's factor per metre.
+    struct EndCell;
+    impl StepModel for EndCell {
+        type X = ();
+        fn step(&self, link: &Link, at: impl Fn(u8) -> (f64, ())) -> f64 {
+            at(link.cells[usize::from(link.m)]).0 * link.dist
+        }
+    }
+
+    fn row(n: usize) -> (Padded, MoveTable<8>, Vec<Node<()>>) {
+        let grid = Padded::new(GridShape::new(1, n), 1).unwrap();
+        let moves = MoveTable::<8>::new(&EIGHT, grid.width, CellSize::square(1.0).unwrap(), false);
+        let (nodes, _) = grid.nodes((), |_| (1.0, ()));
+        (grid, moves, nodes)
+    }
+
+    /// Two roots on a 1×7 row: each cell's cost is its distance to the
+    /// nearer root; the parents point away from the roots.
+    #[test]
+    fn two_roots_share_a_row() {
+        let (grid, moves, nodes) = row(7);
+        let roots = [grid.idx((0, 1)), grid.idx((0, 5))];
+        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &roots, &Stop::default()).unwrap();
+        assert_eq!(out.cost, vec![1.0, 0.0, 1.0, 2.0, 1.0, 0.0, 1.0]);
+        // East is move 2, west move 6: (0, 3) is reached first from the west root (LIFO ties aside, 2 either way).
+        assert_eq!(out.parent[0], 6);
+        assert_eq!(out.parent[2], 2);
+        assert_eq!((out.parent[1], out.parent[5]), (ROOT, ROOT));
+        assert_eq!(out.counters.closed, 7);
+    }
+
+    /// A budget leaves the far cells unsettled; a target stops the flood
+    /// once it is settled.
+    #[test]
+    fn budget_and_targets() {
+        let (grid, moves, nodes) = row(6);
+        let stop = Stop { max_cost: Some(2.5), ..Stop::default() };
+        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &[grid.idx((0, 0))], &stop).unwrap();
+        let inf = f64::INFINITY;
+        assert_eq!(out.cost, vec![0.0, 1.0, 2.0, inf, inf, inf]);
+        assert_eq!(out.parent[3], ROOT);
+        let (grid, moves, nodes) = row(6);
+        let stop = Stop { targets: vec![grid.idx((0, 3))], ..Stop::default() };
+        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &[grid.idx((0, 0))], &stop).unwrap();
+        assert_eq!(out.cost, vec![0.0, 1.0, 2.0, 3.0, inf, inf]);
+        assert_eq!(out.counters.closed, 4);
+    }
+
+    /// The in-place packing keeps every cell's value, odd and even counts,
+    /// several rows, wide borders.
+    #[test]
+    fn unpad_packs_in_place() {
+        for (rows, cols, pad) in [(1, 1, 1), (2, 3, 1), (3, 5, 2), (4, 4, 2)] {
+            let shape = GridShape::new(rows, cols);
+            let grid = Padded::new(shape, pad).unwrap();
+            let (mut nodes, _) = grid.nodes((), |_| (1.0, ()));
+            let mut parent = vec![ROOT; grid.len()];
+            for o in 0..shape.len() {
+                let p = grid.pad_index(o);
+                // Every third cell unsettled; the others closed with cost o.
+                if o % 3 != 2 {
+                    nodes[p].g = -(o as f64);
+                    parent[p] = (o % 8) as u8;
+                }
+            }
+            let (cost, par) = unpad(grid, nodes, parent);
+            assert_eq!(cost.len(), shape.len());
+            for o in 0..shape.len() {
+                if o % 3 == 2 {
+                    assert_eq!((cost[o], par[o]), (f64::INFINITY, ROOT));
+                } else {
+                    assert_eq!((cost[o], par[o]), (o as f64, (o % 8) as u8));
+                }
+            }
+        }
+    }
+
+    /// No roots: nothing settles.
+    #[test]
+    fn no_roots() {
+        let (grid, moves, nodes) = row(3);
+        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &[], &Stop::default()).unwrap();
+        assert!(out.cost.iter().all(|c| c.is_infinite()));
+    }
+}
