@@ -38,7 +38,7 @@ import math
 import os
 import warnings
 import zipfile
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 import numpy as np
@@ -334,8 +334,12 @@ def write_geotiff(
     array: npt.ArrayLike,
     dem: Dem,
     nodata: float | None = None,
+    *,
+    description: str | None = None,
+    tags: Mapping[str, str] | None = None,
 ) -> Path:
-    """Writes one layer as a single-band GeoTIFF with ``dem``'s CRS and transform.
+    """Writes one layer as a single-band GeoTIFF with ``dem``'s CRS and transform,
+    the band's ``description`` and metadata ``tags`` when given.
 
     Bool arrays are written as uint8 (0/1) and float16 as float32; other numeric
     types keep their dtype. The write is atomic. Returns the path.
@@ -375,6 +379,10 @@ def write_geotiff(
                 warnings.simplefilter("ignore", NotGeoreferencedWarning)
                 with rasterio.open(tmp, "w", **profile) as dst:
                     dst.write(arr, 1)
+                    if description is not None:
+                        dst.set_band_description(1, description)
+                    if tags:
+                        dst.update_tags(1, **tags)
         except (RasterioError, CRSError) as exc:
             raise InvalidInputError(f"{p}: cannot write GeoTIFF ({exc})") from None
     return p

@@ -3,7 +3,8 @@
 Every command reports bad input as one line on stderr and exits 2; a path that
 cannot be found exits 1 with the reason. Only the modules of this package print.
 One module per subcommand (:mod:`~offroad.cli.layers`, :mod:`~offroad.cli.plan`,
-:mod:`~offroad.cli.paper`, :mod:`~offroad.cli.demo`), each with an ``add_parser``
+:mod:`~offroad.cli.cost_surface`, :mod:`~offroad.cli.paper`,
+:mod:`~offroad.cli.demo`), each with an ``add_parser``
 and a ``cmd_*``; what they share (exit codes, :class:`UsageError`, the terrain
 options) is in :mod:`offroad.cli._common`.
 """
@@ -18,7 +19,7 @@ from contextlib import contextmanager
 from typing import TextIO
 
 from offroad._core import __version__
-from offroad.cli import demo, layers, paper, plan
+from offroad.cli import cost_surface, demo, layers, paper, plan
 from offroad.cli._common import (
     EXIT_BAD_INPUT,
     EXIT_INFEASIBLE,
@@ -55,14 +56,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"offroad {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
-    for command in (layers, plan, paper, demo):
+    for command in (layers, plan, cost_surface, paper, demo):
         command.add_parser(sub)
     return parser
 
 
 #: Options whose value may start with a minus sign (negative coordinates).
 _POINT_OPTIONS = frozenset(
-    f"--{w}{form}" for w in ("start", "goal", "via") for form in ("", "-xy", "-lonlat")
+    f"--{w}{form}"
+    for w in ("start", "goal", "via", *cost_surface.POINT_OPTIONS)
+    for form in ("", "-xy", "-lonlat")
 )
 
 
