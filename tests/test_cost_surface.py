@@ -347,3 +347,19 @@ def test_bad_input_is_a_typed_error():
     far = tuple(int(v) for v in np.argwhere(np.isinf(s.cost) & ~t.impassable)[0])
     with pytest.raises(offroad.InvalidInputError, match="not reached"):
         s.path_to(far)
+
+
+def test_source_costs_continue_a_flood():
+    """Seeding the cells of a region boundary with their exact costs reproduces the
+    full flood inside the region (the tiles of an out-of-core search)."""
+    t = _terrain(21, 14, 18, obstacle_fraction=0.1)
+    rng = np.random.default_rng(21)
+    (a,) = _passable(t, rng, 1)
+    full = offroad.cost_surface(t, a, optimal_neighbourhood=8)
+    seeds = [tuple(map(int, c)) for c in np.argwhere(np.isfinite(full.cost))]
+    s = offroad.cost_surface(t, seeds, source_costs=[full.cost[c] for c in seeds], optimal_neighbourhood=8)
+    np.testing.assert_array_equal(s.cost, full.cost)
+    with pytest.raises(offroad.InvalidInputError, match="source costs"):
+        offroad.cost_surface(t, [a], source_costs=[0.0, 1.0])
+    with pytest.raises(offroad.InvalidInputError, match="source cost 0"):
+        offroad.cost_surface(t, [a], source_costs=[-1.0])

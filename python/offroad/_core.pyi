@@ -177,6 +177,7 @@ def cost_surface(
     allocation: bool,
     options: Any,
     vehicle: Any = ...,
+    source_costs: list[float] | None = ...,
 ) -> dict[str, Any]: ...
 def cost_surface_on_costmap(
     cost: npt.NDArray[np.float64],

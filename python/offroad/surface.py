@@ -285,6 +285,7 @@ def cost_surface(
     *,
     backward: bool = False,
     allocation: bool = True,
+    source_costs: Sequence[float] | None = None,
     vehicle: Vehicle | None = None,
     options: PlanOptions | None = None,
     **overrides: Any,
@@ -298,15 +299,18 @@ def cost_surface(
     With `targets` the flood stops once every target is settled (cells settled
     later stay inf); with `max_cost` no cell costing more is settled.
     `backward=True` gives the cost of driving from each cell to its source.
-    `allocation=False` skips `source_index` (4 bytes a cell).
+    `allocation=False` skips `source_index` (4 bytes a cell). `source_costs` gives
+    each source an initial cost (finite, >= 0; default 0): the flood continues
+    from known costs, as the tiles of `offroad.tiled.plan` do.
     """
     vehicle = Vehicle() if vehicle is None else vehicle
     opts = options_from("optimal", vehicle, overrides, base=options)
     shape = (int(terrain.shape[0]), int(terrain.shape[1]))
     src = _cells("sources", sources, shape)
     tgt = _cells("targets", targets, shape, allow_empty=True)
+    costs = None if source_costs is None else [float(g) for g in source_costs]
     raw = _core.cost_surface(
-        terrain, src, tgt, _budget(max_cost), bool(backward), bool(allocation), opts, vehicle
+        terrain, src, tgt, _budget(max_cost), bool(backward), bool(allocation), opts, vehicle, costs
     )
     return CostSurface(
         cost=raw["cost"],

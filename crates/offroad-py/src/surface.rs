@@ -61,7 +61,7 @@ fn surface_dict(py: Python<'_>, s: CostSurface) -> PyResult<Bound<'_, PyDict>> {
 
 /// The surface on a terrain with `optimal`'s graph for `options` and `vehicle`.
 #[pyfunction]
-#[pyo3(signature = (terrain, sources, targets, max_cost, backward, allocation, options, vehicle=None))]
+#[pyo3(signature = (terrain, sources, targets, max_cost, backward, allocation, options, vehicle=None, source_costs=None))]
 #[allow(clippy::too_many_arguments)] // the Python call's keywords, one each
 pub fn cost_surface<'py>(
     py: Python<'py>,
@@ -73,6 +73,7 @@ pub fn cost_surface<'py>(
     allocation: bool,
     options: &Bound<'py, PyAny>,
     vehicle: Option<&Bound<'py, PyAny>>,
+    source_costs: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let opts = plan_options(options)?;
     let vehicle = vehicle.map(read_vehicle).transpose()?.unwrap_or_default();
@@ -82,6 +83,7 @@ pub fn cost_surface<'py>(
     let ends = (cells_arg("source", sources, shape)?, cells_arg("target", targets, shape)?);
     let mut q = query(ends, max_cost, backward, allocation);
     q.limits = opts.limits();
+    q.source_costs = source_costs.unwrap_or_default();
     let gradient = if vehicle.heading_limits().is_on() { Some(layers.gradient(terrain)?) } else { None };
     let grad = gradient.as_ref().map(|(east, north)| Gradient { east, north });
     let s = py.detach(|| guard(|| planners::cost_surface(&view, grad, &q, &opts, &vehicle)))?;

@@ -29,7 +29,7 @@ pub(super) trait Engine: Send + Sync + std::panic::RefUnwindSafe {
     fn block(&mut self, o: usize);
     fn grid(&self) -> Padded;
     /// A flood on the graph's own nodes, consuming it (`planners::surface`).
-    fn into_flood(self: Box<Self>, roots: &[usize], backward: bool, stop: &Stop) -> Result<Flooded>;
+    fn into_flood(self: Box<Self>, roots: &[(usize, f64)], backward: bool, stop: &Stop) -> Result<Flooded>;
     /// The forward move steps, in the order of the parent indices.
     fn steps(&self) -> Vec<(isize, isize)>;
 }
@@ -57,7 +57,7 @@ where
     fn grid(&self) -> Padded {
         Graph::grid(self)
     }
-    fn into_flood(self: Box<Self>, roots: &[usize], backward: bool, stop: &Stop) -> Result<Flooded> {
+    fn into_flood(self: Box<Self>, roots: &[(usize, f64)], backward: bool, stop: &Stop) -> Result<Flooded> {
         Graph::into_flood(*self, roots, backward, stop)
     }
     fn steps(&self) -> Vec<(isize, isize)> {

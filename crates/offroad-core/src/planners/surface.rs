@@ -41,8 +41,11 @@ pub const NO_SOURCE: i32 = -1;
 /// What a surface is asked for.
 #[derive(Debug, Clone, Default)]
 pub struct SurfaceQuery {
-    /// The sources (cost 0), at least one, each inside the map and passable.
+    /// The sources, at least one, each inside the map and passable.
     pub sources: Vec<Cell>,
+    /// The initial cost of each source (empty: 0 for all): a flood that
+    /// continues from known costs (the tiles of an out-of-core search).
+    pub source_costs: Vec<f64>,
     /// Stop once every one of these is settled (empty: flood everything).
     pub targets: Vec<Cell>,
     /// Settle no cell costing more (`None`: no budget).
@@ -208,14 +211,30 @@ fn check_cells(
     Ok(())
 }
 
-/// The padded roots (in the query's order) and the stopping rule.
-fn roots_and_stop(grid: Padded, query: &SurfaceQuery) -> Result<(Vec<usize>, Stop)> {
+/// The padded roots with their initial costs (in the query's order) and the stopping rule.
+fn roots_and_stop(grid: Padded, query: &SurfaceQuery) -> Result<(Vec<(usize, f64)>, Stop)> {
     if let Some(m) = query.max_cost {
         if m.is_nan() || m < 0.0 {
             return Err(bad_param(format!("max_cost must be a number >= 0, got {m}")));
         }
     }
-    let roots = query.sources.iter().map(|&c| grid.idx(c)).collect();
+    let costs = &query.source_costs;
+    if !costs.is_empty() && costs.len() != query.sources.len() {
+        return Err(invalid(format!(
+            "{} source costs for {} sources: give one per source or none",
+            costs.len(),
+            query.sources.len()
+        )));
+    }
+    if let Some((k, g)) = costs.iter().enumerate().find(|(_, g)| !(g.is_finite() && **g >= 0.0)) {
+        return Err(invalid(format!("source cost {k} must be a finite number >= 0, got {g}")));
+    }
+    let roots = query
+        .sources
+        .iter()
+        .enumerate()
+        .map(|(k, &c)| (grid.idx(c), costs.get(k).copied().unwrap_or(0.0)))
+        .collect();
     let mut targets: Vec<usize> = query.targets.iter().map(|&c| grid.idx(c)).collect();
     targets.sort_unstable();
     targets.dedup();
@@ -255,20 +274,26 @@ fn finish(
         time_ms: 0.0,
     };
     if query.allocation {
-        surface.source_index = Some(allocation(&surface, &query.sources));
+        surface.source_index = Some(allocation(&surface, &query.sources, &query.source_costs));
     }
     surface.time_ms = clock.elapsed().as_secs_f64() * 1e3;
     surface
 }
 
-/// Which source each settled cell's path leads to: the sources' own indices
-/// (the first of duplicates), then each cell's along its direction chain,
-/// every chain walked once.
-fn allocation(surface: &CostSurface, sources: &[Cell]) -> Vec<i32> {
+/// Which source each settled cell's path leads to: the roots' own indices
+/// (a source the flood kept as a root; of sources on one cell the cheapest,
+/// then the first), then each cell's along its direction chain, every chain
+/// walked once.
+fn allocation(surface: &CostSurface, sources: &[Cell], costs: &[f64]) -> Vec<i32> {
     let shape = surface.shape;
     let mut owner = vec![NO_SOURCE; shape.len()];
-    for (k, &c) in sources.iter().enumerate().rev() {
-        owner[shape.idx(c)] = i32::try_from(k).unwrap_or(i32::MAX);
+    let cost_of = |k: usize| costs.get(k).copied().unwrap_or(0.0);
+    for (k, &c) in sources.iter().enumerate() {
+        let o = shape.idx(c);
+        let cheaper = owner[o] == NO_SOURCE || cost_of(k) < cost_of(owner[o] as usize);
+        if surface.direction[o] == NO_DIRECTION && surface.cost[o].is_finite() && cheaper {
+            owner[o] = i32::try_from(k).unwrap_or(i32::MAX);
+        }
     }
     let mut chain = Vec::new();
     for o in 0..shape.len() {
@@ -343,6 +368,23 @@ mod tests {
         let back = cost_surface_on_costmap(&cost, shape, cell, false, &SurfaceQuery { backward: true, ..q })
             .unwrap();
         assert_eq!(back.cost, s.cost);
+    }
+
+    /// Initial source costs: the flood continues from them (a source
+    /// costing more than a path from another is overtaken); bad costs are refused.
+    #[test]
+    fn source_costs() {
+        let cell = CellSize::square(UNIT).unwrap();
+        let shape = GridShape::new(1, 5);
+        let q = SurfaceQuery { source_costs: vec![10.0, 1.0], ..query(&[(0, 0), (0, 4)]) };
+        let s = cost_surface_on_costmap(&[1.0; 5], shape, cell, false, &q).unwrap();
+        assert_eq!(s.cost, vec![5.0, 4.0, 3.0, 2.0, 1.0]);
+        assert_eq!(s.source_index.unwrap(), vec![1; 5]);
+        assert_eq!(s.direction[0], 2, "(0, 0) is reached from the east, not a root any more");
+        for costs in [vec![1.0], vec![-1.0, 0.0], vec![f64::NAN, 0.0]] {
+            let q = SurfaceQuery { source_costs: costs, ..query(&[(0, 0), (0, 4)]) };
+            assert!(cost_surface_on_costmap(&[1.0; 5], shape, cell, false, &q).is_err());
+        }
     }
 
     /// A budget and targets stop the flood; bad queries are refused.

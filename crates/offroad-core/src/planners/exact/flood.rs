@@ -43,8 +43,9 @@ pub(in crate::planners) struct Flooded {
     pub counters: Counters,
 }
 
-/// Dijkstra over `moves` from every padded index of `roots` on `nodes`
-/// (consumed), with a queue window `span`, until `stop` says so.
+/// Dijkstra over `moves` from every padded index of `roots` at its initial
+/// cost (`(index, g0)`, `g0 ≥ 0`) on `nodes` (consumed), with a queue window
+/// `span`, until `stop` says so.
 ///
 /// # Errors
 /// [`crate::OffroadError::Timeout`] when a limit is hit first.
@@ -53,22 +54,17 @@ pub(super) fn run<const N: usize, M: StepModel>(
     (moves, model): (&MoveTable<N>, &M),
     nodes: Vec<Node<M::X>>,
     span: f64,
-    roots: &[usize],
+    roots: &[(usize, f64)],
     stop: &Stop,
 ) -> Result<Flooded> {
     let key = |g: f64, _: Cell| g;
     let labels = InNodes { nodes };
-    let Some((&first, others)) = roots.split_first() else {
-        let n = grid.shape.len();
-        return Ok(Flooded {
-            cost: vec![f64::INFINITY; n],
-            parent: vec![ROOT; n],
-            counters: Counters::default(),
-        });
-    };
-    let mut front = Wavefront::new(grid, (moves, model), labels, key, span, first);
-    for &root in others {
-        front.seed(root);
+    let mut front = Wavefront::empty(grid, (moves, model), labels, key, span);
+    // The least initial cost first: it anchors the queue's window.
+    let mut order: Vec<&(usize, f64)> = roots.iter().collect();
+    order.sort_by(|a, b| a.1.total_cmp(&b.1));
+    for &&(root, g) in &order {
+        front.seed(root, g);
     }
     let limiter = Limiter::new(stop.limits);
     let mut next_check = 0;
@@ -160,7 +156,7 @@ mod tests {
     #[test]
     fn two_roots_share_a_row() {
         let (grid, moves, nodes) = row(7);
-        let roots = [grid.idx((0, 1)), grid.idx((0, 5))];
+        let roots = [(grid.idx((0, 1)), 0.0), (grid.idx((0, 5)), 0.0)];
         let out = run(grid, (&moves, &EndCell), nodes, 2.0, &roots, &Stop::default()).unwrap();
         assert_eq!(out.cost, vec![1.0, 0.0, 1.0, 2.0, 1.0, 0.0, 1.0]);
         // East is move 2, west move 6: (0, 3) is reached first from the west root (LIFO ties aside, 2 either way).
@@ -176,13 +172,13 @@ mod tests {
     fn budget_and_targets() {
         let (grid, moves, nodes) = row(6);
         let stop = Stop { max_cost: Some(2.5), ..Stop::default() };
-        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &[grid.idx((0, 0))], &stop).unwrap();
+        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &[(grid.idx((0, 0)), 0.0)], &stop).unwrap();
         let inf = f64::INFINITY;
         assert_eq!(out.cost, vec![0.0, 1.0, 2.0, inf, inf, inf]);
         assert_eq!(out.parent[3], ROOT);
         let (grid, moves, nodes) = row(6);
         let stop = Stop { targets: vec![grid.idx((0, 3))], ..Stop::default() };
-        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &[grid.idx((0, 0))], &stop).unwrap();
+        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &[(grid.idx((0, 0)), 0.0)], &stop).unwrap();
         assert_eq!(out.cost, vec![0.0, 1.0, 2.0, 3.0, inf, inf]);
         assert_eq!(out.counters.closed, 4);
     }

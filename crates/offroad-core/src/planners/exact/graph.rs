@@ -61,12 +61,13 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
     /// to `root`, the cost of driving toward it), per original row-major
     /// cell; `inf` where unreachable. Dijkstra run until the queue is empty.
     pub fn flood(&self, root: Cell, backward: bool) -> Vec<f64> {
-        let roots = [self.grid.idx(root)];
+        let roots = [(self.grid.idx(root), 0.0)];
         let out = self.flood_from(self.nodes.clone(), &roots, backward, &Stop::default());
         out.expect("a flood without limits does not time out").cost
     }
 
-    /// The flood of [`flood::run`] from the padded `roots` over the forward
+    /// The flood of [`flood::run`] from the padded `roots` (with their
+    /// initial costs) over the forward
     /// (or, `backward`, the reversed) moves, on `nodes` (these graph's, or a
     /// copy of them).
     ///
@@ -75,7 +76,7 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
     pub fn flood_from(
         &self,
         nodes: Vec<Node<M::X>>,
-        roots: &[usize],
+        roots: &[(usize, f64)],
         backward: bool,
         stop: &Stop,
     ) -> Result<Flooded> {
@@ -88,7 +89,7 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
     ///
     /// # Errors
     /// As [`Graph::flood_from`].
-    pub fn into_flood(mut self, roots: &[usize], backward: bool, stop: &Stop) -> Result<Flooded> {
+    pub fn into_flood(mut self, roots: &[(usize, f64)], backward: bool, stop: &Stop) -> Result<Flooded> {
         let nodes = std::mem::take(&mut self.nodes);
         self.flood_from(nodes, roots, backward, stop)
     }

@@ -64,7 +64,21 @@ where
         span: f64,
         root: usize,
     ) -> Self {
-        let mut front = Self {
+        let mut front = Self::empty(grid, (moves, model), labels, key, span);
+        // The root's own priority anchors the queue's window (it pops first anyway).
+        front.seed(root, 0.0);
+        front
+    }
+
+    /// A search with no root yet (see [`Wavefront::seed`]).
+    pub fn empty(
+        grid: Padded,
+        (moves, model): (&'p MoveTable<N>, &'p M),
+        labels: L,
+        key: K,
+        span: f64,
+    ) -> Self {
+        Self {
             grid,
             moves,
             model,
@@ -73,22 +87,18 @@ where
             heap: BucketQueue::new(span),
             counters: Counters::default(),
             key,
-        };
-        front.labels.improve(root, 0.0);
-        // The root's own priority anchors the queue's window (it pops first anyway).
-        front.heap.push((front.key)(0.0, grid.cell(root)), root as u32);
-        front.counters.pushes += 1;
-        front
+        }
     }
 
-    /// Adds another root at cost 0 (a flood from several sources; a root
-    /// already seeded is not pushed twice).
-    pub fn seed(&mut self, root: usize) {
-        if self.labels.g(root) <= 0.0 {
+    /// Adds a root with cost-to-come `g ≥ 0` (a flood from several sources,
+    /// each with its own initial cost); a cell already seeded as cheaply is
+    /// not pushed again.
+    pub fn seed(&mut self, root: usize, g: f64) {
+        if self.labels.g(root) <= g {
             return;
         }
-        self.labels.improve(root, 0.0);
-        self.heap.push((self.key)(0.0, self.grid.cell(root)), root as u32);
+        self.labels.improve(root, g);
+        self.heap.push((self.key)(g, self.grid.cell(root)), root as u32);
         self.counters.pushes += 1;
     }
 
