@@ -357,7 +357,9 @@ def test_source_costs_continue_a_flood():
     (a,) = _passable(t, rng, 1)
     full = offroad.cost_surface(t, a, optimal_neighbourhood=8)
     seeds = [tuple(map(int, c)) for c in np.argwhere(np.isfinite(full.cost))]
-    s = offroad.cost_surface(t, seeds, source_costs=[full.cost[c] for c in seeds], optimal_neighbourhood=8)
+    s = offroad.cost_surface(
+        t, seeds, source_costs=[full.cost[c] for c in seeds], optimal_neighbourhood=8
+    )
     np.testing.assert_array_equal(s.cost, full.cost)
     with pytest.raises(offroad.InvalidInputError, match="source costs"):
         offroad.cost_surface(t, [a], source_costs=[0.0, 1.0])
