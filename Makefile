@@ -10,8 +10,8 @@ help: ## List the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-10s %s\n", $$1, $$2}'
 
 .PHONY: install
-install: ## Install offroad (editable, release build) with its test dependencies and the vector extra
-	$(PIP) install --quiet -e '.[test,vector]'
+install: ## Install offroad (editable, release build) with its test dependencies and the vector and dask extras
+	$(PIP) install --quiet -e '.[test,vector,dask]'
 
 .PHONY: dev
 dev: ## Rebuild the native module in place after a Rust change (fast, no dependency check)
