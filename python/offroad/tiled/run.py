@@ -96,7 +96,7 @@ def run_distributed(
     """Computes the blocks on ``client``'s workers and writes each here as it arrives."""
     jobs = _blocks(layers)
     where: dict[distributed.Future, tuple[slice, slice]] = {}
-    done = distributed.as_completed()
+    done = distributed.as_completed(loop=client.loop)
     bar = TileBar(int(np.prod(layers.numblocks))) if show_progress(progress) else None
 
     def submit() -> None:
