@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import importlib
 import io
+import itertools
 import subprocess
 import sys
 import warnings
@@ -32,18 +33,12 @@ TRANSFORM = Affine(1.0, 0.0, 500_000.0, 0.0, -1.0, 4_000_000.0)
 
 
 def write_dem(path: Path, z: np.ndarray, transform: Affine = TRANSFORM, **profile) -> Path:
-    options = {
-        "driver": "GTiff",
-        "height": z.shape[0],
-        "width": z.shape[1],
-        "count": 1,
-        "dtype": "float64",
-        "crs": CRS,
-        "transform": transform,
-        "nodata": NODATA,
-        **profile,
-    }
-    with rasterio.open(path, "w", **options) as dst:
+    """A one-band raster of ``z`` (NaN written as nodata) in EPSG:32614 by default."""
+    options = {"driver": "GTiff", "dtype": "float64", "crs": CRS, "nodata": NODATA, **profile}
+    rows, cols = z.shape
+    with rasterio.open(
+        path, "w", height=rows, width=cols, count=1, transform=transform, **options
+    ) as dst:
         dst.write(np.where(np.isnan(z), NODATA, z), 1)
     return path
 
@@ -87,16 +82,13 @@ def reference(path: Path, **options) -> Terrain:
         return Terrain(offroad.load_dem(path), **options)
 
 
-def read_bands(path: Path) -> dict[str, np.ndarray]:
-    with rasterio.open(path) as src:
-        return {
-            name: src.read(i, masked=True).filled(np.nan)
-            for i, name in enumerate(src.descriptions, 1)
-        }
-
-
 def assert_layers_equal(path: Path, ref: Terrain) -> None:
-    bands = read_bands(path)
+    """Every band of the layers file is ``ref``'s layer of its name: masks and codes
+    identical, NaN (nodata) at the same cells, floats within 1e-9."""
+    with rasterio.open(path) as src:
+        bands = {
+            n: src.read(i, masked=True).filled(np.nan) for i, n in enumerate(src.descriptions, 1)
+        }
     assert tuple(bands) == LAYER_NAMES
     for name in LAYER_NAMES:
         got, want = bands[name], np.asarray(ref.layer(name))
@@ -110,18 +102,6 @@ def assert_layers_equal(path: Path, ref: Terrain) -> None:
             assert np.nanmax(np.abs(got - want), initial=0.0) <= 1e-9, name
 
 
-def test_every_layer_of_the_test_dem_is_nontrivial(dem_path: Path) -> None:
-    for options in ({}, options_full((97, 131))):
-        ref = reference(dem_path, **options)
-        for name in LAYER_NAMES:
-            values = np.asarray(ref.layer(name), dtype=np.float64)
-            finite = values[np.isfinite(values)]
-            if name in ("surface", "slope_penalty") and not options:
-                continue  # the default surface (and its k0) everywhere, by definition
-            assert finite.size and finite.min() < finite.max(), name
-        assert np.isnan(ref.elevation).any() and ref.impassable[:3, :40].all()
-
-
 @pytest.mark.parametrize("tile_px", [16, 23, 64, 200])
 @pytest.mark.parametrize("variant", ["defaults", "full"])
 def test_every_band_equals_terrain_on_the_whole_dem(
@@ -130,7 +110,13 @@ def test_every_band_equals_terrain_on_the_whole_dem(
     options = {} if variant == "defaults" else options_full((97, 131))
     result = build_layers(dem_path, tmp_path / "layers.tif", tile_px=tile_px, **options)
     assert result.path == tmp_path / "layers.tif" and result.shape == (97, 131)
-    assert_layers_equal(result.path, reference(dem_path, **options))
+    ref = reference(dem_path, **options)
+    assert_layers_equal(result.path, ref)
+    assert np.isnan(ref.elevation[:3, :40]).all() and ref.impassable[:3, :40].all()
+    for name in LAYER_NAMES:  # every layer of the test DEM varies (or the test proves little)
+        values = np.asarray(ref.layer(name), dtype=np.float64)
+        if not (name in ("surface", "slope_penalty") and variant == "defaults"):
+            assert np.nanmin(values) < np.nanmax(values), name
     # Tiles below the halo are merged by dask: never smaller than it (one tile: the map).
     for axis, halo in zip(result.chunks, (result.halo.rows, result.halo.cols), strict=True):
         assert len(axis) == 1 or min(axis) >= halo
@@ -155,9 +141,7 @@ def test_file_layout_georeferencing_tiling_and_compression(dem_path: Path, tmp_p
         # Nodata elevation cells hold the DEM's nodata value, not NaN.
         raw = src.read(1)
         assert (raw == NODATA).any() and not np.isnan(raw).any()
-
-
-def test_a_dem_without_nodata_or_with_a_non_negative_one_gets_nan(tmp_path: Path) -> None:
+    # Without nodata, or with one >= 0 (a 0 % slope would read as nodata): NaN.
     z = varied_dem()
     z[np.isnan(z)] = 5.0
     for nodata in (None, 0.0):
@@ -168,26 +152,11 @@ def test_a_dem_without_nodata_or_with_a_non_negative_one_gets_nan(tmp_path: Path
         assert_layers_equal(tmp_path / "l.tif", reference(path))
 
 
-@pytest.mark.parametrize(
-    ("cell", "want"),
-    [((1.0, 1.0), Halo(21, 21)), ((1.3, 0.7), Halo(29, 16)), ((30.0, 30.0), Halo(1, 1))],
-)
-def test_halo_is_the_kernel_half_extent_plus_the_window(cell, want) -> None:
-    assert halo_cells(cell, CostParams()) == want
-    assert halo_cells(cell, CostParams(rho_obs_m=2.0, rho_und_m=40.0)) == halo_cells(
-        cell, CostParams(rho_obs_m=40.0, rho_und_m=2.0)
-    )
-
-
-def cliff_dem(rows: int, cols: int, row: int | None = None, col: int | None = None) -> np.ndarray:
-    """Flat, with a 10 m step between rows row-1 and row (or columns col-1 and col): the
-    cells on both sides of the step are too steep, every other cell is flat."""
-    z = np.zeros((rows, cols))
-    if row is not None:
-        z[row:, :] += 10.0
-    if col is not None:
-        z[:, col:] += 10.0
-    return z
+def test_halo_is_the_kernel_half_extent_plus_the_window() -> None:
+    for cell, want in [((1.0, 1.0), (21, 21)), ((1.3, 0.7), (29, 16)), ((30.0, 30.0), (1, 1))]:
+        assert halo_cells(cell, CostParams()) == Halo(*want)
+        swapped = (CostParams(rho_obs_m=2.0, rho_und_m=40.0), CostParams(rho_obs_m=40.0))
+        assert halo_cells(cell, swapped[0]) == halo_cells(cell, swapped[1])
 
 
 @pytest.mark.parametrize("axis", ["rows", "cols"])
@@ -199,7 +168,8 @@ def test_the_halo_is_also_necessary(
     cells from the first tile's last cell (31), within 20.5 m: a halo of 20 cells sees
     cell 51 but not cell 52, so it misses that hazard's terms (about 1e-6 each)."""
     params = CostParams(rho_obs_m=20.5, rho_und_m=8.0)
-    z = cliff_dem(64, 64, row=52) if axis == "rows" else cliff_dem(64, 64, col=52)
+    z = np.zeros((64, 64))
+    z[(slice(52, None), slice(None)) if axis == "rows" else (slice(None), slice(52, None))] = 10.0
     path = write_dem(tmp_path / "cliff.tif", z)
     ref = reference(path, params=params)
     assert halo_cells((1.0, 1.0), params) == Halo(21, 21)
@@ -300,17 +270,11 @@ def test_a_tiles_fit_warnings_are_not_the_maps(tmp_path: Path) -> None:
 
 @pytest.fixture
 def cluster_client():
-    with (
-        LocalCluster(
-            n_workers=2,
-            threads_per_worker=1,
-            processes=False,
-            dashboard_address=None,
-            worker_dashboard_address=None,
-        ) as cluster,
-        Client(cluster, set_as_default=False) as client,
-    ):
-        yield client
+    """Two single-threaded workers in this process (no network, no dashboard)."""
+    options = {"dashboard_address": None, "worker_dashboard_address": None}
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, **options) as cluster:
+        with Client(cluster, set_as_default=False) as client:
+            yield client
 
 
 def test_a_local_cluster_gives_the_threaded_result(
@@ -352,11 +316,11 @@ def test_progress_only_on_a_terminal(
 
 
 def _interrupt_on_call(n: int, func):
-    calls = {"n": 0}
+    """``func`` that raises KeyboardInterrupt (Ctrl-C) on its ``n``-th call."""
+    calls = itertools.count(1)
 
     def wrapped(*args, **kwargs):
-        calls["n"] += 1
-        if calls["n"] == n:
+        if next(calls) == n:
             raise KeyboardInterrupt
         return func(*args, **kwargs)
 
@@ -385,34 +349,28 @@ def test_an_interrupted_build_leaves_no_output(
     assert sorted(p.name for p in tmp_path.iterdir()) == ["layers.tif"]
 
 
+def refuses(exc: type[Exception], match: str, *args, **kwargs) -> None:
+    with pytest.raises(exc, match=match):
+        build_layers(*args, **kwargs)
+
+
 def test_bad_input_raises_typed_errors(dem_path: Path, tmp_path: Path) -> None:
     out = tmp_path / "l.tif"
-    with pytest.raises(InvalidInputError, match="no such file"):
-        build_layers(tmp_path / "missing.tif", out)
+    refuses(InvalidInputError, "no such file", tmp_path / "missing.tif", out)
     for bad in (0, -3, 2.5, "16", True, None):
-        with pytest.raises(InvalidParameterError, match="tile_px"):
-            build_layers(dem_path, out, tile_px=bad)
-    with pytest.raises(InvalidInputError, match="overwrite the input"):
-        build_layers(dem_path, dem_path)
-    with pytest.raises(InvalidInputError, match="overwrite the input"):
-        build_layers(dem_path, dem_path.parent / ".." / dem_path.parent.name / dem_path.name)
-    with pytest.raises(InvalidInputError, match="is a directory"):
-        build_layers(dem_path, tmp_path)
-    with pytest.raises(UnknownNameError, match="rho_obs_m"):
-        build_layers(dem_path, out, rho_obs_m=3.0)
-    with pytest.raises(InvalidInputError, match="CostParams"):
-        build_layers(dem_path, out, params={"rho_obs_m": 3.0})
-    with pytest.raises(InvalidInputError, match="seed"):
-        build_layers(dem_path, out, seed=-1)
-    with pytest.raises(InvalidInputError, match="Client"):
-        build_layers(dem_path, out, client="tcp://127.0.0.1:8786")
-    with pytest.raises(InvalidInputError, match="shape"):
-        build_layers(dem_path, out, obstacles=np.zeros((3, 3), dtype=bool))
-    with pytest.raises(InvalidInputError, match="integer surface codes"):
-        build_layers(dem_path, out, surface=np.full((97, 131), 2.5))
+        refuses(InvalidParameterError, "tile_px", dem_path, out, tile_px=bad)
+    refuses(InvalidInputError, "overwrite the input", dem_path, dem_path)
+    detour = dem_path.parent / ".." / dem_path.parent.name / dem_path.name
+    refuses(InvalidInputError, "overwrite the input", dem_path, detour)
+    refuses(InvalidInputError, "is a directory", dem_path, tmp_path)
+    refuses(UnknownNameError, "rho_obs_m", dem_path, out, rho_obs_m=3.0)
+    refuses(InvalidInputError, "CostParams", dem_path, out, params={"rho_obs_m": 3.0})
+    refuses(InvalidInputError, "seed", dem_path, out, seed=-1)
+    refuses(InvalidInputError, "Client", dem_path, out, client="tcp://127.0.0.1:8786")
+    refuses(InvalidInputError, "shape", dem_path, out, obstacles=np.zeros((3, 3), dtype=bool))
+    refuses(InvalidInputError, "integer surface", dem_path, out, surface=np.full((97, 131), 2.5))
     nan = write_dem(tmp_path / "nan.tif", np.full((40, 40), np.nan))
-    with pytest.raises(InvalidInputError, match="all NaN"):
-        build_layers(nan, out, tile_px=16)
+    refuses(InvalidInputError, "all NaN", nan, out, tile_px=16)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["nan.tif"]
     with pytest.raises(InvalidInputError, match="cannot connect"):
         offroad.tiled.connect("tcp://127.0.0.1:9", timeout_s=0.5)
@@ -431,23 +389,18 @@ def test_without_dask_the_import_says_how_to_install_it(
     assert main(["layers", "whatever.tif", "--tiled"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "pip install offroad[dask]" in err[0], err
-
-
-def test_the_core_imports_without_dask() -> None:
-    code = (
-        "import sys\n"
-        "sys.modules.update({'dask': None, 'dask.array': None, 'distributed': None})\n"
-        "import offroad, offroad.cli, offroad.io\n"
-        "offroad.Terrain(offroad.Dem([[0.0, 1.0], [2.0, 3.0]]))\n"
-        "try:\n"
-        "    import offroad.tiled\n"
-        "except ImportError as exc:\n"
-        "    print(exc)\n"
-    )
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
-    )
-    assert "pip install offroad[dask]" in out.stdout
+    # And in a fresh interpreter: the core (the CLI too) imports and runs without dask.
+    code = """if True:
+        import sys
+        sys.modules.update({"dask": None, "dask.array": None, "distributed": None})
+        import offroad, offroad.cli, offroad.io
+        offroad.Terrain(offroad.Dem([[0.0, 1.0], [2.0, 3.0]]))
+        try:
+            import offroad.tiled
+        except ImportError as exc:
+            print(exc)"""
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0 and "pip install offroad[dask]" in run.stdout, run.stderr
 
 
 def test_cli_tiled_layers(dem_path: Path, tmp_path: Path, capsys, cluster_client: Client) -> None:
