@@ -79,6 +79,9 @@ pub enum OffroadError {
     /// The input is too large to process (estimated before allocating).
     #[error("{0}")]
     TooLarge(String),
+    /// The work was cancelled while it ran ([`crate::search::cancel`]).
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// Result alias of the core.

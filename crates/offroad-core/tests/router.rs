@@ -101,7 +101,7 @@ fn router_equals_optimal_on_random_terrains() {
             if seed % 3 == 0 { limited.clone() } else { Vehicle { width_m: 1.0, ..Vehicle::default() } };
         let o = opts(neigh, seed % 4 == 1);
         let mut router = Router::new(&m.view(), Some(grad), &o, &vehicle, 4).unwrap();
-        router.build(Some(2));
+        router.build(Some(2)).unwrap();
         assert!(!router.landmarks().cells().is_empty());
         let mut rng = SplitMix64::new(seed + 100);
         for pair in free_cells(&m, &m.blocked, &mut rng, 12) {
@@ -118,7 +118,7 @@ fn fewer_expansions_on_an_open_map() {
     let o = opts(OptimalNeighbourhood::TwentyFour, false);
     let vehicle = Vehicle::default();
     let mut router = Router::new(&m.view(), None, &o, &vehicle, 8).unwrap();
-    router.build(None);
+    router.build(None).unwrap();
     assert_eq!(router.landmarks().cells().len(), 8);
     assert_eq!(router.landmarks().bytes_per_cell(), 64);
     let (s, t) = ((2, 3), (57, 55));
@@ -132,7 +132,7 @@ fn plan_many_equals_sequential() {
     let m = terrain(5, 30, 30);
     let o = opts(OptimalNeighbourhood::TwentyFour, false);
     let mut router = Router::new(&m.view(), None, &o, &Vehicle::default(), 3).unwrap();
-    router.build(Some(1));
+    router.build(Some(1)).unwrap();
     let pairs = free_cells(&m, &m.blocked, &mut SplitMix64::new(9), 17);
     let many = router.plan_many(&pairs, &o, Some(3));
     assert_eq!(many.len(), pairs.len());
@@ -153,7 +153,7 @@ fn blocking_keeps_queries_exact() {
         let o = opts(OptimalNeighbourhood::TwentyFour, inflate);
         let vehicle = Vehicle { width_m: 1.0, ..Vehicle::default() };
         let mut router = Router::new(&m.view(), None, &o, &vehicle, 4).unwrap();
-        router.build(Some(2));
+        router.build(Some(2)).unwrap();
         // A wall across the middle with one gap, added after the landmarks.
         let wall: Vec<bool> = (0..m.shape.len()).map(|i| i / 32 == 16 && i % 32 != 5).collect();
         router.block(&wall).unwrap();
@@ -192,7 +192,7 @@ fn save_and_load_round_trip_and_mismatches() {
     let o = opts(OptimalNeighbourhood::TwentyFour, false);
     let vehicle = Vehicle::default();
     let mut router = Router::new(&m.view(), None, &o, &vehicle, 3).unwrap();
-    router.build(Some(2));
+    router.build(Some(2)).unwrap();
     let mut wall = vec![false; m.shape.len()];
     wall[m.shape.idx((10, 10))] = true;
     router.block(&wall).unwrap();
@@ -228,7 +228,7 @@ fn bounded_on_a_router_keeps_its_guarantee() {
         let o = opts(OptimalNeighbourhood::TwentyFour, false);
         let vehicle = Vehicle::default();
         let mut router = Router::new(&m.view(), None, &o, &vehicle, 4).unwrap();
-        router.build(Some(2));
+        router.build(Some(2)).unwrap();
         for eps in [0.0, 0.05, 0.3] {
             let b = PlanOptions { planner: PlannerKind::Bounded, suboptimality: eps, ..o.clone() };
             for (s, t) in free_cells(&m, &m.blocked, &mut SplitMix64::new(seed), 8) {

@@ -38,6 +38,7 @@ pub fn to_py(err: CoreError) -> PyErr {
         CoreError::NoPath(..) => NoPathError::new_err(msg),
         CoreError::Timeout { .. } => PlannerTimeoutError::new_err(msg),
         CoreError::TooLarge(_) => TooLargeError::new_err(msg),
+        CoreError::Cancelled => pyo3::exceptions::PyKeyboardInterrupt::new_err(msg),
     }
 }
 

@@ -12,6 +12,7 @@ use pyo3::prelude::*;
 mod asc;
 mod config;
 mod errors;
+mod interrupt;
 mod planning;
 mod router;
 mod smoothing;

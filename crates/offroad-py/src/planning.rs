@@ -11,6 +11,7 @@ use pyo3::types::PyDict;
 
 use crate::config::{cell_size, plan_options, vehicle as read_vehicle};
 use crate::errors::{guard, GoalOutsideMapError, InvalidInputError, StartOutsideMapError};
+use crate::interrupt::interruptible;
 use crate::view::{cells_array, shape_of, slice2, to_2d, Layers};
 use offroad_core::params::Vehicle;
 
@@ -75,8 +76,9 @@ pub fn plan<'py>(
     // The heading limits read the DEM gradient (computed only when they are on).
     let gradient = if vehicle.heading_limits().is_on() { Some(layers.gradient(terrain)?) } else { None };
     let grad = gradient.as_ref().map(|(east, north)| Gradient { east, north });
-    let r =
-        py.detach(|| guard(|| planners::plan_with_gradient(&view, grad, start, goal, &opts, &vehicle)))?;
+    let r = interruptible(py, shape.len(), || {
+        guard(|| planners::plan_with_gradient(&view, grad, start, goal, &opts, &vehicle))
+    })?;
     result_dict(py, r, shape)
 }
 
@@ -119,7 +121,7 @@ pub fn plan_on_costmap<'py>(
     let shape = shape_of(&cost);
     let data = slice2(&cost, "cost")?;
     let (start, goal) = (cell_arg("start", start, shape)?, cell_arg("goal", goal, shape)?);
-    let r = py.detach(|| {
+    let r = interruptible(py, shape.len(), || {
         guard(|| planners::plan_on_costmap(data, shape, start, goal, cell, corner_cutting, &opts))
     })?;
     result_dict(py, r, shape)

@@ -17,6 +17,7 @@ use pyo3::types::{PyDict, PyList};
 
 use crate::config::{plan_options, vehicle as read_vehicle};
 use crate::errors::{guard, InvalidInputError};
+use crate::interrupt::interruptible;
 use crate::planning::{cell_arg, result_dict};
 use crate::view::{check_shape, slice2, to_2d, Layers};
 
@@ -66,9 +67,9 @@ impl PyRouter {
     /// Computes the next landmark (farthest point; its two floods on two
     /// threads when `threads >= 2`); `None` when the set is complete.
     #[pyo3(signature = (threads=2))]
-    fn add_landmark(&mut self, py: Python<'_>, threads: usize) -> Option<Cell> {
+    fn add_landmark(&mut self, py: Python<'_>, threads: usize) -> PyResult<Option<Cell>> {
         let inner = &mut self.inner;
-        py.detach(|| inner.add_landmark(threads))
+        interruptible(py, usize::MAX, || guard(AssertUnwindSafe(|| inner.add_landmark(threads))))
     }
 
     /// The landmark cells computed so far.
@@ -104,7 +105,7 @@ impl PyRouter {
         let opts = plan_options(options)?;
         let shape = self.inner.landmarks().shape();
         let (start, goal) = (cell_arg("start", start, shape)?, cell_arg("goal", goal, shape)?);
-        let r = py.detach(|| guard(|| self.inner.plan(start, goal, &opts)))?;
+        let r = interruptible(py, shape.len(), || guard(|| self.inner.plan(start, goal, &opts)))?;
         result_dict(py, r, shape)
     }
 
@@ -124,7 +125,7 @@ impl PyRouter {
             .into_iter()
             .map(|(s, g)| Ok((cell_arg("start", s, shape)?, cell_arg("goal", g, shape)?)))
             .collect::<PyResult<Vec<_>>>()?;
-        let results = py.detach(|| self.inner.plan_many(&cells, &opts, threads));
+        let results = interruptible(py, usize::MAX, || Ok(self.inner.plan_many(&cells, &opts, threads)))?;
         let out = PyList::empty(py);
         for r in results {
             out.append(result_dict(py, guard(|| r)?, shape)?)?;

@@ -12,6 +12,7 @@ use pyo3::types::PyDict;
 
 use crate::config::{cell_size, plan_options, vehicle as read_vehicle};
 use crate::errors::{guard, InvalidInputError};
+use crate::interrupt::interruptible;
 use crate::view::{shape_of, slice2, to_2d, Layers};
 
 /// `(row, col)` pairs as cells, each inside the map (`what k (r, c) is
@@ -86,7 +87,9 @@ pub fn cost_surface<'py>(
     q.source_costs = source_costs.unwrap_or_default();
     let gradient = if vehicle.heading_limits().is_on() { Some(layers.gradient(terrain)?) } else { None };
     let grad = gradient.as_ref().map(|(east, north)| Gradient { east, north });
-    let s = py.detach(|| guard(|| planners::cost_surface(&view, grad, &q, &opts, &vehicle)))?;
+    let s = interruptible(py, shape.len(), || {
+        guard(|| planners::cost_surface(&view, grad, &q, &opts, &vehicle))
+    })?;
     surface_dict(py, s)
 }
 
@@ -110,7 +113,8 @@ pub fn cost_surface_on_costmap<'py>(
     let data = slice2(&cost, "cost")?;
     let ends = (cells_arg("source", sources, shape)?, cells_arg("target", targets, shape)?);
     let q = query(ends, max_cost, backward, allocation);
-    let s =
-        py.detach(|| guard(|| planners::cost_surface_on_costmap(data, shape, cell, corner_cutting, &q)))?;
+    let s = interruptible(py, shape.len(), || {
+        guard(|| planners::cost_surface_on_costmap(data, shape, cell, corner_cutting, &q))
+    })?;
     surface_dict(py, s)
 }

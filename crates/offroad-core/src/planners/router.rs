@@ -98,17 +98,21 @@ impl Router {
     /// `threads ≥ 2`. Returns the landmark, or `None` when the set is full
     /// or the component has no farther cell.
     ///
+    /// # Errors
+    /// [`crate::OffroadError::Cancelled`] when the work is cancelled (the
+    /// landmarks computed before are kept).
+    ///
     /// # Panics
     /// When a flood thread panics (it does not).
-    pub fn add_landmark(&mut self, threads: usize) -> Option<Cell> {
+    pub fn add_landmark(&mut self, threads: usize) -> Result<Option<Cell>> {
         if self.marks.room() == 0 {
-            return None;
+            return Ok(None);
         }
         if self.marks.cells().is_empty() {
             let passable = self.mask.iter().filter(|&&b| !b).count();
             let mut best: Option<(usize, Vec<f64>)> = None;
             for seed in Landmarks::seeds(self.layers.shape, |i| !self.mask[i], SEED_TRIES) {
-                let d = self.engine.flood(seed, false);
+                let d = self.engine.flood(seed, false)?;
                 let reached = d.iter().filter(|x| x.is_finite()).count();
                 if best.as_ref().is_none_or(|(b, _)| reached > *b) {
                     best = Some((reached, d));
@@ -117,9 +121,10 @@ impl Router {
                     break;
                 }
             }
-            self.marks.start_scores(best?.1);
+            let Some((_, d)) = best else { return Ok(None) };
+            self.marks.start_scores(d);
         }
-        let cell = self.marks.next_cell()?;
+        let Some(cell) = self.marks.next_cell() else { return Ok(None) };
         let engine = &*self.engine;
         let (fwd, bwd) = if threads >= 2 {
             std::thread::scope(|s| {
@@ -130,15 +135,19 @@ impl Router {
         } else {
             (engine.flood(cell, false), engine.flood(cell, true))
         };
-        self.marks.push(cell, &fwd, &bwd);
+        self.marks.push(cell, &fwd?, &bwd?);
         self.slack = self.marks.rounding_slack();
-        Some(cell)
+        Ok(Some(cell))
     }
 
     /// Adds landmarks until the set is full (or no farther cell exists).
-    pub fn build(&mut self, threads: Option<usize>) {
+    ///
+    /// # Errors
+    /// [`crate::OffroadError::Cancelled`] when the work is cancelled.
+    pub fn build(&mut self, threads: Option<usize>) -> Result<()> {
         let threads = resolve(threads);
-        while self.add_landmark(threads).is_some() {}
+        while self.add_landmark(threads)?.is_some() {}
+        Ok(())
     }
 
     /// The exact query of `optimal` from `start` to `goal` with the landmark

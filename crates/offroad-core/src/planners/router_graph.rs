@@ -18,7 +18,7 @@ use crate::terrain::TerrainView;
 /// The searches a router runs on its kept graph, whatever its move count
 /// and step model.
 pub(super) trait Engine: Send + Sync + std::panic::RefUnwindSafe {
-    fn flood(&self, root: Cell, backward: bool) -> Vec<f64>;
+    fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>>;
     fn astar(
         &self,
         ends: (Cell, Cell),
@@ -39,7 +39,7 @@ where
     M: StepModel + Send + Sync + std::panic::RefUnwindSafe,
     M::X: Send + Sync + std::panic::RefUnwindSafe,
 {
-    fn flood(&self, root: Cell, backward: bool) -> Vec<f64> {
+    fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
         Graph::flood(self, root, backward)
     }
     fn astar(

@@ -45,6 +45,7 @@
 
 mod bidirectional;
 pub(crate) mod bucket;
+pub mod cancel;
 pub(crate) mod radix;
 
 pub use bidirectional::{bidirectional, BiOutcome, Side};
@@ -95,7 +96,8 @@ pub struct Counters {
     pub reopenings: u64,
 }
 
-/// Enforces [`Limits`] over one or several searches.
+/// Enforces [`Limits`] over one or several searches, and polls the
+/// cancellation flag ([`cancel`]).
 #[derive(Debug, Clone)]
 pub struct Limiter {
     limits: Limits,
@@ -117,9 +119,14 @@ impl Limiter {
     ///
     /// # Errors
     /// [`OffroadError::Timeout`] when `closed` reached `max_expansions`, or
-    /// (checked every 1024 nodes) the wall time exceeds `max_time_ms`.
+    /// (checked every 1024 nodes) the wall time exceeds `max_time_ms`;
+    /// [`OffroadError::Cancelled`] (polled every [`cancel::CANCEL_EVERY`]
+    /// nodes) once the work was cancelled.
     #[inline]
     pub fn check(&self, closed: u64) -> Result<()> {
+        if closed % cancel::CANCEL_EVERY == 0 && cancel::cancelled() {
+            return Err(OffroadError::Cancelled);
+        }
         if let Some(max) = self.limits.max_expansions {
             if closed >= max {
                 return Err(self.timeout(closed, format!("max_expansions={max}")));
@@ -135,7 +142,8 @@ impl Limiter {
 
     /// The next closed count at which [`Limiter::check`] can fail after
     /// `closed` (a caller may skip the calls in between): the expansion
-    /// limit or the next clock reading, whichever comes first.
+    /// limit, the next clock reading or the next cancellation poll,
+    /// whichever comes first.
     #[inline]
     pub fn next_check(&self, closed: u64) -> u64 {
         let by_count = self.limits.max_expansions.filter(|&m| m > closed).unwrap_or(u64::MAX);
@@ -144,7 +152,8 @@ impl Limiter {
         } else {
             u64::MAX
         };
-        by_count.min(by_clock)
+        let by_cancel = (closed / cancel::CANCEL_EVERY + 1) * cancel::CANCEL_EVERY;
+        by_count.min(by_clock).min(by_cancel)
     }
 
     fn timeout(&self, expansions: u64, limit: String) -> OffroadError {

@@ -60,10 +60,12 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
     /// The exact cost from `root` to every cell (`backward`: from every cell
     /// to `root`, the cost of driving toward it), per original row-major
     /// cell; `inf` where unreachable. Dijkstra run until the queue is empty.
-    pub fn flood(&self, root: Cell, backward: bool) -> Vec<f64> {
+    ///
+    /// # Errors
+    /// [`crate::OffroadError::Cancelled`] when the work is cancelled.
+    pub fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
         let roots = [(self.grid.idx(root), 0.0)];
-        let out = self.flood_from(self.nodes.clone(), &roots, backward, &Stop::default());
-        out.expect("a flood without limits does not time out").cost
+        Ok(self.flood_from(self.nodes.clone(), &roots, backward, &Stop::default())?.cost)
     }
 
     /// The flood of [`flood::run`] from the padded `roots` (with their
@@ -192,9 +194,9 @@ mod tests {
     #[test]
     fn floods_forward_and_backward() {
         let g = column();
-        assert_eq!(g.flood((2, 0), false), vec![4.0, 2.0, 0.0]);
-        assert_eq!(g.flood((2, 0), true), vec![2.0, 1.0, 0.0]);
-        assert_eq!(g.flood((0, 0), false), vec![0.0, 1.0, 2.0]);
+        assert_eq!(g.flood((2, 0), false).unwrap(), vec![4.0, 2.0, 0.0]);
+        assert_eq!(g.flood((2, 0), true).unwrap(), vec![2.0, 1.0, 0.0]);
+        assert_eq!(g.flood((0, 0), false).unwrap(), vec![0.0, 1.0, 2.0]);
     }
 
     /// A blocked cell cuts the column; A* with `h = 0` agrees with the flood.
@@ -204,7 +206,7 @@ mod tests {
         let out = g.astar(((2, 0), (0, 0)), |_| 0.0, (Limits::default(), None), true).unwrap().0;
         assert_eq!((out.cost, out.path), (4.0, Some(vec![2, 1, 0])));
         g.block(1);
-        assert_eq!(g.flood((2, 0), false), vec![f64::INFINITY, f64::INFINITY, 0.0]);
+        assert_eq!(g.flood((2, 0), false).unwrap(), vec![f64::INFINITY, f64::INFINITY, 0.0]);
         let out = g.astar(((2, 0), (0, 0)), |_| 0.0, (Limits::default(), None), false).unwrap().0;
         assert_eq!(out.path, None);
         // Bounded with eps = 0 is exact, and proves its cost.

@@ -342,7 +342,7 @@ where
 {
     assert!(problem.moves.reach() <= problem.grid.pad, "the border must cover every move");
     if worth_it(problem.grid.shape, &problem.limits, problem.parallel) {
-        Ok(two_threads::astar(problem, build))
+        two_threads::astar(problem, build)
     } else {
         let (nodes, max_w) = build();
         one_thread::astar(problem, nodes, max_w)

@@ -37,8 +37,10 @@ use std::sync::OnceLock;
 
 use super::relax::{Labels, Wavefront};
 use super::{walk_back, Link, MoveTable, Node, Padded, Problem, StepModel, SELF};
+use crate::error::{OffroadError, Result};
 use crate::grid::Cell;
 use crate::planners::types::Searched;
+use crate::search::cancel::cancelled;
 use crate::search::Counters;
 
 /// Relative margin of the stopping rule over `μ + D` (rounding of the keys).
@@ -60,6 +62,8 @@ struct Shared {
     top: [Line; 2],
     /// Set by the side that decides to stop (or runs dry).
     stop: AtomicBool,
+    /// Set by the side that saw the work cancelled ([`crate::search::cancel`]).
+    cancelled: AtomicBool,
 }
 
 /// One side's labels: its half of the shared `g` pairs, the read-only nodes,
@@ -183,6 +187,11 @@ where
             if shared.stop.load(Relaxed) {
                 break;
             }
+            if cancelled() {
+                shared.cancelled.store(true, Relaxed);
+                shared.stop.store(true, Relaxed);
+                break;
+            }
             let ki = key(gi, p.grid.cell(i));
             shared.top[dir].0.store(ki.to_bits(), Release);
             // The other's top first (Acquire), then μ: every meeting the
@@ -205,10 +214,13 @@ where
 /// the nodes while the other writes both halves of every `g` pair (first
 /// touch of 2×8 bytes a cell), then each runs one side. Returns a `None`
 /// path when the goal is unreachable.
+///
+/// # Errors
+/// [`crate::OffroadError::Cancelled`] when the work is cancelled while it runs.
 pub(super) fn astar<const N: usize, M, H, S>(
     problem: &Problem<N, M, H, S>,
     build: impl FnOnce() -> (Vec<Node<M::X>>, f64),
-) -> Searched
+) -> Result<Searched>
 where
     M: StepModel + Sync,
     M::X: Send + Sync,
@@ -224,6 +236,7 @@ where
         mu: Line(AtomicU64::new(f64::INFINITY.to_bits())),
         top: [Line(AtomicU64::new(0)), Line(AtomicU64::new(0))],
         stop: AtomicBool::new(false),
+        cancelled: AtomicBool::new(false),
     };
     let gs: OnceLock<Vec<[AtomicU64; 2]>> = OnceLock::new();
     let inf = f64::INFINITY.to_bits();
@@ -253,6 +266,9 @@ where
         let f = run(true);
         (f, b.join().expect("the backward search does not panic"))
     });
+    if shared.cancelled.load(Relaxed) {
+        return Err(OffroadError::Cancelled);
+    }
     let (nodes, _) = built.into_inner().expect("built");
     let g = gs.into_inner().unwrap_or_default();
     let best = if bwd.best.0.total_cmp(&fwd.best.0).then(bwd.best.1.cmp(&fwd.best.1)).is_lt() {
@@ -285,14 +301,14 @@ where
         let neg = |d: usize| u8::from(f64::from_bits(g[p][d].load(Relaxed)).is_sign_negative());
         neg(0) | neg(1) << 1
     });
-    Searched {
+    Ok(Searched {
         meeting: path.as_ref().map(|_| grid.unpad_index(best.1)),
         path,
         forward: fwd.counters,
         backward: bwd.counters,
         closed,
         cost,
-    }
+    })
 }
 
 #[cfg(test)]
@@ -364,7 +380,7 @@ mod tests {
         };
         let (nodes, max_w) = build();
         let uni = one_thread::astar(&problem, nodes, max_w).unwrap();
-        let bi = astar(&problem, build);
+        let bi = astar(&problem, build).unwrap();
         (uni, bi, moves, grid)
     }
 
