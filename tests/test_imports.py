@@ -22,9 +22,14 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "python" / "offroad"
 #: The only packages a function may import lazily (fiona and shapely: the `vector` extra).
 LAZY_OK = frozenset({"rasterio", "matplotlib", "fiona", "shapely"})
+#: offroad modules of an optional extra that a command imports lazily (`offroad layers
+#: --tiled` imports offroad.tiled, which needs the `dask` extra).
+LAZY_MODULES = frozenset({"offroad.tiled"})
 #: Which offroad modules may import each heavy package (lazily, inside functions).
 HEAVY_HOMES = {
-    "rasterio": frozenset({"offroad.io", "offroad.vector_io"}),
+    "rasterio": frozenset(
+        {"offroad.io", "offroad.vector_io", "offroad.tiled.source", "offroad.tiled.writer"}
+    ),
     "fiona": frozenset({"offroad.vector_io"}),
     "shapely": frozenset({"offroad.vector_io"}),
     "matplotlib": frozenset(
@@ -115,7 +120,8 @@ def import_graph(modules: Mapping[str, str]) -> tuple[dict[str, set[str]], list[
         for node, in_function in _imports(tree.body):
             for target in _targets(node, module, is_package, modules):
                 if in_function:
-                    if target.split(".")[0] not in LAZY_OK:
+                    lazy_ok = target.split(".")[0] in LAZY_OK or target in LAZY_MODULES
+                    if not lazy_ok:
                         lazy_bad.append(f"{module}:{node.lineno} imports {target}")
                     continue
                 owner = _owner(target, modules)
