@@ -28,7 +28,13 @@ LAZY_MODULES = frozenset({"offroad.tiled"})
 #: Which offroad modules may import each heavy package (lazily, inside functions).
 HEAVY_HOMES = {
     "rasterio": frozenset(
-        {"offroad.io", "offroad.vector_io", "offroad.tiled.source", "offroad.tiled.writer"}
+        {
+            "offroad.io",
+            "offroad.vector_io",
+            "offroad.tiled.source",
+            "offroad.tiled.writer",
+            "offroad.tiled.layerfile",
+        }
     ),
     "fiona": frozenset({"offroad.vector_io"}),
     "shapely": frozenset({"offroad.vector_io"}),

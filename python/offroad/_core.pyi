@@ -107,6 +107,7 @@ __all__ = [
     "cost_surface_on_costmap",
     "evaluate_cells",
     "evaluate_points",
+    "flood_window",
     "inflated_mask",
     "parse_asc",
     "plan",
@@ -188,6 +189,13 @@ def cost_surface_on_costmap(
     allocation: bool,
     corner_cutting: bool,
     cell_size_m: tuple[float, float] = ...,
+) -> dict[str, Any]: ...
+def flood_window(
+    terrain: Any,
+    labels: npt.NDArray[np.float64],
+    max_cost: float | None,
+    options: Any,
+    vehicle: Any = ...,
 ) -> dict[str, Any]: ...
 def smooth_path(
     terrain: Any,

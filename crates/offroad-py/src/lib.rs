@@ -39,6 +39,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<router::PyRouter>()?;
     m.add_function(wrap_pyfunction!(surface::cost_surface, m)?)?;
     m.add_function(wrap_pyfunction!(surface::cost_surface_on_costmap, m)?)?;
+    m.add_function(wrap_pyfunction!(surface::flood_window, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::smooth_path, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::evaluate_cells, m)?)?;
     m.add_function(wrap_pyfunction!(smoothing::evaluate_points, m)?)?;

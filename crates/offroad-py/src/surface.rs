@@ -118,3 +118,44 @@ pub fn cost_surface_on_costmap<'py>(
     })?;
     surface_dict(py, s)
 }
+
+/// A flood of a terrain window from known costs (`labels`: the cost so far
+/// of each cell, `inf` where none; every finite one a source with that
+/// initial cost), settling no cell costing more than `max_cost`: the tile
+/// step of `offroad.tiled`'s exact search. Returns the dict of
+/// `cost_surface` (no allocation).
+#[pyfunction]
+#[pyo3(signature = (terrain, labels, max_cost, options, vehicle=None))]
+#[allow(clippy::needless_pass_by_value)] // pyo3 hands the array over by value
+pub fn flood_window<'py>(
+    py: Python<'py>,
+    terrain: &Bound<'py, PyAny>,
+    labels: PyReadonlyArray2<'py, f64>,
+    max_cost: Option<f64>,
+    options: &Bound<'py, PyAny>,
+    vehicle: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let opts = plan_options(options)?;
+    let vehicle = vehicle.map(read_vehicle).transpose()?.unwrap_or_default();
+    let layers = Layers::from_terrain(terrain)?;
+    let view = layers.view()?;
+    let shape = view.shape;
+    if shape_of(&labels) != shape {
+        return Err(InvalidInputError::new_err("labels must have the window's shape"));
+    }
+    let seeds = slice2(&labels, "labels")?;
+    let mut q = query((Vec::new(), Vec::new()), max_cost, false, false);
+    for (o, &g) in seeds.iter().enumerate() {
+        if g.is_finite() {
+            q.sources.push(shape.cell(o));
+            q.source_costs.push(g);
+        }
+    }
+    q.limits = opts.limits();
+    let gradient = if vehicle.heading_limits().is_on() { Some(layers.gradient(terrain)?) } else { None };
+    let grad = gradient.as_ref().map(|(east, north)| Gradient { east, north });
+    let s = interruptible(py, shape.len(), || {
+        guard(|| planners::cost_surface(&view, grad, &q, &opts, &vehicle))
+    })?;
+    surface_dict(py, s)
+}

@@ -1,0 +1,239 @@
+"""`offroad.tiled.plan`: planning on a layers file that does not fit in memory.
+
+- ``mode="exact"``: the tiled Dijkstra of :mod:`offroad.tiled.search` over the whole
+  map, under the memory budget: the yardstick (its J equals the in-memory `optimal`'s).
+- ``mode="corridor"`` (the default): coarse to fine. The coarse rate grid
+  (:mod:`offroad.tiled.coarse`, read block by block) is searched exactly
+  (`plan_on_costmap`), then the exact tiled search runs only in the tiles the coarse
+  route crosses, grown by one tile; the corridor is widened by a tile while that lowers
+  J (at most `max_widen` times). Its `lower_bound` is what it proves cheaply: the least
+  per-metre rate of the map times the straight distance (every move pays at least that
+  rate over its length); its quality is measured against ``mode="exact"``.
+
+Both return a `PlanResult` whose `cost_j`, `terrain_cost` and `risk` are re-summed
+along the path window by window (`offroad.evaluate_cells`), independently of the
+search's labels (`search_cost`).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from typing import Any, Literal
+
+import numpy as np
+
+from offroad import _core
+from offroad.config import Vehicle
+from offroad.errors import (
+    GoalBlockedError,
+    InvalidInputError,
+    InvalidParameterError,
+    NoPathError,
+    StartBlockedError,
+)
+from offroad.planning import PlanResult, options_from, path_length_m, plan_on_costmap
+from offroad.tiled.coarse import coarse_grid, corridor_tiles, dilate
+from offroad.tiled.layerfile import LayerFile
+from offroad.tiled.search import RING, Tiling, bar, tiled_dijkstra
+
+__all__ = ["MODES", "plan"]
+
+#: The modes of :func:`plan`.
+MODES = ("corridor", "exact")
+#: Bytes a visit needs per window cell: the layers (41) and the core's flood (about 60).
+_BYTES_PER_WINDOW_CELL = 110
+#: Bytes of a tile's state per cell (cost float64, direction uint8).
+_STATE_BYTES = 9
+
+
+def _cell(name: str, value: Any, shape: tuple[int, int]) -> tuple[int, int]:
+    try:
+        r, c = (int(v) for v in value)
+    except (TypeError, ValueError):
+        raise InvalidInputError(
+            f"{name} must be a (row, col) pair of integers, got {value!r}"
+        ) from None
+    if not (0 <= r < shape[0] and 0 <= c < shape[1]):
+        raise InvalidInputError(
+            f"{name} {(r, c)} is outside the map of {shape[0]} rows x {shape[1]} columns"
+        )
+    return r, c
+
+
+def _tile_px(value: int | None, budget: int, shape: tuple[int, int]) -> int:
+    """The tile side: given, or the largest power of two up to 1024 whose visit fits."""
+    if value is not None:
+        if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 8:
+            raise InvalidParameterError(f"tile_px must be an integer >= 8, got {value!r}")
+        t = int(value)
+    else:
+        t = 1024
+        while t > 64 and _needs(t) > budget:
+            t //= 2
+        t = min(t, max(64, 1 << math.ceil(math.log2(max(shape)))))
+    if _needs(t) > budget:
+        raise InvalidParameterError(
+            f"memory_gb is too small for tiles of {t} cells (a visit needs about "
+            f"{_needs(t) / 2**30:.2f} GB): give a larger memory_gb or a smaller tile_px"
+        )
+    return t
+
+
+def _needs(t: int) -> int:
+    """Bytes of one visit: its window, the flood, and the nine states it touches (x 4/3)."""
+    w = (t + 2 * RING) ** 2
+    return int(w * _BYTES_PER_WINDOW_CELL + 12 * t * t * _STATE_BYTES * 1.5)
+
+
+def _resum(
+    layers: LayerFile, cells: np.ndarray, risk_weight: float, vehicle: Vehicle
+) -> tuple[float, float, float]:
+    """(J, terrain cost, risk) of the path, evaluated window by window."""
+    rows, cols = layers.shape
+    j = terrain = risk = 0.0
+    chunk = 2048
+    for i in range(0, len(cells) - 1, chunk):
+        part = cells[i : i + chunk + 1]
+        r0, c0 = part.min(axis=0) - RING
+        r1, c1 = part.max(axis=0) + RING + 1
+        r0, c0, r1, c1 = max(int(r0), 0), max(int(c0), 0), min(int(r1), rows), min(int(c1), cols)
+        w = layers.window((r0, r1), (c0, c1), np.zeros((r1 - r0, c1 - c0), dtype=bool))
+        local = np.ascontiguousarray(part - np.array([r0, c0]))
+        m = _core.evaluate_cells(w, local, vehicle, float(risk_weight))
+        j, terrain, risk = j + m["cost_j"], terrain + m["terrain_cost"], risk + m["risk"]
+    return j, terrain, risk
+
+
+def plan(
+    layers_path: str | os.PathLike[str],
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    mode: Literal["corridor", "exact"] = "corridor",
+    memory_gb: float = 2.0,
+    *,
+    tile_px: int | None = None,
+    coarse_factor: int | None = None,
+    max_widen: int = 3,
+    vehicle: Vehicle | None = None,
+    progress: bool | None = None,
+    **options: Any,
+) -> PlanResult:
+    """Plans from `start` to `goal` ((row, col) cells) on the layers file of
+    `offroad.tiled.build_layers`, holding at most about `memory_gb` of it in memory
+    (see the module notes). `options` are `PlanOptions` fields of the graph
+    (`risk_weight`, `optimal_neighbourhood`) and limits; `inflate_by_vehicle` is not
+    supported tile by tile. `progress` (default: stderr is a terminal) prints the
+    visits on stderr.
+    """
+    if mode not in MODES:
+        raise InvalidParameterError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+    try:
+        gb = float(memory_gb)
+    except (TypeError, ValueError):
+        gb = float("nan")
+    if not (math.isfinite(gb) and gb > 0):
+        raise InvalidParameterError(f"memory_gb must be a number > 0, got {memory_gb!r}")
+    if isinstance(max_widen, bool) or not isinstance(max_widen, int) or max_widen < 0:
+        raise InvalidParameterError(f"max_widen must be an integer >= 0, got {max_widen!r}")
+    vehicle = Vehicle() if vehicle is None else vehicle
+    opts = options_from("optimal", vehicle, options)
+    if opts.inflate_by_vehicle:
+        raise InvalidParameterError(
+            "inflate_by_vehicle is not supported by the tiled planner (the footprint reaches "
+            "across tiles): block the footprint in the obstacles before building the layers"
+        )
+    _core.validate_plan_options(opts)
+    show = sys.stderr.isatty() if progress is None else bool(progress)
+    clock = time.perf_counter()
+    with LayerFile(layers_path) as layers:
+        shape = layers.shape
+        a, b = _cell("start", start, shape), _cell("goal", goal, shape)
+        for name, c in (("start", a), ("goal", b)):
+            cell = layers.read((c[0], c[0] + 1), (c[1], c[1] + 1), ("impassable",))["impassable"]
+            if cell[0, 0] != 0:
+                error = StartBlockedError if name == "start" else GoalBlockedError
+                raise error(f"{name} {c} is on an impassable cell")
+        budget = int(gb * 2**30 * 0.6)
+        tiling = Tiling(shape, _tile_px(tile_px, budget, shape))
+        report = bar if show else None
+        if mode == "exact":
+            allowed = np.ones(tiling.grid, dtype=bool)
+            out = tiled_dijkstra(layers, tiling, (a, b), allowed, opts, vehicle, budget, report)
+            lower = None
+        else:
+            out, lower = _corridor(
+                layers, tiling, (a, b), opts, vehicle, budget, report, coarse_factor, max_widen
+            )
+        if show:
+            sys.stderr.write("\n")
+        j, terrain, risk = _resum(layers, out.cells, opts.risk_weight, vehicle)
+        bound = min(out.cost, j) if lower is None else min(lower, j)
+        xy = layers.cell_to_xy(out.cells)
+        length = path_length_m(out.cells, layers.cell_size_m)
+    return PlanResult(
+        planner=f"tiled-{mode}",
+        cells=out.cells,
+        xy=xy,
+        length_m=length,
+        search_nodes=out.settled,
+        forward_nodes=out.settled,
+        backward_nodes=0,
+        pushes=0,
+        reopenings=0,
+        search_time_ms=(time.perf_counter() - clock) * 1e3,
+        cost_j=j,
+        terrain_cost=terrain,
+        risk=risk,
+        search_cost=out.cost,
+        meeting_cell=None,
+        closed_by=None,
+        lower_bound=bound,
+        gap_bound=(j / bound - 1.0) if bound > 0 else None,
+        options=opts,
+        times_ms={"search": out.seconds * 1e3},
+    )
+
+
+def _corridor(layers, tiling, ends, opts, vehicle, budget, report, factor, max_widen):  # type: ignore[no-untyped-def]
+    """The coarse route, then the exact search in a corridor of tiles widened while J drops."""
+    rows, cols = layers.shape
+    f = int(factor) if factor is not None else max(2, math.ceil(math.sqrt(rows * cols / 1e6)))
+    if f < 1:
+        raise InvalidParameterError(f"coarse_factor must be >= 1, got {factor!r}")
+    coarse = coarse_grid(layers, f, opts.risk_weight)
+    (a, b) = ends
+    rate = coarse.rate.copy()
+    for r, c in ends:  # the coarse cells of the ends stay open
+        if not np.isfinite(rate[r // f, c // f]):
+            rate[r // f, c // f] = max(coarse.min_rate, 1e-12)
+    dx, dy = layers.cell_size_m
+    try:
+        route = plan_on_costmap(
+            rate, (a[0] // f, a[1] // f), (b[0] // f, b[1] // f), corner_cutting=True,
+            cell_size_m=(dx * f, dy * f), record_closed=False,
+        ).cells  # fmt: skip
+        core = corridor_tiles(route, f, tiling.tile_px, tiling.grid)
+    except NoPathError:
+        core = np.ones(tiling.grid, dtype=bool)
+    best = None
+    width = 1
+    while True:
+        allowed = dilate(core, width)
+        try:
+            out = tiled_dijkstra(layers, tiling, ends, allowed, opts, vehicle, budget, report)
+        except NoPathError:
+            if allowed.all():
+                raise
+            width += 1
+            continue
+        improved = best is None or out.cost < best.cost * (1 - 1e-12)
+        if best is None or out.cost < best.cost:
+            best = out
+        if not improved or allowed.all() or width >= 1 + max_widen:
+            break
+        width += 1
+    lower = coarse.min_rate * math.hypot((b[0] - a[0]) * dy, (b[1] - a[1]) * dx)
+    return best, lower
