@@ -8,8 +8,9 @@ the 8 moves with corner cutting (`cost_surface_on_costmap(..., corner_cutting=Tr
 (the timings do not depend on the unit). Each tool runs in its own process, the
 input already loaded (offroad and Whitebox) or imported into the GRASS database
 (r.cost), and only the call is timed; the best of `--repeat` runs is kept. Peak
-memory is the process's high-water mark (ru_maxrss) over its mark after loading
-the input, per cell. The outputs are checked equal (max relative difference).
+memory is the process's peak RSS during the calls (VmHWM, reset with
+/proc/self/clear_refs once the input is loaded) over its RSS then, per cell. The
+outputs are checked equal (max relative difference).
 
 Not run in CI. Needs `pip install whitebox-workflows` (the test extra) and
 `apt-get install grass-core` (skipped with a note when missing).
@@ -22,7 +23,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import shutil
 import subprocess
 import sys
@@ -43,11 +43,26 @@ def make_cost(n: int, seed: int = 1) -> np.ndarray:
     cost[rng.random((n, n)) < 0.03] = np.nan
     src = (n // 2, n // 2)
     cost[src] = 1.0
+    cost[0, 0] = cost[-1, -2] = 1.0
     return cost
 
 
+def _status_kib(field: str) -> int:
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith(field + ":"):
+            return int(line.split()[1])
+    raise RuntimeError(f"no {field} in /proc/self/status")
+
+
+def _reset_peak() -> int:
+    """Resets the process's peak RSS to its current RSS (Linux `clear_refs` 5); returns
+    the current RSS in KiB, the baseline of the next peak."""
+    Path("/proc/self/clear_refs").write_text("5")
+    return _status_kib("VmRSS")
+
+
 def _peak_kib() -> int:
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return _status_kib("VmHWM")
 
 
 def worker(tool: str, path: str, repeat: int, cell_m: float) -> dict[str, float]:
@@ -59,9 +74,11 @@ def worker(tool: str, path: str, repeat: int, cell_m: float) -> dict[str, float]
     if tool == "offroad":
         import offroad
 
-        base = _peak_kib()
+        base = _reset_peak()
         best = np.inf
+        acc = None
         for _ in range(repeat):
+            acc = None
             t = time.perf_counter()
             s = offroad.cost_surface_on_costmap(
                 cost, src, cell_size_m=cell_m, corner_cutting=True, allocation=False
@@ -91,9 +108,11 @@ def worker(tool: str, path: str, repeat: int, cell_m: float) -> dict[str, float]
         wbe.verbose = False
         c, s0 = wbe.read_raster(str(tif)), wbe.read_raster(str(srcf))
         del cost, one
-        base = _peak_kib()
+        base = _reset_peak()
         best = np.inf
+        acc = None
         for _ in range(repeat):
+            acc = None
             t = time.perf_counter()
             acc_r, back_r = wbe.cost_distance(s0, c)
             best = min(best, time.perf_counter() - t)

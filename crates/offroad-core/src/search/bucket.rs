@@ -123,6 +123,13 @@ impl BucketQueue {
         }
     }
 
+    /// The node [`BucketQueue::pop`] returns next if nothing is pushed
+    /// before, when it is in the current bucket (a hint for prefetching).
+    #[inline]
+    pub fn peek_current(&self) -> Option<u32> {
+        self.current.last().map(|&e| e as u32)
+    }
+
     /// Pops a node of least priority (the last pushed among equals).
     #[inline]
     pub fn pop(&mut self) -> Option<u32> {
