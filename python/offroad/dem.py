@@ -150,6 +150,31 @@ class Dem:
             raise InvalidInputError(f"crs must be a string or None, got {type(crs).__name__}")
         self._crs = crs or None
 
+    @classmethod
+    def frame(
+        cls,
+        shape: tuple[int, int],
+        cell_size_m: float | Sequence[float] = 1.0,
+        origin: Sequence[float] = (0.0, 0.0),
+        crs: str | None = None,
+        *,
+        crs_cell_size: float | Sequence[float] | None = None,
+    ) -> Dem:
+        """A Dem of a grid too large to load, for its frames only: every coordinate
+        conversion works, its `elevation` is a read-only zero-stride array of NaN (no
+        memory), so nothing that reads elevations may be given it.
+
+        >>> d = Dem.frame((40000, 30000), 1.0, (500000.0, 4100000.0), "EPSG:32614")
+        >>> d.shape, d.cell_to_xy([(0, 0)]).tolist()
+        ((40000, 30000), [[500000.5, 4099999.5]])
+        """
+        small = cls(np.zeros((2, 2)), cell_size_m, origin, crs, crs_cell_size=crs_cell_size)
+        rows, cols = (int(v) for v in shape)
+        if rows < 2 or cols < 2:
+            raise InvalidInputError(f"a frame needs at least 2 rows and 2 columns, got {shape}")
+        small._elevation = np.broadcast_to(np.float64(np.nan), (rows, cols))
+        return small
+
     @property
     def elevation(self) -> np.ndarray:
         """Elevation in metres, float64, C-contiguous, read-only; NaN = nodata."""

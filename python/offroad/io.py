@@ -554,3 +554,25 @@ def reproject_to_dem(
     ok = valid.astype(bool)
     values[~ok] = 0
     return values, ok
+
+
+def raster_grid(path: str | os.PathLike[str]) -> tuple[tuple[int, int], bool] | None:
+    """``((rows, cols), is_layers_file)`` of a raster from its metadata alone (no cell is
+    read), or None when rasterio cannot open it (an ``.npy``, an ``.asc``). A layers file
+    is the GeoTIFF of `offroad.tiled.build_layers`: a band per layer named as in
+    `offroad.LAYER_NAMES` and its ``offroad_cost_params`` tag."""
+    import rasterio
+    from rasterio.errors import NotGeoreferencedWarning, RasterioError
+
+    p = Path(path)
+    if p.suffix.lower() in {".npy", ".npz", ".asc"} or not p.is_file():
+        return None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", NotGeoreferencedWarning)
+            with rasterio.open(p) as ds:
+                names = set(ds.descriptions)
+                layers = set(LAYER_NAMES) <= names and "offroad_cost_params" in ds.tags()
+                return (int(ds.height), int(ds.width)), layers
+    except RasterioError:
+        return None

@@ -106,6 +106,8 @@ class LayerFile:
         t = ds.transform
         self.transform = (t.a, t.b, t.c, t.d, t.e, t.f)
         self.crs_wkt = ds.crs.to_wkt() if ds.crs is not None else None
+        #: The CRS as `offroad.Dem` holds it ("EPSG:32633" when it has a code, else WKT).
+        self.crs = ds.crs.to_string() if ds.crs is not None else None
         self._nodata = ds.nodata
 
     def close(self) -> None:
