@@ -170,7 +170,7 @@ def _run(
         _atomic.write_text(args.out, routes.dumps(_geojson(result, frame, doc)))
     if args.csv:
         lines = ["row,col,x,y"] + [
-            f"{int(r)},{int(c)},{x!r},{y!r}"
+            f"{int(r)},{int(c)},{float(x)!r},{float(y)!r}"
             for (r, c), (x, y) in zip(result.cells, result.xy, strict=True)
         ]
         _atomic.write_text(args.csv, "\n".join(lines) + "\n")
