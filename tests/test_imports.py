@@ -126,7 +126,9 @@ def import_graph(modules: Mapping[str, str]) -> tuple[dict[str, set[str]], list[
         for node, in_function in _imports(tree.body):
             for target in _targets(node, module, is_package, modules):
                 if in_function:
-                    lazy_ok = target.split(".")[0] in LAZY_OK or target in LAZY_MODULES
+                    lazy_ok = target.split(".")[0] in LAZY_OK or any(
+                        target == m or target.startswith(m + ".") for m in LAZY_MODULES
+                    )
                     if not lazy_ok:
                         lazy_bad.append(f"{module}:{node.lineno} imports {target}")
                     continue

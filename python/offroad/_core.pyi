@@ -85,6 +85,7 @@ class RawAsc(TypedDict):
     values: npt.NDArray[np.float64]
 
 __version__: str
+STEPS_24: list[tuple[int, int]]
 __all__ = [
     "GoalBlockedError",
     "GoalOutsideMapError",

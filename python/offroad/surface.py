@@ -61,38 +61,12 @@ __all__ = [
 NO_DIRECTION = 255
 #: The allocation of a cell the search did not settle.
 NO_SOURCE = -1
+#: The steps of the direction codes 0-23 (`optimal_neighbourhood=24`): the 8
+#: neighbours clockwise from north, then the 5×5 ring clockwise from (-2, 0) (the
+#: core's move order).
+STEPS_24: tuple[tuple[int, int], ...] = tuple((int(a), int(b)) for a, b in _core.STEPS_24)
 #: The steps of the direction codes 0-7 (8 moves, clockwise from north).
-STEPS_8: tuple[tuple[int, int], ...] = (
-    (-1, 0),
-    (-1, 1),
-    (0, 1),
-    (1, 1),
-    (1, 0),
-    (1, -1),
-    (0, -1),
-    (-1, -1),
-)
-#: The steps of the direction codes 0-23 (`optimal_neighbourhood=24`): `STEPS_8`,
-#: then the 5×5 ring clockwise from (-2, 0).
-STEPS_24: tuple[tuple[int, int], ...] = (
-    *STEPS_8,
-    (-2, 0),
-    (-2, 1),
-    (-2, 2),
-    (-1, 2),
-    (0, 2),
-    (1, 2),
-    (2, 2),
-    (2, 1),
-    (2, 0),
-    (2, -1),
-    (2, -2),
-    (1, -2),
-    (0, -2),
-    (-1, -2),
-    (-2, -2),
-    (-2, -1),
-)
+STEPS_8: tuple[tuple[int, int], ...] = STEPS_24[:8]
 
 
 @dataclass(frozen=True)
@@ -224,6 +198,28 @@ def _costmap_path_cost(
     return float((length * (c[:-1] + c[1:]) / 2.0).sum())
 
 
+def _surface(
+    raw: dict[str, Any],
+    sources: list[tuple[int, int]],
+    backward: bool,
+    cell_size_m: tuple[float, float],
+    **extra: Any,
+) -> CostSurface:
+    """The `CostSurface` of the binding's dict."""
+    return CostSurface(
+        cost=raw["cost"],
+        direction=raw["direction"],
+        source_index=raw["source_index"],
+        sources=tuple(sources),
+        steps=tuple((int(p), int(q)) for p, q in raw["steps"]),
+        backward=bool(backward),
+        settled=int(raw["settled"]),
+        time_ms=float(raw["time_ms"]),
+        cell_size_m=cell_size_m,
+        **extra,
+    )
+
+
 def _one_cell(name: str, value: Any) -> tuple[int, int]:
     try:
         r, c = value
@@ -312,20 +308,8 @@ def cost_surface(
     raw = _core.cost_surface(
         terrain, src, tgt, _budget(max_cost), bool(backward), bool(allocation), opts, vehicle, costs
     )
-    return CostSurface(
-        cost=raw["cost"],
-        direction=raw["direction"],
-        source_index=raw["source_index"],
-        sources=tuple(src),
-        steps=tuple((int(a), int(b)) for a, b in raw["steps"]),
-        backward=bool(backward),
-        settled=int(raw["settled"]),
-        time_ms=float(raw["time_ms"]),
-        cell_size_m=(float(terrain.cell_size_m[0]), float(terrain.cell_size_m[1])),
-        options=opts,
-        _terrain=terrain,
-        _vehicle=vehicle,
-    )
+    cell = (float(terrain.cell_size_m[0]), float(terrain.cell_size_m[1]))
+    return _surface(raw, src, backward, cell, options=opts, _terrain=terrain, _vehicle=vehicle)
 
 
 def corridor(
@@ -405,15 +389,4 @@ def cost_surface_on_costmap(
         bool(corner_cutting),
         (dx, dy),
     )
-    return CostSurface(
-        cost=raw["cost"],
-        direction=raw["direction"],
-        source_index=raw["source_index"],
-        sources=tuple(src),
-        steps=tuple((int(p), int(q)) for p, q in raw["steps"]),
-        backward=bool(backward),
-        settled=int(raw["settled"]),
-        time_ms=float(raw["time_ms"]),
-        cell_size_m=(dx, dy),
-        _costmap=a,
-    )
+    return _surface(raw, src, backward, (dx, dy), _costmap=a)

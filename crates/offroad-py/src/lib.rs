@@ -7,6 +7,7 @@
 //! borrows the terrain layers, `errors` maps errors and guards panics;
 //! `terrain`, `planning`, `smoothing` and `asc` hold the functions.
 
+use offroad_core::planners::moves;
 use pyo3::prelude::*;
 
 mod asc;
@@ -37,6 +38,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(planning::inflated_mask, m)?)?;
     m.add_function(wrap_pyfunction!(planning::plan_on_costmap, m)?)?;
     m.add_class::<router::PyRouter>()?;
+    // The 24 moves of `optimal` in the core's order (the 8 neighbours first): the
+    // steps of the cost surfaces' direction codes.
+    let steps: Vec<(isize, isize)> = moves::EIGHT.iter().chain(moves::RING16.iter()).copied().collect();
+    m.add("STEPS_24", steps)?;
     m.add_function(wrap_pyfunction!(surface::cost_surface, m)?)?;
     m.add_function(wrap_pyfunction!(surface::cost_surface_on_costmap, m)?)?;
     m.add_function(wrap_pyfunction!(surface::flood_window, m)?)?;
