@@ -74,7 +74,7 @@ pub fn plan<'py>(
     let shape = view.shape;
     let (start, goal) = (cell_arg("start", start, shape)?, cell_arg("goal", goal, shape)?);
     // The heading limits read the DEM gradient (computed only when they are on).
-    let gradient = if vehicle.heading_limits().is_on() { Some(layers.gradient(terrain)?) } else { None };
+    let gradient = layers.gradient_for(terrain, &vehicle)?;
     let grad = gradient.as_ref().map(|(east, north)| Gradient { east, north });
     let r = interruptible(py, shape.len(), || {
         guard(|| planners::plan_with_gradient(&view, grad, start, goal, &opts, &vehicle))

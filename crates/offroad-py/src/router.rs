@@ -40,7 +40,7 @@ fn inputs<'py>(
     let opts = plan_options(options)?;
     let vehicle = vehicle.map(read_vehicle).transpose()?.unwrap_or_default();
     let layers = Layers::from_terrain(terrain)?;
-    let gradient = if vehicle.heading_limits().is_on() { Some(layers.gradient(terrain)?) } else { None };
+    let gradient = layers.gradient_for(terrain, &vehicle)?;
     Ok((layers, gradient, opts, vehicle))
 }
 

@@ -85,7 +85,7 @@ pub fn cost_surface<'py>(
     let mut q = query(ends, max_cost, backward, allocation);
     q.limits = opts.limits();
     q.source_costs = source_costs.unwrap_or_default();
-    let gradient = if vehicle.heading_limits().is_on() { Some(layers.gradient(terrain)?) } else { None };
+    let gradient = layers.gradient_for(terrain, &vehicle)?;
     let grad = gradient.as_ref().map(|(east, north)| Gradient { east, north });
     let s = interruptible(py, shape.len(), || {
         guard(|| planners::cost_surface(&view, grad, &q, &opts, &vehicle))
@@ -152,7 +152,7 @@ pub fn flood_window<'py>(
         }
     }
     q.limits = opts.limits();
-    let gradient = if vehicle.heading_limits().is_on() { Some(layers.gradient(terrain)?) } else { None };
+    let gradient = layers.gradient_for(terrain, &vehicle)?;
     let grad = gradient.as_ref().map(|(east, north)| Gradient { east, north });
     let s = interruptible(py, shape.len(), || {
         guard(|| planners::cost_surface(&view, grad, &q, &opts, &vehicle))

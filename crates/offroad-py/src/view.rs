@@ -98,6 +98,20 @@ impl<'py> Layers<'py> {
         Ok(compute_gradient(shape_of(&self.elevation), self.cell, elevation, method))
     }
 
+    /// [`Layers::gradient`] when `vehicle`'s heading limits read it, else `None`
+    /// (the gradient costs a pass over the DEM).
+    pub fn gradient_for(
+        &self,
+        terrain: &Bound<'py, PyAny>,
+        vehicle: &offroad_core::Vehicle,
+    ) -> PyResult<Option<(Vec<f64>, Vec<f64>)>> {
+        if vehicle.heading_limits().is_on() {
+            Ok(Some(self.gradient(terrain)?))
+        } else {
+            Ok(None)
+        }
+    }
+
     /// The core's view of the layers (every length checked).
     pub fn view(&self) -> PyResult<TerrainView<'_>> {
         let view = TerrainView {
