@@ -31,20 +31,24 @@ def _peak_mb() -> float:
 
 
 def _ends(path: str) -> tuple[tuple[int, int], tuple[int, int]]:
-    """Passable cells near the top-left and bottom-right corners (read by windows)."""
+    """Cells near the top-left and bottom-right corners, each in the largest passable
+    component of the 256² window at its corner (read by windows), the one nearest the
+    corner: a corner cell walled in by steep ground would make a query without a path."""
+    import numpy as np
     from offroad.tiled.layerfile import LayerFile
+    from scipy import ndimage
 
     with LayerFile(path) as lf:
         rows, cols = lf.shape
         out = []
-        for r0, c0 in ((0, 0), (rows - 64, cols - 64)):
-            blocked = lf.read((r0, r0 + 64), (c0, c0 + 64), ("impassable",))["impassable"] != 0
-            import numpy as np
-
-            free = np.argwhere(~blocked)
-            pick = (
-                free[np.argmin(free.sum(axis=1))] if r0 == 0 else free[np.argmax(free.sum(axis=1))]
-            )
+        for r0, c0, far in ((0, 0, False), (rows - 256, cols - 256, True)):
+            blocked = lf.read((r0, r0 + 256), (c0, c0 + 256), ("impassable",))["impassable"] != 0
+            labels, _ = ndimage.label(~blocked, structure=np.ones((3, 3)))
+            sizes = np.bincount(labels.ravel())
+            sizes[0] = 0
+            cells = np.argwhere(labels == int(np.argmax(sizes)))
+            d = cells.sum(axis=1)
+            pick = cells[np.argmax(d)] if far else cells[np.argmin(d)]
             out.append((int(pick[0]) + r0, int(pick[1]) + c0))
         return out[0], out[1]
 

@@ -1,6 +1,6 @@
 """The coarse grid of the corridor planner: the layers file read block by block into
-one per-metre rate per `factor` × `factor` block, and the tiles a coarse route
-crosses.
+one per-metre rate per `factor` × `factor` block; `dilate` grows a band around the
+coarse route.
 
 A block's rate is the mean of `surface_cost·sec θ + risk_weight·P` over its passable
 cells (the rate `optimal` charges, without the climb and heading terms), and the
@@ -16,7 +16,7 @@ import numpy as np
 
 from offroad.tiled.layerfile import LayerFile
 
-__all__ = ["Coarse", "coarse_grid", "corridor_tiles", "dilate"]
+__all__ = ["Coarse", "coarse_grid", "dilate"]
 
 #: Rows and columns of fine cells read at once (rounded to whole blocks).
 READ_PX = 1024
@@ -65,23 +65,8 @@ def coarse_grid(layers: LayerFile, factor: int, risk_weight: float) -> Coarse:
     return Coarse(out, f, float(min_rate) if np.isfinite(min_rate) else 0.0)
 
 
-def corridor_tiles(
-    route: np.ndarray, factor: int, tile_px: int, tiles: tuple[int, int]
-) -> np.ndarray:
-    """The tiles (a boolean array of shape `tiles`) that the fine cells of the coarse
-    `route` (n×2 coarse cells) lie in."""
-    out = np.zeros(tiles, dtype=bool)
-    f = factor
-    for r, c in np.asarray(route, dtype=np.int64):
-        r0, c0 = r * f, c * f
-        out[
-            r0 // tile_px : (r0 + f - 1) // tile_px + 1, c0 // tile_px : (c0 + f - 1) // tile_px + 1
-        ] = True
-    return out
-
-
 def dilate(mask: np.ndarray, width: int) -> np.ndarray:
-    """`mask` grown by `width` tiles in every direction (8-neighbourhood)."""
+    """`mask` grown by `width` cells in every direction (8-neighbourhood)."""
     out = mask.copy()
     for _ in range(width):
         grown = out.copy()

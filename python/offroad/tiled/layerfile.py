@@ -69,26 +69,40 @@ def _cost_params(text: str | None, path: Path) -> LayerParams:
 
 class LayerFile:
     """An open layers GeoTIFF: ``shape``, ``transform``, ``crs_wkt``, ``cell_size_m``,
-    ``params``, and :meth:`read` of any window. Close it (or use ``with``)."""
+    ``params``, and :meth:`read` of any window, with GDAL's block cache bounded to
+    `cache_mb` while it is open. Close it (or use ``with``)."""
 
-    def __init__(self, path: str | os.PathLike[str]) -> None:
+    def __init__(self, path: str | os.PathLike[str], cache_mb: int = 64) -> None:
         import rasterio
         from rasterio.errors import NotGeoreferencedWarning, RasterioError
 
         self.path = Path(path)
         if not self.path.is_file():
             raise InvalidInputError(f"{self.path}: no such layers file")
+        # GDAL's block cache holds decoded blocks, which the windows of neighbouring
+        # tiles share (their rings): bounded here (5 % of RAM by default) so the
+        # planner's memory budget holds it.
+        # rasterio hands an integer GDAL_CACHEMAX to GDAL as bytes.
+        self._env = rasterio.Env(GDAL_CACHEMAX=max(int(cache_mb), 8) * 2**20)
+        self._env.__enter__()
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", NotGeoreferencedWarning)
                 self._ds = rasterio.open(self.path)
         except RasterioError as exc:
+            self._env.__exit__(None, None, None)
             raise InvalidInputError(f"{self.path}: cannot read GeoTIFF ({exc})") from None
+        try:
+            self._read_metadata()
+        except InvalidInputError:
+            self.close()
+            raise
+
+    def _read_metadata(self) -> None:
         ds = self._ds
         names = list(ds.descriptions)
         missing = [n for n in SEARCH_LAYERS if n not in names]
         if missing:
-            ds.close()
             raise InvalidInputError(
                 f"{self.path}: not a layers file of offroad.tiled.build_layers "
                 f"(no band named {', '.join(missing)}; bands: {names})"
@@ -98,7 +112,6 @@ class LayerFile:
         try:
             dx, dy = (float(v) for v in tags["offroad_cell_size_m"].split(","))
         except (KeyError, ValueError):
-            ds.close()
             raise InvalidInputError(f"{self.path}: no offroad_cell_size_m tag") from None
         self.cell_size_m = (dx, dy)
         self.params = _cost_params(tags.get("offroad_cost_params"), self.path)
@@ -113,6 +126,7 @@ class LayerFile:
     def close(self) -> None:
         """Closes the file."""
         self._ds.close()
+        self._env.__exit__(None, None, None)
 
     def __enter__(self) -> LayerFile:
         return self

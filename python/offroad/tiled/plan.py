@@ -4,8 +4,8 @@
   map, under the memory budget: the yardstick (its J equals the in-memory `optimal`'s).
 - ``mode="corridor"`` (the default): coarse to fine. The coarse rate grid
   (:mod:`offroad.tiled.coarse`, read block by block) is searched exactly
-  (`plan_on_costmap`), then the exact tiled search runs only in the tiles the coarse
-  route crosses, grown by one tile; the corridor is widened by a tile while that lowers
+  (`plan_on_costmap`), then the exact tiled search runs only in a band of coarse blocks
+  around the coarse route (2 blocks either side); the band is doubled while that lowers
   J (at most `max_widen` times). Its `lower_bound` is what it proves cheaply: the least
   per-metre rate of the map times the straight distance (every move pays at least that
   rate over its length); its quality is measured against ``mode="exact"``.
@@ -35,18 +35,21 @@ from offroad.errors import (
     StartBlockedError,
 )
 from offroad.planning import PlanResult, options_from, path_length_m, plan_on_costmap
-from offroad.tiled.coarse import coarse_grid, corridor_tiles, dilate
+from offroad.tiled.coarse import coarse_grid, dilate
 from offroad.tiled.layerfile import LayerFile
-from offroad.tiled.search import RING, Tiling, bar, tiled_dijkstra
+from offroad.tiled.search import RING, Region, Tiling, bar, tiled_dijkstra
 
 __all__ = ["MODES", "plan"]
 
 #: The modes of :func:`plan`.
 MODES = ("corridor", "exact")
-#: Bytes a visit needs per window cell: the layers (41) and the core's flood (about 60).
+#: Bytes a visit needs per window cell: the layers (41) and the core's flood (about 60),
+#: checked against the 30 % of `memory_gb` the caches get.
 _BYTES_PER_WINDOW_CELL = 110
 #: Bytes of a tile's state per cell (cost float64, direction uint8).
 _STATE_BYTES = 9
+#: The corridor's first half-width, in coarse blocks either side of the coarse route.
+CORRIDOR_HALF_BLOCKS = 2
 
 
 def _cell(name: str, value: Any, shape: tuple[int, int]) -> tuple[int, int]:
@@ -148,7 +151,10 @@ def plan(
     _core.validate_plan_options(opts)
     show = sys.stderr.isatty() if progress is None else bool(progress)
     clock = time.perf_counter()
-    with LayerFile(layers_path) as layers:
+    total = int(gb * 2**30)
+    # 30 % for GDAL's decoded blocks, 30 % for the layer windows and tile states,
+    # the rest for a visit's flood, its outputs and Python.
+    with LayerFile(layers_path, cache_mb=int(0.3 * total) >> 20) as layers:
         shape = layers.shape
         a, b = _cell("start", start, shape), _cell("goal", goal, shape)
         for name, c in (("start", a), ("goal", b)):
@@ -156,12 +162,11 @@ def plan(
             if cell[0, 0] != 0:
                 error = StartBlockedError if name == "start" else GoalBlockedError
                 raise error(f"{name} {c} is on an impassable cell")
-        budget = int(gb * 2**30 * 0.6)
+        budget = int(0.3 * total)
         tiling = Tiling(shape, _tile_px(tile_px, budget, shape))
         report = bar if show else None
         if mode == "exact":
-            allowed = np.ones(tiling.grid, dtype=bool)
-            out = tiled_dijkstra(layers, tiling, (a, b), allowed, opts, vehicle, budget, report)
+            out = tiled_dijkstra(layers, tiling, (a, b), Region(), opts, vehicle, budget, report)
             lower = None
         else:
             out, lower = _corridor(
@@ -198,7 +203,8 @@ def plan(
 
 
 def _corridor(layers, tiling, ends, opts, vehicle, budget, report, factor, max_widen):  # type: ignore[no-untyped-def]
-    """The coarse route, then the exact search in a corridor of tiles widened while J drops."""
+    """The coarse route, then the exact search in a band of coarse blocks around it,
+    widened (doubled) while J drops."""
     rows, cols = layers.shape
     f = int(factor) if factor is not None else max(2, math.ceil(math.sqrt(rows * cols / 1e6)))
     if f < 1:
@@ -210,30 +216,33 @@ def _corridor(layers, tiling, ends, opts, vehicle, budget, report, factor, max_w
         if not np.isfinite(rate[r // f, c // f]):
             rate[r // f, c // f] = max(coarse.min_rate, 1e-12)
     dx, dy = layers.cell_size_m
+    route_blocks = np.zeros(rate.shape, dtype=bool)
     try:
         route = plan_on_costmap(
             rate, (a[0] // f, a[1] // f), (b[0] // f, b[1] // f), corner_cutting=True,
             cell_size_m=(dx * f, dy * f), record_closed=False,
         ).cells  # fmt: skip
-        core = corridor_tiles(route, f, tiling.tile_px, tiling.grid)
+        route_blocks[route[:, 0], route[:, 1]] = True
     except NoPathError:
-        core = np.ones(tiling.grid, dtype=bool)
+        route_blocks[:] = True
     best = None
-    width = 1
+    half = CORRIDOR_HALF_BLOCKS
+    runs = 0
     while True:
-        allowed = dilate(core, width)
+        region = Region(dilate(route_blocks, half), f)
         try:
-            out = tiled_dijkstra(layers, tiling, ends, allowed, opts, vehicle, budget, report)
+            out = tiled_dijkstra(layers, tiling, ends, region, opts, vehicle, budget, report)
         except NoPathError:
-            if allowed.all():
+            if region.everything:
                 raise
-            width += 1
+            half *= 2
             continue
+        runs += 1
         improved = best is None or out.cost < best.cost * (1 - 1e-12)
         if best is None or out.cost < best.cost:
             best = out
-        if not improved or allowed.all() or width >= 1 + max_widen:
+        if not improved or region.everything or runs > max_widen:
             break
-        width += 1
+        half *= 2
     lower = coarse.min_rate * math.hypot((b[0] - a[0]) * dy, (b[1] - a[1]) * dx)
     return best, lower

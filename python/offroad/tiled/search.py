@@ -38,7 +38,7 @@ from offroad import _core
 from offroad.errors import InvalidParameterError, NoPathError
 from offroad.tiled.layerfile import LayerFile, WindowTerrain
 
-__all__ = ["REACH", "Outcome", "Tiling", "tiled_dijkstra"]
+__all__ = ["REACH", "Outcome", "Region", "Tiling", "tiled_dijkstra"]
 
 #: The reach of a move (the 5×5 ring): the ring of neighbour cells a visit searches.
 REACH = 2
@@ -145,8 +145,29 @@ def _window(tiling: Tiling, tile: tuple[int, int]) -> tuple[int, int, int, int]:
     return max(r0 - RING, 0), min(r1 + RING, rows), max(c0 - RING, 0), min(c1 + RING, cols)
 
 
-def _blocked(tiling: Tiling, tile: tuple[int, int], allowed: np.ndarray) -> np.ndarray:
-    """The window's cells a visit must not enter: the outer ring and disallowed tiles."""
+@dataclass(frozen=True)
+class Region:
+    """The cells a search may enter: those whose `factor` × `factor` block is set in
+    `blocks` (a boolean raster of blocks), or every cell when `blocks` is None."""
+
+    blocks: np.ndarray | None = None
+    factor: int = 1
+
+    def allows(self, rr: np.ndarray, cc: np.ndarray) -> np.ndarray:
+        """Whether cells (broadcast row and column indices) are in the region."""
+        if self.blocks is None:
+            return np.ones(np.broadcast(rr, cc).shape, dtype=bool)
+        return np.asarray(self.blocks[rr // self.factor, cc // self.factor])
+
+    @property
+    def everything(self) -> bool:
+        """True when the region holds every cell."""
+        return self.blocks is None or bool(self.blocks.all())
+
+
+def _blocked(tiling: Tiling, tile: tuple[int, int], region: Region) -> np.ndarray:
+    """The window's cells a visit must not enter: the outer ring and the cells outside
+    the region."""
     r0, r1, c0, c1 = tiling.bounds(tile)
     w0, w1, v0, v1 = _window(tiling, tile)
     rr = np.arange(w0, w1)[:, None]
@@ -154,29 +175,28 @@ def _blocked(tiling: Tiling, tile: tuple[int, int], allowed: np.ndarray) -> np.n
     dist = np.maximum(
         np.maximum(r0 - rr, rr - (r1 - 1)).clip(0), np.maximum(c0 - cc, cc - (c1 - 1)).clip(0)
     )
-    t = tiling.tile_px
-    return np.asarray((dist > REACH) | ~allowed[rr // t, cc // t])
+    return np.asarray((dist > REACH) | ~region.allows(rr, cc))
 
 
 def _read_window(
-    layers: LayerFile, tiling: Tiling, tile: tuple[int, int], allowed: np.ndarray
+    layers: LayerFile, tiling: Tiling, tile: tuple[int, int], region: Region
 ) -> WindowTerrain:
     w0, w1, v0, v1 = _window(tiling, tile)
-    return layers.window((w0, w1), (v0, v1), _blocked(tiling, tile, allowed))
+    return layers.window((w0, w1), (v0, v1), _blocked(tiling, tile, region))
 
 
 def tiled_dijkstra(
     layers: LayerFile,
     tiling: Tiling,
     ends: tuple[tuple[int, int], tuple[int, int]],
-    allowed: np.ndarray,
+    region: Region,
     opts: Any,
     vehicle: Any,
     budget_bytes: int,
     progress: Callable[[int, int, float], None] | None = None,
 ) -> Outcome:
-    """The exact least-cost path from `ends[0]` to `ends[1]` through the tiles where
-    `allowed` (a boolean array of `tiling.grid`) is true. Raises `NoPathError`."""
+    """The exact least-cost path from `ends[0]` to `ends[1]` through the cells of
+    `region`. Raises `NoPathError`."""
     clock = time.perf_counter()
     start, goal = ends
     with tempfile.TemporaryDirectory(prefix="offroad-tiled-") as work:
@@ -204,7 +224,7 @@ def tiled_dijkstra(
             visits += 1
             seen.add(tile)
             w0, w1, v0, v1 = _window(tiling, tile)
-            terrain = windows.get(tile, partial(_read_window, layers, tiling, tile, allowed))
+            terrain = windows.get(tile, partial(_read_window, layers, tiling, tile, region))
             labels = np.full((w1 - w0, v1 - v0), np.inf)
             parts = _overlaps(tiling, (w0, w1, v0, v1))
             for other, (sr, sc, wr, wc) in parts:
