@@ -34,7 +34,9 @@ def recheck(terrain, sp, vehicle):
     d = edge_distance(terrain, sp.xy)
     assert d.min() >= vehicle.required_clearance_m - 1e-9, "a sample is inside the footprint"
     steps = np.hypot(*np.diff(sp.xy, axis=0).T)
-    assert steps.max() <= 0.1 + 1e-9
+    # The automatic spacing: a quarter of the smaller cell side.
+    assert sp.sample_spacing_m == min(terrain.cell_size_m) / 4
+    assert steps.max() <= sp.sample_spacing_m + 1e-9
     np.testing.assert_allclose(np.diff(sp.s), steps, rtol=1e-6, atol=1e-9)
 
 

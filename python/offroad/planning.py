@@ -20,9 +20,15 @@ from typing import TYPE_CHECKING, Any, Literal, get_args
 import numpy as np
 
 from offroad import _core
-from offroad.config import Vehicle
-from offroad.errors import InvalidInputError, InvalidParameterError, UnknownNameError
-from offroad.smoothing import SmoothedPath, SmootherName
+from offroad.config import OBSTACLE_CODE, WATER_CODE, Vehicle
+from offroad.errors import (
+    GoalBlockedError,
+    InvalidInputError,
+    InvalidParameterError,
+    StartBlockedError,
+    UnknownNameError,
+)
+from offroad.smoothing import SmoothedPath, SmootherName, SmoothParams
 from offroad.smoothing import smooth as smooth_path
 
 if TYPE_CHECKING:
@@ -207,6 +213,36 @@ def options_from(
     return dataclasses.replace(base if base is not None else PlanOptions(), **changes)
 
 
+def smooth_params_for(sample_spacing_m: float | None) -> SmoothParams:
+    """The `SmoothParams` of `plan(..., sample_spacing_m=...)`: the defaults with that
+    spacing (None = automatic, `offroad.smoothing.auto_sample_spacing_m`); a bad value
+    is an `InvalidParameterError` before any search."""
+    if sample_spacing_m is None:
+        return SmoothParams()
+    if isinstance(sample_spacing_m, bool) or not isinstance(sample_spacing_m, int | float):
+        raise InvalidParameterError(
+            f"sample_spacing_m must be a number of metres > 0 or None, got {sample_spacing_m!r}"
+        )
+    return SmoothParams(sample_spacing_m=float(sample_spacing_m))
+
+
+def attach_smoothed(
+    terrain: Terrain,
+    result: PlanResult,
+    vehicle: Vehicle,
+    smoother: SmootherName,
+    params: SmoothParams,
+) -> PlanResult:
+    """Smooths `result` in place (`smoothed`, `key_cells`, the filter and smooth times)
+    and returns it."""
+    sp = smooth_path(terrain, result, vehicle=vehicle, smoother=smoother, smooth_params=params)
+    result.smoothed = sp
+    result.key_cells = sp.key_cells
+    result.times_ms["filter"] = sp.filter_time_ms
+    result.times_ms["smooth"] = sp.smooth_time_ms
+    return result
+
+
 def plan(
     terrain: Terrain,
     start: tuple[int, int],
@@ -217,6 +253,7 @@ def plan(
     vehicle: Vehicle | None = None,
     smooth: bool = False,
     smoother: SmootherName = "bezier",
+    sample_spacing_m: float | None = None,
     **overrides: Any,
 ) -> PlanResult:
     """Plans a path from `start` to `goal` ((row, col) cells) on `terrain`.
@@ -225,23 +262,125 @@ def plan(
     `options` a `PlanOptions`, and `overrides` replace its fields by name
     (`plan(t, a, b, "optimal", max_time_ms=50)`). With `smooth=True` the result
     also holds the filtered key cells and the smoothed path (`result.smoothed`,
-    see `offroad.smooth`), and `times_ms` the time of each stage.
+    see `offroad.smooth`, sampled at most `sample_spacing_m` apart: None = automatic,
+    a quarter of the smaller cell side), and `times_ms` the time of each stage.
+
+    A start or goal on an impassable cell raises `StartBlockedError` /
+    `GoalBlockedError` saying why (`why_impassable`: nodata, water, an obstacle, too
+    steep, or within the vehicle's footprint of one with `inflate_by_vehicle`).
     """
     vehicle = Vehicle() if vehicle is None else vehicle
     opts = options_from(planner, vehicle, overrides, base=options)
+    params = smooth_params_for(sample_spacing_m) if smooth else None
     t = terrain
-    raw = _core.plan(t, _cell("start", start), _cell("goal", goal), opts, vehicle)
+    a, b = _cell("start", start), _cell("goal", goal)
+    try:
+        raw = _core.plan(t, a, b, opts, vehicle)
+    except (StartBlockedError, GoalBlockedError) as e:
+        r, c = a if isinstance(e, StartBlockedError) else b
+        if bool(t.impassable[r, c]):
+            extra = f": {_blocked_reason(t, r, c)}"
+        else:  # inside the footprint of an impassable cell (inflate_by_vehicle)
+            near = _nearest_blocked(t, r, c, vehicle.required_clearance_m)
+            if near is None:
+                raise
+            (br, bc), _ = near
+            extra = f"; the nearest impassable cell is ({br}, {bc}): {_blocked_reason(t, br, bc)}"
+        raise type(e)(f"{e}{extra}") from None
     cells = raw["cells"]
     result = _result(raw, opts, t.dem.cell_to_xy(cells), path_length_m(cells, t.cell_size_m))
     result.times_ms["search"] = result.search_time_ms
     result.times_ms["layers"] = t.build_time_ms
-    if smooth:
-        sp = smooth_path(t, result, vehicle=vehicle, smoother=smoother)
-        result.smoothed = sp
-        result.key_cells = sp.key_cells
-        result.times_ms["filter"] = sp.filter_time_ms
-        result.times_ms["smooth"] = sp.smooth_time_ms
+    if params is not None:
+        attach_smoothed(t, result, vehicle, smoother, params)
     return result
+
+
+def why_impassable(
+    terrain: Terrain,
+    cell: tuple[int, int],
+    vehicle: Vehicle | None = None,
+    inflate: bool = False,
+) -> str | None:
+    """Why ``cell`` is blocked, read from the terrain layers (``None`` if it is not):
+    nodata (no elevation), water (surface code 6, e.g. a land-cover water class, or
+    below ``water_level_m``), an obstacle (surface code 7, e.g. an impassable land-cover
+    class, or the obstacle mask: ``obstacles=`` / ``--obstacles`` /
+    ``--obstacles-vector``), too steep (the slope against ``max_gradeability_percent``,
+    with the cell size it was measured on), or, with ``inflate``, within the vehicle's
+    clearance of an impassable cell (the nearest one and why it is blocked). Rough
+    (undulating) cells are never blocked: they only raise the potential field (D5).
+
+    >>> import numpy as np, offroad
+    >>> z = np.zeros((12, 12)); z[0, 0] = np.nan
+    >>> t = offroad.Terrain(offroad.Dem(z))
+    >>> why_impassable(t, (0, 0)), why_impassable(t, (5, 5))
+    ('nodata (no elevation)', None)
+    >>> why_impassable(t, (0, 1), inflate=True)
+    "within the vehicle's clearance (1 m) of the impassable cell (0, 0), 0.5 m away: nodata (no elevation)"
+    """
+    r, c = int(cell[0]), int(cell[1])
+    if bool(terrain.impassable[r, c]):
+        return _blocked_reason(terrain, r, c)
+    if inflate:
+        v = Vehicle() if vehicle is None else vehicle
+        need = v.required_clearance_m
+        near = _nearest_blocked(terrain, r, c, need)
+        if near is not None:
+            (br, bc), d = near
+            return (
+                f"within the vehicle's clearance ({need:g} m) of the impassable cell "
+                f"({br}, {bc}), {d:.3g} m away: {_blocked_reason(terrain, br, bc)}"
+            )
+    return None
+
+
+def _blocked_reason(terrain: Terrain, r: int, c: int) -> str:
+    """The causes of impassable cell (r, c), joined (see `why_impassable`)."""
+    p = terrain.params
+    z = float(terrain.elevation[r, c])
+    reasons = []
+    if np.isnan(z):
+        reasons.append("nodata (no elevation)")
+    code = int(terrain.surface[r, c])
+    if code == WATER_CODE:
+        reasons.append("water (surface code 6)")
+    elif p.water_level_m is not None and z < p.water_level_m:
+        reasons.append(f"water (elevation {z:g} m below the water level {p.water_level_m:g} m)")
+    if code == OBSTACLE_CODE:
+        reasons.append("an obstacle (surface code 7)")
+    slope = float(terrain.slope_percent[r, c])
+    if slope > p.max_gradeability_percent:
+        dx, dy = terrain.cell_size_m
+        reasons.append(
+            f"too steep (slope {slope:.1f} % > the gradeability limit "
+            f"{p.max_gradeability_percent:g} %, on {dx:g} x {dy:g} m cells)"
+        )
+    return ", ".join(reasons) if reasons else "an obstacle (the obstacle mask)"
+
+
+def _nearest_blocked(
+    terrain: Terrain, r: int, c: int, within_m: float
+) -> tuple[tuple[int, int], float] | None:
+    """The impassable cell whose square is nearest to the centre of (r, c), and that
+    distance in metres, when it is closer than `within_m` (the footprint test of
+    `inflated_mask`, up to its 1e-9 m tolerance)."""
+    dx, dy = terrain.cell_size_m
+    rows, cols = terrain.shape
+    kr, kc = int(np.ceil(within_m / dy)) + 1, int(np.ceil(within_m / dx)) + 1
+    r0, r1, c0, c1 = max(r - kr, 0), min(r + kr + 1, rows), max(c - kc, 0), min(c + kc + 1, cols)
+    br, bc = np.nonzero(terrain.impassable[r0:r1, c0:c1])
+    if len(br) == 0:
+        return None
+    br, bc = br + r0, bc + c0
+    # Centre to square: the gap along each axis beyond half a cell.
+    ex = np.maximum(np.abs(bc - c) * dx - 0.5 * dx, 0.0)
+    ey = np.maximum(np.abs(br - r) * dy - 0.5 * dy, 0.0)
+    d = np.hypot(ex, ey)
+    k = int(np.argmin(d))
+    if d[k] >= within_m - 1e-9:
+        return None
+    return (int(br[k]), int(bc[k])), float(d[k])
 
 
 def inflated_mask(terrain: Terrain, vehicle: Vehicle | None = None) -> np.ndarray:

@@ -20,7 +20,8 @@ Every waypoint is checked before any search: one outside the map raises
 :class:`WaypointOutsideMapError`, one on an impassable cell
 :class:`~offroad.StartBlockedError`, :class:`~offroad.GoalBlockedError` or
 :class:`WaypointBlockedError`, with the reason read from the terrain layers
-(:func:`why_impassable`).
+(:func:`why_impassable`, defined in :mod:`offroad.planning`: nodata, water, an
+obstacle, too steep, or within the vehicle's footprint of one of these).
 
 >>> import offroad
 >>> sc = offroad.scenarios.paper(50)
@@ -39,7 +40,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from offroad.config import OBSTACLE_CODE, WATER_CODE, Vehicle
+from offroad.config import Vehicle
 from offroad.errors import (
     GoalBlockedError,
     GoalOutsideMapError,
@@ -51,7 +52,17 @@ from offroad.errors import (
     WaypointOutsideMapError,
 )
 from offroad.metrics import PathMetrics, evaluate
-from offroad.planning import PlannerName, PlanOptions, PlanResult, inflated_mask, options_from, plan
+from offroad.planning import (
+    PlannerName,
+    PlanOptions,
+    PlanResult,
+    attach_smoothed,
+    inflated_mask,
+    options_from,
+    plan,
+    smooth_params_for,
+    why_impassable,
+)
 from offroad.smoothing import SmoothedPath, SmootherName, Violation
 
 if TYPE_CHECKING:
@@ -63,6 +74,7 @@ __all__ = [
     "Route",
     "WaypointBlockedError",
     "WaypointOutsideMapError",
+    "check_waypoints",
     "join_smoothed",
     "plan_route",
     "waypoint_name",
@@ -105,76 +117,41 @@ def waypoint_name(index: int, count: int) -> str:
     return f"via point {index}"
 
 
-def why_impassable(
+def check_waypoints(
     terrain: Terrain,
-    cell: tuple[int, int],
+    points: Sequence[Sequence[int]] | np.ndarray,
     vehicle: Vehicle | None = None,
     inflate: bool = False,
-) -> str | None:
-    """Why ``cell`` is blocked, read from the terrain layers (``None`` if it is not):
-    nodata, water (code 6 or below ``water_level_m``), an obstacle (code 7 or the
-    obstacle mask), too steep (slope above ``max_gradeability_percent``), or, with
-    ``inflate``, within the vehicle's clearance of an impassable cell.
-
-    >>> import numpy as np, offroad
-    >>> z = np.zeros((12, 12)); z[0, 0] = np.nan
-    >>> t = offroad.Terrain(offroad.Dem(z))
-    >>> why_impassable(t, (0, 0)), why_impassable(t, (5, 5))
-    ('nodata (no elevation)', None)
-    """
-    r, c = cell
-    p = terrain.params
-    if bool(terrain.impassable[r, c]):
-        z = float(terrain.elevation[r, c])
-        reasons = []
-        if np.isnan(z):
-            reasons.append("nodata (no elevation)")
-        code = int(terrain.surface[r, c])
-        if code == WATER_CODE:
-            reasons.append("water (surface code 6)")
-        elif p.water_level_m is not None and z < p.water_level_m:
-            reasons.append(f"water (elevation {z:g} m below the water level {p.water_level_m:g} m)")
-        if code == OBSTACLE_CODE:
-            reasons.append("an obstacle (surface code 7)")
-        slope = float(terrain.slope_percent[r, c])
-        if slope > p.max_gradeability_percent:
-            reasons.append(
-                f"too steep (slope {slope:.1f} % > the gradeability limit "
-                f"{p.max_gradeability_percent:g} %)"
-            )
-        return ", ".join(reasons) if reasons else "an obstacle (the obstacle mask)"
-    if inflate:
-        v = Vehicle() if vehicle is None else vehicle
-        if bool(inflated_mask(terrain, v)[r, c]):
-            return (
-                f"within the vehicle's clearance ({v.required_clearance_m:g} m) of an "
-                "impassable cell"
-            )
-    return None
-
-
-def _check_waypoints(
-    terrain: Terrain, points: np.ndarray, vehicle: Vehicle, opts: PlanOptions
+    names: Sequence[str] | None = None,
 ) -> None:
+    """Raises the typed error of the first waypoint ((row, col) cells, start first,
+    goal last) outside the map or on an impassable cell, saying why
+    (:func:`why_impassable`; with ``inflate``, also one within the vehicle's footprint
+    of an impassable cell). ``names`` replaces the ``start (r, c)`` / ``via point i
+    (r, c)`` / ``goal (r, c)`` that the messages begin with (the command line names
+    the point as it was given)."""
+    a = _as_waypoints(points)
+    vehicle = Vehicle() if vehicle is None else vehicle
     rows, cols = terrain.shape
-    k = len(points)
-    for i, (r, c) in enumerate(points):
-        name = waypoint_name(i, k)
+    k = len(a)
+    label = list(names) if names is not None else []
+    if len(label) != k:
+        label = [f"{waypoint_name(i, k)} ({r}, {c})" for i, (r, c) in enumerate(a)]
+    for i, (r, c) in enumerate(a):
         if not (0 <= r < rows and 0 <= c < cols):
             cls = {0: StartOutsideMapError, k - 1: GoalOutsideMapError}.get(
                 i, WaypointOutsideMapError
             )
-            raise cls(
-                f"{name} ({r}, {c}) is outside the map: rows 0..{rows - 1}, cols 0..{cols - 1}"
-            )
+            raise cls(f"{label[i]} is outside the map: rows 0..{rows - 1}, cols 0..{cols - 1}")
     # The inflated mask is built once for all waypoints (inflate_by_vehicle only).
-    inflated = inflated_mask(terrain, vehicle) if opts.inflate_by_vehicle else None
-    for i, (r, c) in enumerate(points):
+    inflated = inflated_mask(terrain, vehicle) if inflate else None
+    for i, (r, c) in enumerate(a):
         near = inflated is not None and bool(inflated[r, c])
         why = why_impassable(terrain, (int(r), int(c)), vehicle, near)
         if why is not None:
             cls = {0: StartBlockedError, k - 1: GoalBlockedError}.get(i, WaypointBlockedError)
-            raise cls(f"{waypoint_name(i, k)} ({r}, {c}) is on an impassable cell: {why}")
+            on = bool(terrain.impassable[r, c])
+            raise cls(f"{label[i]} is {'on an impassable cell: ' if on else ''}{why}")
 
 
 def _as_waypoints(waypoints: Sequence[Sequence[int]] | np.ndarray) -> np.ndarray:
@@ -240,6 +217,7 @@ def join_smoothed(legs: Sequence[SmoothedPath], max_curvature_per_m: float) -> S
         violations=violations,
         filter_time_ms=sum(leg.filter_time_ms for leg in legs),
         smooth_time_ms=sum(leg.smooth_time_ms for leg in legs),
+        sample_spacing_m=first.sample_spacing_m,
     )
 
 
@@ -262,12 +240,14 @@ def plan_route(
     vehicle: Vehicle | None = None,
     smooth: bool = False,
     smoother: SmootherName = "bezier",
+    sample_spacing_m: float | None = None,
     router: Router | None = None,
     **overrides: Any,
 ) -> Route:
     """Plans one route through ``waypoints`` ((row, col) cells, start first, goal
     last, at least two) in order, one :func:`offroad.plan` call per leg with the
-    same ``planner``, ``options``, ``vehicle``, ``smooth``, ``smoother`` and
+    same ``planner``, ``options``, ``vehicle``, ``smooth``, ``smoother``,
+    ``sample_spacing_m`` (None = automatic, a quarter of the smaller cell side) and
     ``overrides``; returns the joined :class:`Route` (module docstring). With a
     ``router`` (an :class:`offroad.Router` of this terrain and vehicle) each leg is
     its exact ``optimal`` query instead.
@@ -284,7 +264,8 @@ def plan_route(
     points = _as_waypoints(waypoints)
     vehicle = Vehicle() if vehicle is None else vehicle
     opts = options_from(planner, vehicle, dict(overrides), base=options)
-    _check_waypoints(terrain, points, vehicle, opts)
+    params = smooth_params_for(sample_spacing_m) if smooth else None
+    check_waypoints(terrain, points, vehicle, opts.inflate_by_vehicle)
     legs: list[PlanResult] = []
     k = len(points)
     for i in range(k - 1):
@@ -293,11 +274,21 @@ def plan_route(
             (int(points[i + 1][0]), int(points[i + 1][1])),
         )
         try:
-            leg = (
-                plan(terrain, a, b, options=opts, vehicle=vehicle, smooth=smooth, smoother=smoother)
-                if router is None
-                else router.plan(a, b, options=opts, smooth=smooth, smoother=smoother)
-            )
+            if router is None:
+                leg = plan(
+                    terrain,
+                    a,
+                    b,
+                    options=opts,
+                    vehicle=vehicle,
+                    smooth=smooth,
+                    smoother=smoother,
+                    sample_spacing_m=sample_spacing_m,
+                )
+            else:
+                leg = router.plan(a, b, options=opts)
+                if params is not None:
+                    attach_smoothed(terrain, leg, vehicle, smoother, params)
         except PlanningError as e:
             if k == 2:
                 raise

@@ -85,6 +85,13 @@ def _finite(v: float) -> float | None:
     return float(v) if np.isfinite(v) else None
 
 
+def _spacing(smoothed: SmoothedPath | None) -> float | None:
+    """The sample spacing the smoothed route was sampled at (None when not smoothed)."""
+    if smoothed is None or smoothed.sample_spacing_m is None:
+        return None
+    return float(smoothed.sample_spacing_m)
+
+
 def _legs(result: PlanResult) -> list[dict[str, Any]]:
     """The ``legs`` member: one object per leg of a :class:`~offroad.route.Route`
     (a plain result is one leg), with its ends, effort and metrics."""
@@ -135,6 +142,7 @@ def route_geojson(
         "planner": result.planner,
         "smoother": smoothed.smoother if smoothed is not None else None,
         "feasible": bool(smoothed.feasible) if smoothed is not None else None,
+        "sample_spacing_m": _spacing(smoothed),
         "search_nodes": int(result.search_nodes),
         **{k: _finite(v) for k, v in metrics.as_dict().items()},
         "waypoints": _waypoints(result),
@@ -264,6 +272,7 @@ def plan_document(
         doc["path"]["key_cells"] = smoothed.key_cells.tolist()
         doc["path"]["smoothed"] = {
             "smoother": smoothed.smoother,
+            "sample_spacing_m": _spacing(smoothed),
             "s": smoothed.s.tolist(),
             "x": smoothed.xy[:, 0].tolist(),
             "y": smoothed.xy[:, 1].tolist(),

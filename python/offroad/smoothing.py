@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Literal, get_args
+from typing import TYPE_CHECKING, Any, Literal, cast, get_args
 
 import numpy as np
 
@@ -82,11 +82,19 @@ class FilterParams:
 class SmoothParams:
     """Smoothing (D12): sample spacing, the schedule of α0 = β0 (start, step, minimum),
     the allowed cost ratio against the polyline, the first G2 blend's curvature
-    fraction, and whether to repair corners no smoother could blend. Every sample
-    keeps the vehicle's footprint clearance (`Vehicle.required_clearance_m`);
-    `clearance_cells` is deprecated and has no effect (a non-default value warns)."""
+    fraction, and whether to repair corners no smoother could blend. The whole
+    curve, between samples too, keeps the vehicle's footprint clearance
+    (`Vehicle.required_clearance_m`) and `|κ| ≤ κ_max`; `clearance_cells` is
+    deprecated and has no effect (a non-default value warns).
 
-    sample_spacing_m: float = 0.1
+    `sample_spacing_m` is the largest distance between consecutive samples;
+    `None` (the default) = automatic, a quarter of the smaller cell side,
+    `min(dx, dy) / 4` (:func:`auto_sample_spacing_m`; before 0.2.0: 0.1 m on every
+    map). Curves are sampled closer, so that the tangent turns by at most 2°
+    between samples (:data:`MAX_TURN_PER_SAMPLE_DEG`). See docs/smoothing.md,
+    "Sample spacing"."""
+
+    sample_spacing_m: float | None = None
     alpha_start: float = 0.4
     alpha_step: float = 0.05
     alpha_min: float = 0.1
@@ -98,6 +106,35 @@ class SmoothParams:
     def __post_init__(self) -> None:
         _core.validate_smooth_params(self)
         _warn_clearance_cells("SmoothParams", self.clearance_cells)
+
+    def spacing_for(self, cell_size_m: tuple[float, float]) -> float:
+        """The spacing on cells of `cell_size_m = (dx, dy)` metres: `sample_spacing_m`,
+        or :func:`auto_sample_spacing_m` when it is None."""
+        if self.sample_spacing_m is not None:
+            return float(self.sample_spacing_m)
+        return auto_sample_spacing_m(cell_size_m)
+
+
+#: Largest turn of the tangent between consecutive samples of a curve, degrees (the
+#: core's `MAX_TURN_PER_SAMPLE_RAD`): a curve of radius R is sampled at most R·2°
+#: apart, 0.23 m on the tightest curve of the default vehicle (R = 1/0.15 m).
+MAX_TURN_PER_SAMPLE_DEG = 2.0
+
+
+def auto_sample_spacing_m(cell_size_m: tuple[float, float]) -> float:
+    """The automatic `SmoothParams.sample_spacing_m`: a quarter of the smaller cell side.
+
+    Every check holds between samples whatever the spacing (docs/smoothing.md), and
+    curves get closer samples by their own bending; the spacing decides how finely the
+    written route resolves the map along straight runs: four samples per cell, so the
+    output grows with the number of cells the route crosses, not its length in metres.
+    The core applies the same rule (`offroad_core::smooth::auto_sample_spacing_m`).
+
+    >>> auto_sample_spacing_m((1.0, 1.0)), auto_sample_spacing_m((30.0, 20.0))
+    (0.25, 5.0)
+    """
+    dx, dy = (float(v) for v in cell_size_m)
+    return 0.25 * min(dx, dy)
 
 
 @dataclass(frozen=True)
@@ -112,12 +149,14 @@ class Violation:
 
 @dataclass
 class SmoothedPath:
-    """Dense samples (at most `sample_spacing_m` apart) of the smoothed path.
+    """Samples of the smoothed path, at most `sample_spacing_m` apart (the spacing
+    used: `SmoothParams.sample_spacing_m` or the automatic one), closer on curves.
 
     `xy` is m×2 in the DEM's world coordinates, `z` bilinear on the DEM,
     `heading` in radians (0 = east, counter-clockwise), `curvature` signed 1/m,
-    `s` the arc length in metres. `feasible` is true only when every sample passes
-    every check; otherwise `violations` lists them.
+    `s` the arc length in metres. `feasible` is true only when the curve passes
+    every check, at and between its samples; otherwise `violations` lists them
+    (each at the sample that ends the stretch where it was found).
     """
 
     smoother: SmootherName
@@ -131,6 +170,7 @@ class SmoothedPath:
     violations: list[Violation] = field(default_factory=list)
     filter_time_ms: float = 0.0
     smooth_time_ms: float = 0.0
+    sample_spacing_m: float | None = None
 
     @property
     def length_m(self) -> float:
@@ -167,7 +207,9 @@ def smooth(
     filter_params: FilterParams | None = None,
     smooth_params: SmoothParams | None = None,
 ) -> SmoothedPath:
-    """Filters and smooths a grid path (a `PlanResult` or n×2 cells) on `terrain`."""
+    """Filters and smooths a grid path (a `PlanResult` or n×2 cells) on `terrain`;
+    `smooth_params.sample_spacing_m = None` (the default) samples at
+    :func:`auto_sample_spacing_m` of the terrain's cells."""
     vehicle = Vehicle() if vehicle is None else vehicle
     filter_params = FilterParams() if filter_params is None else filter_params
     smooth_params = SmoothParams() if smooth_params is None else smooth_params
@@ -189,4 +231,6 @@ def smooth(
         ],
         filter_time_ms=float(raw["filter_time_ms"]),
         smooth_time_ms=float(raw["smooth_time_ms"]),
+        # The spacing the core used (the stub's RawSmoothed lacks this key so far).
+        sample_spacing_m=float(cast("dict[str, Any]", raw)["sample_spacing_m"]),
     )

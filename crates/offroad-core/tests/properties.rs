@@ -242,7 +242,8 @@ proptest! {
 
     /// Both smoothers on `optimal`'s paths: a result reported feasible has
     /// every sample on a passable cell, within κ_max, clear of impassable
-    /// cell centres by one cell, and samples at most `sample_spacing_m` apart.
+    /// cell centres by one cell, and samples at most `sample_spacing_m` apart
+    /// (the automatic spacing of the default `SmoothParams`).
     #[test]
     fn a_feasible_smoothed_path_passes_an_independent_recheck((rows, cols, dx, dy, z, codes, obst, seed) in map_inputs(), ks in any::<u64>(), kg in any::<u64>()) {
         let t = terrain((rows, cols), (dx, dy), &z, &codes, &obst, seed);
@@ -275,7 +276,7 @@ proptest! {
                     prop_assert!(ex.hypot(ey) >= clearance - 1e-9, "sample {k} too close");
                 }
                 if k > 0 {
-                    prop_assert!((sp.x[k] - sp.x[k - 1]).hypot(sp.y[k] - sp.y[k - 1]) <= 0.1 + 1e-9);
+                    prop_assert!((sp.x[k] - sp.x[k - 1]).hypot(sp.y[k] - sp.y[k - 1]) <= sp.sample_spacing_m + 1e-9);
                 }
             }
         }
@@ -394,7 +395,7 @@ fn fuzz_regression_too_many_samples_is_refused_not_a_hang() {
     .unwrap_err();
     assert!(matches!(err, OffroadError::TooLarge(_)), "{err}");
     let t = terrain((2, 2), (1.0, 1.0), &[0.0; 4], &[0; 4], &[false; 4], 0);
-    let tiny = SmoothParams { sample_spacing_m: 1e-9, ..SmoothParams::default() };
+    let tiny = SmoothParams { sample_spacing_m: Some(1e-9), ..SmoothParams::default() };
     let err =
         smooth_path(&t.view(), &cells, &Vehicle::default(), Smoother::G2, &FilterParams::default(), &tiny)
             .unwrap_err();

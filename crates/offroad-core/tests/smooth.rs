@@ -9,7 +9,7 @@ use offroad_core::params::Vehicle;
 use offroad_core::rng::SplitMix64;
 use offroad_core::smooth::{
     filter_nodes, g2_blend, g2_c4, paper_cubic, smooth_keys, smooth_path, CubicBezier, FilterParams,
-    SmoothParams, SmoothResult, Smoother, ViolationKind,
+    SmoothParams, SmoothResult, Smoother, ViolationKind, MAX_TURN_PER_SAMPLE_RAD,
 };
 mod common;
 
@@ -306,7 +306,8 @@ fn a_right_angle_in_open_space_is_smoothed_within_kappa_max() {
     let keys = [(5, 5), (5, 60), (65, 60)];
     for sm in [Smoother::Bezier, Smoother::G2] {
         let r = smooth_keys(&map.view(), &keys, &v, sm, &SmoothParams::default()).unwrap();
-        assert_well_formed(&map, &r, (5, 5), (65, 60), 0.1);
+        assert_well_formed(&map, &r, (5, 5), (65, 60), r.sample_spacing_m);
+        assert_eq!(r.sample_spacing_m, 0.25, "the automatic spacing on 1 m cells");
         assert!(r.feasible, "{sm:?}: {:?}", &r.violations[..r.violations.len().min(3)]);
         assert!(max_abs_kappa(&r) <= v.max_curvature_per_m * (1.0 + 1e-9));
         assert!(max_abs_kappa(&r) > 0.05, "{sm:?} really turns");
@@ -325,15 +326,22 @@ fn bezier_is_g1_with_curvature_jumps_and_g2_is_curvature_continuous() {
     let map = Map::open(90, 90);
     let v = Vehicle::default();
     let keys = [(5, 5), (5, 40), (35, 70), (80, 70)];
-    let bez = smooth_keys(&map.view(), &keys, &v, Smoother::Bezier, &SmoothParams::default()).unwrap();
-    let g2 = smooth_keys(&map.view(), &keys, &v, Smoother::G2, &SmoothParams::default()).unwrap();
+    // A fixed 0.1 m spacing: the curvature jumps between samples below scale with it.
+    let sp = SmoothParams { sample_spacing_m: Some(0.1), ..SmoothParams::default() };
+    let bez = smooth_keys(&map.view(), &keys, &v, Smoother::Bezier, &sp).unwrap();
+    let g2 = smooth_keys(&map.view(), &keys, &v, Smoother::G2, &sp).unwrap();
     assert!(bez.feasible && g2.feasible);
     for r in [&bez, &g2] {
-        // G1: the heading never jumps more than κ_max × spacing between samples.
+        // G1: the heading never jumps more than κ_max × spacing between
+        // samples, nor more than the 2° a curve is sampled at.
         for i in 1..r.heading.len() {
             let mut dh = (r.heading[i] - r.heading[i - 1]).abs();
             dh = dh.min(std::f64::consts::TAU - dh);
-            assert!(dh <= v.max_curvature_per_m * 0.1 * 1.01 + 1e-9, "heading jump {dh} at {i}");
+            assert!(
+                dh <= v.max_curvature_per_m * r.sample_spacing_m * 1.01 + 1e-9,
+                "heading jump {dh} at {i}"
+            );
+            assert!(dh <= MAX_TURN_PER_SAMPLE_RAD * (1.0 + 1e-9), "heading jump {dh} at {i}");
         }
     }
     let jump = |r: &SmoothResult| r.curvature.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0f64, f64::max);
@@ -356,7 +364,7 @@ fn a_corner_in_a_one_cell_corridor_is_reported_not_driven_through_walls() {
     for sm in [Smoother::Bezier, Smoother::G2] {
         let r = smooth_path(&map.view(), &path, &v, sm, &FilterParams::default(), &SmoothParams::default())
             .unwrap();
-        assert_well_formed(&map, &r, (5, 5), (20, 20), 0.1);
+        assert_well_formed(&map, &r, (5, 5), (20, 20), r.sample_spacing_m);
         assert!(!r.feasible);
         assert!(r.violations.iter().any(|x| x.kind == ViolationKind::Curvature && x.value.is_infinite()));
         assert!(r.violations.iter().all(|x| x.kind != ViolationKind::Collision), "{sm:?}");
@@ -413,7 +421,7 @@ fn brute_clearance(map: &Map, a: (f64, f64), b: (f64, f64)) -> f64 {
 fn on_random_maps_the_verdict_matches_a_brute_force_check() {
     let v = narrow();
     let need = v.required_clearance_m();
-    let sp = SmoothParams { sample_spacing_m: 0.25, ..SmoothParams::default() };
+    let sp = SmoothParams { sample_spacing_m: Some(0.25), ..SmoothParams::default() };
     let mut feasible = 0;
     for seed in 0..30 {
         let Some((map, path)) = random_case(100 + seed) else { continue };
@@ -458,7 +466,7 @@ fn bad_paths_are_rejected() {
     assert!(go(&[(0, 0), (2, 1), (4, 1), (6, 3)]).unwrap().feasible);
     let one = go(&[(4, 4)]).unwrap();
     assert_eq!((one.x.len(), one.s[0]), (1, 0.0));
-    let bad = SmoothParams { sample_spacing_m: 0.0, ..SmoothParams::default() };
+    let bad = SmoothParams { sample_spacing_m: Some(0.0), ..SmoothParams::default() };
     assert!(matches!(
         smooth_path(&map.view(), &[(1, 1)], &v, Smoother::G2, &f, &bad),
         Err(OffroadError::InvalidParameter(_))

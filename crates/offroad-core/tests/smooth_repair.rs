@@ -199,7 +199,7 @@ fn on_random_maps_the_repair_keeps_segments_free_and_never_hurts() {
     // 1 m wide (0.5 m from impassable edges): the BFS paths run beside obstacles.
     let v = Vehicle { width_m: 1.0, ..Vehicle::default() };
     let f = FilterParams::default();
-    let on = SmoothParams { sample_spacing_m: 0.25, ..SmoothParams::default() };
+    let on = SmoothParams { sample_spacing_m: Some(0.25), ..SmoothParams::default() };
     let off = SmoothParams { repair_corners: false, ..on.clone() };
     let (mut feasible_on, mut feasible_off, mut cases) = (0, 0, 0);
     for seed in 0..12 {

@@ -96,6 +96,7 @@ pub fn smooth_path<'py>(
     d.set_item("violations", v)?;
     d.set_item("filter_time_ms", r.filter_time_ms)?;
     d.set_item("smooth_time_ms", r.smooth_time_ms)?;
+    d.set_item("sample_spacing_m", r.sample_spacing_m)?;
     Ok(d)
 }
 

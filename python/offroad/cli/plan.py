@@ -18,10 +18,12 @@ from pathlib import Path
 from typing import Any
 
 from offroad import _atomic, routes
+from offroad.cli import tiled_plan
 from offroad.cli._common import (
     EXIT_INFEASIBLE,
     EXIT_NO_PATH,
     EXIT_OK,
+    UsageError,
     add_dem_arguments,
     add_terrain_options,
     config_from_args,
@@ -43,7 +45,12 @@ from offroad.errors import (
 from offroad.metrics import evaluate
 from offroad.planning import options_from
 from offroad.plot import write_route_figure
-from offroad.route import WaypointBlockedError, WaypointOutsideMapError, plan_route
+from offroad.route import (
+    WaypointBlockedError,
+    WaypointOutsideMapError,
+    check_waypoints,
+    plan_route,
+)
 from offroad.router import cached_router
 
 __all__ = [
@@ -154,6 +161,16 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         default=None,
         help="bezier (the paper's, default) or g2 (curvature-continuous)",
     )
+    g.add_argument(
+        "--sample-spacing-m",
+        dest="sample_spacing_m",
+        metavar="METRES",
+        type=float,
+        default=None,
+        help="largest distance between the smoothed route's samples, m (default: automatic, "
+        "a quarter of the smaller cell side; curves get closer samples, at most 2 degrees of "
+        "turn apart; the checks hold between samples at any spacing)",
+    )
     for option, name, kind, text in PLAN_OPTIONS:
         metavar = option[2:].upper().replace("-", "_")
         g.add_argument(option, dest=name, metavar=metavar, type=kind, default=None, help=text)
@@ -205,6 +222,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         action="store_true",
         help="print one JSON object on stdout (schema plan.schema.json)",
     )
+    tiled_plan.add_options(p)
     add_terrain_options(p)
     p.set_defaults(func=cmd_plan)
 
@@ -225,6 +243,26 @@ def _vehicle(args: argparse.Namespace) -> Vehicle:
         if name in known and getattr(args, f"vehicle_{name}", None) is not None
     }
     return replace(base, **changes) if changes else base
+
+
+def _sample_spacing(args: argparse.Namespace) -> float | None:
+    """``--sample-spacing-m``, checked (a usage error unless a finite number > 0)."""
+    value = getattr(args, "sample_spacing_m", None)
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise UsageError(f"--sample-spacing-m must be a number of metres > 0, got {value:g}")
+    return value
+
+
+def _point_names(points: Sequence[PointArg], cells: Sequence[tuple[int, int]]) -> list[str]:
+    """How the messages name each point: ``start (r, c)`` as given in rows and columns,
+    ``start (r, c) at --start-lonlat LON,LAT`` for the other forms."""
+    names = []
+    for point, (r, c) in zip(points, cells, strict=True):
+        name = f"{point.label} ({r}, {c})"
+        if point.option.endswith(("-xy", "-lonlat")):
+            name += f" at {point.option} {point.text}"
+        names.append(name)
+    return names
 
 
 def _plan_settings(args: argparse.Namespace) -> tuple[str, dict[str, Any], bool, str]:
@@ -274,20 +312,33 @@ def cmd_plan(args: argparse.Namespace) -> int:
     """Runs `offroad plan`."""
     vehicle = _vehicle(args)
     planner, options, smooth, smoother = _plan_settings(args)
-    options_from(planner, vehicle, options)  # validates names and values before any work
+    spacing = _sample_spacing(args)
+    opts = options_from(planner, vehicle, options)  # validates names and values before any work
+    tiled = tiled_plan.plan_if_tiled(args, vehicle, planner, options)
+    if tiled is not None:
+        return tiled
     terrain, scenario = terrain_from_args(args)
     if scenario is not None:
         if not (args.start or args.start_xy or args.start_lonlat):
             args.start = ",".join(map(str, scenario.start))
         if not (args.goal or args.goal_xy or args.goal_lonlat):
             args.goal = ",".join(map(str, scenario.goal))
-    waypoints = [resolve_point(terrain.dem, point) for point in point_args(args)]
+    points = point_args(args)
+    waypoints = [resolve_point(terrain.dem, point) for point in points]
     router = None
     if args.router_cache:
         planner = args.planner or "optimal"
         router, line = cached_router(args.router_cache, terrain, vehicle=vehicle, **options)
         print(line, file=sys.stderr)
     try:
+        # A blocked point names itself as given and says why (exit 1, one line).
+        check_waypoints(
+            terrain,
+            waypoints,
+            vehicle,
+            inflate=opts.inflate_by_vehicle,
+            names=_point_names(points, waypoints),
+        )
         result = plan_route(
             terrain,
             waypoints,
@@ -295,6 +346,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
             vehicle=vehicle,
             smooth=smooth,
             smoother=smoother,  # type: ignore[arg-type]
+            sample_spacing_m=spacing,
             router=router,
             **options,
         )

@@ -11,7 +11,7 @@
 //! fails; when no factor passes, the segment stays straight, which leaves a
 //! sharp corner at its start that the re-check reports.
 
-use super::check::{piece_cost, samples_cost, Limits};
+use super::check::{curvature_ok, piece_cost, samples_cost, Limits};
 use super::cubic::{CubicBezier, Sample, Track};
 use super::params::SmoothParams;
 use crate::cost::polyline_cost;
@@ -117,11 +117,18 @@ pub(crate) fn fit_piece(
 ) -> Option<(Vec<Sample>, f64)> {
     let t3 = unit(p0, p3);
     let t0 = prev.map_or(t3, |q| unit(q, p0));
-    let reference = polyline_cost(view, &[p0, p3], params.sample_spacing_m).0;
+    let reference = polyline_cost(view, &[p0, p3], 0.0).0;
     let passing: Vec<(Vec<Sample>, f64)> = factors(params)
         .into_iter()
         .filter_map(|f| {
-            let samples = paper_cubic(p0, p3, t0, t3, f, f).sample(params.sample_spacing_m);
+            let cubic = paper_cubic(p0, p3, t0, t3, f, f);
+            // The exact curvature maximum first: a curve that bends too much
+            // anywhere is refused before it is sampled.
+            let ext = cubic.extrema();
+            if !curvature_ok(ext.max(), lim) {
+                return None;
+            }
+            let samples = cubic.sample_with(params.spacing_for(view.cell), &ext);
             piece_cost(view, &samples, reference, lim).map(|c| (samples, c))
         })
         .collect();
@@ -148,7 +155,7 @@ pub(crate) fn smooth_bezier(
         if let Some((samples, reference)) = fit_piece(view, prev, keys[i], keys[i + 1], params, lim) {
             track.push(&samples, reference);
         } else {
-            let samples = CubicBezier::line(keys[i], keys[i + 1]).sample(params.sample_spacing_m);
+            let samples = CubicBezier::line(keys[i], keys[i + 1]).sample(params.spacing_for(view.cell));
             track.push(&samples, samples_cost(view, &samples));
         }
     }

@@ -17,7 +17,7 @@
 //! its two corners in proportion to the sizes they need at `κ_max`.
 
 use super::bezier::NEAR_CHEAPEST;
-use super::check::{piece_cost, samples_cost, Limits};
+use super::check::{curvature_ok, piece_cost, samples_cost, Limits};
 use super::cubic::{CubicBezier, Sample, Track};
 use super::params::SmoothParams;
 use crate::cost::polyline_cost;
@@ -155,7 +155,7 @@ pub(crate) fn fit_corner(
     if phi.abs() < STRAIGHT_RAD {
         return Ok(None);
     }
-    let spacing = params.sample_spacing_m;
+    let spacing = params.spacing_for(view.cell);
     let w = keys[i];
     let (u1, u2) = (unit(keys[i - 1], w), unit(w, keys[i + 1]));
     let d_need = need_at(keys, i, lim.max_curvature);
@@ -176,8 +176,12 @@ pub(crate) fn fit_corner(
         .iter()
         .filter_map(|&d| {
             let [a, b] = g2_blend(w, u1, u2, d);
-            let mut samples = a.sample(spacing);
-            samples.extend_from_slice(&b.sample(spacing)[1..]);
+            let (ea, eb) = (a.extrema(), b.extrema());
+            if !curvature_ok(ea.max(), lim) || !curvature_ok(eb.max(), lim) {
+                return None;
+            }
+            let mut samples = a.sample_with(spacing, &ea);
+            samples.extend_from_slice(&b.sample_with(spacing, &eb)[1..]);
             let reference = polyline_cost(view, &[a.p[0], w, b.p[3]], spacing).0;
             piece_cost(view, &samples, reference, lim).map(|c| (samples, reference, c - reference))
         })
@@ -197,7 +201,7 @@ pub(crate) fn smooth_g2(
     params: &SmoothParams,
     lim: &Limits,
 ) -> Track {
-    let spacing = params.sample_spacing_m;
+    let spacing = params.spacing_for(view.cell);
     let start_heading =
         if keys.len() > 1 { (keys[1].1 - keys[0].1).atan2(keys[1].0 - keys[0].0) } else { 0.0 };
     let mut track = Track::start(keys[0], start_heading);

@@ -44,14 +44,15 @@ mod filter;
 mod g2;
 mod keys;
 mod params;
+mod poly;
 mod repair;
 
 pub use bezier::paper_cubic;
 pub use check::{Violation, ViolationKind};
-pub use cubic::CubicBezier;
+pub use cubic::{CubicBezier, MAX_TURN_PER_SAMPLE_RAD};
 pub use filter::{filter_nodes, turn_fits, FilterParams};
 pub use g2::{g2_blend, g2_c4};
-pub use params::{SmoothParams, Smoother};
+pub use params::{auto_sample_spacing_m, SmoothParams, Smoother};
 pub use repair::repair_keys;
 
 use crate::cost::{heading_violations, HeadingLimitKind};
@@ -88,6 +89,9 @@ pub struct SmoothResult {
     pub filter_time_ms: f64,
     /// Wall time of smoothing and re-checking, milliseconds.
     pub smooth_time_ms: f64,
+    /// The sample spacing used, metres: `SmoothParams::sample_spacing_m`, or
+    /// the automatic [`auto_sample_spacing_m`] of the map's cells.
+    pub sample_spacing_m: f64,
 }
 
 /// Checks the view's layers and a path: non-empty, inside the map, no cell
@@ -124,14 +128,14 @@ pub const MAX_SAMPLES: f64 = 1e7;
 /// target found a 1e231 m cell that made smoothing run practically forever).
 fn check_sample_count(view: &TerrainView<'_>, key_cells: &[Cell], params: &SmoothParams) -> Result<()> {
     let length: f64 = key_cells.windows(2).map(|w| view.cell.dist_m(w[0], w[1])).sum();
-    let samples = length / params.sample_spacing_m;
+    let spacing = params.spacing_for(view.cell);
+    let samples = length / spacing;
     if samples <= MAX_SAMPLES {
         Ok(())
     } else {
         Err(OffroadError::TooLarge(format!(
-            "the path is {length:.3e} m long: at sample_spacing_m = {} that is {samples:.3e} samples, \
-             more than the {MAX_SAMPLES:e} supported; use a larger spacing",
-            params.sample_spacing_m
+            "the path is {length:.3e} m long: at sample_spacing_m = {spacing} that is {samples:.3e} samples, \
+             more than the {MAX_SAMPLES:e} supported; use a larger spacing"
         )))
     }
 }
@@ -139,7 +143,9 @@ fn check_sample_count(view: &TerrainView<'_>, key_cells: &[Cell], params: &Smoot
 /// Filters a grid path (D11), repairs corners no smoother could blend (with
 /// `params.repair_corners`, [`repair_keys`]), smooths it with `smoother` and
 /// re-checks every sample (D12). The samples start exactly at the start cell's centre and end
-/// exactly at the goal cell's centre, at most `sample_spacing_m` apart.
+/// exactly at the goal cell's centre, at most `sample_spacing_m` apart (the automatic
+/// [`auto_sample_spacing_m`] when it is `None`), closer on curves
+/// ([`MAX_TURN_PER_SAMPLE_RAD`]); every check holds between samples too (`check`).
 ///
 /// # Errors
 /// [`OffroadError::InvalidInput`] for an empty path, a cell outside the map,
@@ -269,5 +275,6 @@ pub fn smooth_keys(
         violations,
         filter_time_ms: 0.0,
         smooth_time_ms,
+        sample_spacing_m: params.spacing_for(view.cell),
     })
 }

@@ -2,6 +2,32 @@
 //! parameters ([`SmoothParams`], D12), read by every smoothing module.
 
 use crate::error::{bad_param, OffroadError, Result};
+use crate::grid::CellSize;
+
+/// The automatic `sample_spacing_m` ([`SmoothParams::sample_spacing_m`] =
+/// `None`): a quarter of the smaller cell side, `min(dx, dy) / 4`.
+///
+/// Why a quarter of a cell: every check between samples is exact whatever
+/// the spacing (the cost is integrated over the cells each chord crosses,
+/// the clearance is that of each chord less its distance to the curve, the
+/// curvature is the exact maximum of each piece), and curves get closer
+/// samples by their own bending ([`super::MAX_TURN_PER_SAMPLE_RAD`]); what
+/// the spacing still decides is how finely the output resolves the map
+/// along straight runs. Four samples per cell give every cell a straight
+/// run crosses (down to a corner clipped by a quarter of a cell) a sample
+/// inside it, and the bilinear elevation profile `z` several points per
+/// cell; the output then grows with the number of cells the route crosses,
+/// not with its length in metres (0.25 m on a 1 m lidar DEM, 7.5 m on a 30 m DEM,
+/// about 230 m on a 30″ one).
+///
+/// ```
+/// use offroad_core::grid::CellSize;
+/// use offroad_core::smooth::auto_sample_spacing_m;
+/// assert_eq!(auto_sample_spacing_m(CellSize::new(30.0, 20.0).unwrap()), 5.0);
+/// ```
+pub fn auto_sample_spacing_m(cell: CellSize) -> f64 {
+    0.25 * cell.dx.min(cell.dy)
+}
 
 /// Which smoother to run after filtering.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -52,8 +78,12 @@ impl std::str::FromStr for Smoother {
 /// Parameters of the smoothers (D12), with the paper's defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SmoothParams {
-    /// Largest distance between consecutive output samples, metres.
-    pub sample_spacing_m: f64,
+    /// Largest distance between consecutive output samples, metres; `None`
+    /// (the default) = automatic, [`auto_sample_spacing_m`] of the map's
+    /// cells. Curves are sampled closer still, so that the tangent turns by at
+    /// most [`super::MAX_TURN_PER_SAMPLE_RAD`] between samples. (Before 0.2.0:
+    /// a plain 0.1 m on every map.)
+    pub sample_spacing_m: Option<f64>,
     /// First value of `α0 = β0` (Eq. 17–18).
     pub alpha_start: f64,
     /// Amount `α0` is lowered by after a failed check.
@@ -89,7 +119,7 @@ pub struct SmoothParams {
 impl Default for SmoothParams {
     fn default() -> Self {
         Self {
-            sample_spacing_m: 0.1,
+            sample_spacing_m: None,
             alpha_start: 0.4,
             alpha_step: 0.05,
             alpha_min: 0.1,
@@ -102,6 +132,12 @@ impl Default for SmoothParams {
 }
 
 impl SmoothParams {
+    /// The sample spacing on cells of `cell`: `sample_spacing_m`, or
+    /// [`auto_sample_spacing_m`] when it is `None`.
+    pub fn spacing_for(&self, cell: CellSize) -> f64 {
+        self.sample_spacing_m.unwrap_or_else(|| auto_sample_spacing_m(cell))
+    }
+
     /// Checks every value; the message names the first bad field.
     ///
     /// # Errors
@@ -114,7 +150,9 @@ impl SmoothParams {
                 Err(bad_param(format!("{name} must be a finite positive number, got {v}")))
             }
         };
-        pos("sample_spacing_m", self.sample_spacing_m)?;
+        if let Some(spacing) = self.sample_spacing_m {
+            pos("sample_spacing_m", spacing)?;
+        }
         pos("alpha_start", self.alpha_start)?;
         pos("alpha_step", self.alpha_step)?;
         pos("alpha_min", self.alpha_min)?;
