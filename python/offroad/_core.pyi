@@ -57,6 +57,7 @@ class RawSmoothed(TypedDict):
     violations: list[tuple[int, _ViolationKind, float, float]]
     filter_time_ms: float
     smooth_time_ms: float
+    sample_spacing_m: float
 
 @type_check_only
 class RawMetrics(TypedDict):

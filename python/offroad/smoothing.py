@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Literal, cast, get_args
+from typing import TYPE_CHECKING, Any, Literal, get_args
 
 import numpy as np
 
@@ -232,5 +232,5 @@ def smooth(
         filter_time_ms=float(raw["filter_time_ms"]),
         smooth_time_ms=float(raw["smooth_time_ms"]),
         # The spacing the core used (the stub's RawSmoothed lacks this key so far).
-        sample_spacing_m=float(cast("dict[str, Any]", raw)["sample_spacing_m"]),
+        sample_spacing_m=float(raw["sample_spacing_m"]),
     )
