@@ -39,14 +39,19 @@ def coarse_grid(layers: LayerFile, factor: int, risk_weight: float) -> Coarse:
     out = np.full((-(-rows // f), -(-cols // f)), np.nan)
     step = max(f, (READ_PX // f) * f)
     min_rate = np.inf
-    names = ("theta", "impassable", "surface_cost", "potential")
+    # The potential only when it is weighed.
+    names: tuple[str, ...] = ("theta", "impassable", "surface_cost")
+    if risk_weight != 0:
+        names += ("potential",)
     for r0 in range(0, rows, step):
         for c0 in range(0, cols, step):
             r1, c1 = min(r0 + step, rows), min(c0 + step, cols)
             a = layers.read((r0, r1), (c0, c1), names)
             ok = (a["impassable"] == 0) & np.isfinite(a["surface_cost"]) & np.isfinite(a["theta"])
             with np.errstate(invalid="ignore"):
-                rate = a["surface_cost"] / np.cos(a["theta"]) + risk_weight * a["potential"]
+                rate = a["surface_cost"] / np.cos(a["theta"])
+                if risk_weight != 0:
+                    rate = rate + risk_weight * a["potential"]
             rate = np.where(ok, rate, np.nan)
             if ok.any():
                 min_rate = min(min_rate, float(np.nanmin(np.where(ok, a["surface_cost"], np.nan))))

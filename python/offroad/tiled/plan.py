@@ -37,7 +37,7 @@ from offroad.errors import (
 from offroad.planning import PlanResult, options_from, path_length_m, plan_on_costmap
 from offroad.tiled.coarse import coarse_grid, dilate
 from offroad.tiled.layerfile import LayerFile
-from offroad.tiled.search import RING, Region, Tiling, bar, tiled_dijkstra
+from offroad.tiled.search import RING, Region, Tiling, Windows, bar, tiled_dijkstra
 
 __all__ = ["MODES", "plan"]
 
@@ -48,6 +48,8 @@ MODES = ("corridor", "exact")
 _BYTES_PER_WINDOW_CELL = 110
 #: Bytes of a tile's state per cell (cost float64, direction uint8).
 _STATE_BYTES = 9
+#: The corridor's default tile side.
+CORRIDOR_TILE_PX = 256
 #: The corridor's first half-width, in coarse blocks either side of the coarse route.
 CORRIDOR_HALF_BLOCKS = 2
 
@@ -163,7 +165,15 @@ def plan(
                 error = StartBlockedError if name == "start" else GoalBlockedError
                 raise error(f"{name} {c} is on an impassable cell")
         budget = int(0.3 * total)
-        tiling = Tiling(shape, _tile_px(tile_px, budget, shape))
+        # The corridor is thin: small tiles read little beyond it (measured on 4096²:
+        # 7 s with 256² tiles, 18 s with 1024²); the exact search covers the map and
+        # pays less per cell on large ones.
+        tiles = (
+            tile_px
+            if tile_px is not None or mode == "exact"
+            else min(CORRIDOR_TILE_PX, _tile_px(None, budget, shape))
+        )
+        tiling = Tiling(shape, _tile_px(tiles, budget, shape))
         report = bar if show else None
         if mode == "exact":
             out = tiled_dijkstra(layers, tiling, (a, b), Region(), opts, vehicle, budget, report)
@@ -225,13 +235,17 @@ def _corridor(layers, tiling, ends, opts, vehicle, budget, report, factor, max_w
         route_blocks[route[:, 0], route[:, 1]] = True
     except NoPathError:
         route_blocks[:] = True
+    # The widening runs share the windows they read (the states are each run's own).
+    windows = Windows(layers, tiling, budget - budget // 3)
     best = None
     half = CORRIDOR_HALF_BLOCKS
     runs = 0
     while True:
         region = Region(dilate(route_blocks, half), f)
         try:
-            out = tiled_dijkstra(layers, tiling, ends, region, opts, vehicle, budget, report)
+            out = tiled_dijkstra(
+                layers, tiling, ends, region, opts, vehicle, budget, report, windows
+            )
         except NoPathError:
             if region.everything:
                 raise

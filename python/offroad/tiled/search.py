@@ -27,7 +27,7 @@ import tempfile
 import time
 from collections import OrderedDict
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -38,7 +38,7 @@ from offroad import _core
 from offroad.errors import InvalidParameterError, NoPathError
 from offroad.tiled.layerfile import LayerFile, WindowTerrain
 
-__all__ = ["REACH", "Outcome", "Region", "Tiling", "tiled_dijkstra"]
+__all__ = ["REACH", "Outcome", "Region", "Tiling", "Windows", "tiled_dijkstra"]
 
 #: The reach of a move (the 5×5 ring): the ring of neighbour cells a visit searches.
 REACH = 2
@@ -178,11 +178,23 @@ def _blocked(tiling: Tiling, tile: tuple[int, int], region: Region) -> np.ndarra
     return np.asarray((dist > REACH) | ~region.allows(rr, cc))
 
 
-def _read_window(
-    layers: LayerFile, tiling: Tiling, tile: tuple[int, int], region: Region
-) -> WindowTerrain:
-    w0, w1, v0, v1 = _window(tiling, tile)
-    return layers.window((w0, w1), (v0, v1), _blocked(tiling, tile, region))
+class Windows:
+    """The layer windows of visited tiles as read from the file (no region applied),
+    kept in an LRU cache of `budget` bytes that the searches of one plan share."""
+
+    def __init__(self, layers: LayerFile, tiling: Tiling, budget: int) -> None:
+        self.layers, self.tiling = layers, tiling
+        self._cache = _Lru(budget, WindowTerrain.nbytes, lambda k, v: None)
+
+    def _read(self, tile: tuple[int, int]) -> WindowTerrain:
+        w0, w1, v0, v1 = _window(self.tiling, tile)
+        return self.layers.window((w0, w1), (v0, v1), np.zeros((w1 - w0, v1 - v0), dtype=bool))
+
+    def terrain(self, tile: tuple[int, int], region: Region) -> WindowTerrain:
+        """The tile's window with the outer ring and the cells outside `region` blocked."""
+        raw: WindowTerrain = self._cache.get(tile, partial(self._read, tile))
+        blocked = _blocked(self.tiling, tile, region)
+        return replace(raw, impassable=np.ascontiguousarray(raw.impassable | blocked))
 
 
 def tiled_dijkstra(
@@ -194,15 +206,18 @@ def tiled_dijkstra(
     vehicle: Any,
     budget_bytes: int,
     progress: Callable[[int, int, float], None] | None = None,
+    windows: Windows | None = None,
 ) -> Outcome:
     """The exact least-cost path from `ends[0]` to `ends[1]` through the cells of
-    `region`. Raises `NoPathError`."""
+    `region`, the tile states in a third of `budget_bytes` and the layer windows in
+    `windows` (else in the rest of it). Raises `NoPathError`."""
     clock = time.perf_counter()
     start, goal = ends
     with tempfile.TemporaryDirectory(prefix="offroad-tiled-") as work:
         # A third of the budget for the states, the rest for the layer windows.
         states = _States(tiling, budget_bytes // 3, Path(work))
-        windows = _Lru(budget_bytes - budget_bytes // 3, WindowTerrain.nbytes, lambda k, v: None)
+        if windows is None:
+            windows = Windows(layers, tiling, budget_bytes - budget_bytes // 3)
         cost0, code0 = states.get(tiling.tile_of(start))
         s0 = tiling.bounds(tiling.tile_of(start))
         cost0[start[0] - s0[0], start[1] - s0[2]] = 0.0
@@ -224,7 +239,7 @@ def tiled_dijkstra(
             visits += 1
             seen.add(tile)
             w0, w1, v0, v1 = _window(tiling, tile)
-            terrain = windows.get(tile, partial(_read_window, layers, tiling, tile, region))
+            terrain = windows.terrain(tile, region)
             labels = np.full((w1 - w0, v1 - v0), np.inf)
             parts = _overlaps(tiling, (w0, w1, v0, v1))
             for other, (sr, sc, wr, wc) in parts:
