@@ -185,7 +185,7 @@ def test_cli_flags_set_the_vehicle_limits(tmp_path, capsys):
     replicate their neighbours): no path across it (exit 1), a path without the flag; the
     pitch flags reach the vehicle too."""
     from offroad import cli
-    from offroad.cli import plan as cli_plan
+    from offroad.cli._common import vehicle_from_args
 
     rows, cols = 5, 12
     z = 0.3 * (rows - 1 - np.arange(rows))[:, None] * np.ones((1, cols))
@@ -198,7 +198,7 @@ def test_cli_flags_set_the_vehicle_limits(tmp_path, capsys):
     ns = cli.build_parser().parse_args(
         [*args, "--max-pitch-up-percent", "35", "--max-pitch-down-percent", "12"]
     )
-    v = cli_plan._vehicle(ns)
+    v = vehicle_from_args(ns)
     assert (v.max_pitch_up_percent, v.max_pitch_down_percent, v.max_roll_percent) == (
         35.0,
         12.0,

@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from offroad import configfile, io, landcover, scenarios
-from offroad.config import CostParams
+from offroad.config import CostParams, Vehicle
 from offroad.configfile import RunConfig
 from offroad.scenarios import Scenario
 from offroad.terrain import Terrain
@@ -161,6 +161,49 @@ def add_terrain_options(p: argparse.ArgumentParser) -> None:
         default=None,
         help="TOML file with [cost], [vehicle] and [plan] tables (options given here override it)",
     )
+
+
+#: The vehicle options: option, `Vehicle` field, help (the default is appended from
+#: ``Vehicle()``). One row per option: a new Vehicle field needs only a new row.
+VEHICLE_OPTIONS: tuple[tuple[str, str, str], ...] = (
+    ("--vehicle-width-m", "width_m", "track width, m"),
+    ("--wheelbase-m", "wheelbase_m", "wheelbase, m"),
+    ("--max-steering-deg", "max_steering_deg", "max front-wheel steering angle, degrees"),
+    ("--max-curvature", "max_curvature_per_m", "curvature limit, 1/m"),
+    ("--safety-distance-m", "safety_distance_m", "clearance kept beyond half the width, m"),
+    ("--max-pitch-up-percent", "max_pitch_up_percent", "steepest climb along the heading, %"),
+    ("--max-pitch-down-percent", "max_pitch_down_percent", "steepest descent along the heading, %"),
+    ("--max-roll-percent", "max_roll_percent", "steepest side slope across the heading, %"),
+    ("--roll-penalty", "roll_penalty", "cost per metre roll_penalty*(roll%/100)^2"),
+)
+
+
+def add_vehicle_options(group: Any) -> None:
+    """Adds :data:`VEHICLE_OPTIONS` to an argument group (each `--x` to ``vehicle_<field>``)."""
+    defaults = Vehicle()
+    for option, name, text in VEHICLE_OPTIONS:
+        value = getattr(defaults, name)
+        group.add_argument(
+            option,
+            dest=f"vehicle_{name}",
+            metavar=option[2:].upper().replace("-", "_"),
+            type=float,
+            default=None,
+            # argparse %-formats help strings: a literal % must be doubled.
+            help=f"{text} (default {'off' if value is None else f'{value:g}'})".replace("%", "%%"),
+        )
+
+
+def vehicle_from_args(args: argparse.Namespace) -> Vehicle:
+    """``--config``'s [vehicle] with the vehicle options on top (:data:`VEHICLE_OPTIONS`)."""
+    config = config_from_args(args)
+    base = config.vehicle() if config is not None else Vehicle()
+    changes = {
+        name: getattr(args, f"vehicle_{name}")
+        for _, name, _ in VEHICLE_OPTIONS
+        if getattr(args, f"vehicle_{name}", None) is not None
+    }
+    return replace(base, **changes) if changes else base
 
 
 def add_dem_arguments(p: argparse.ArgumentParser) -> None:

@@ -12,7 +12,6 @@ some path to ``--corridor-to`` within ``--tolerance`` of the optimum (uint8 0/1)
 from __future__ import annotations
 
 import argparse
-from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -24,12 +23,12 @@ from offroad.cli._common import (
     UsageError,
     add_dem_arguments,
     add_terrain_options,
+    add_vehicle_options,
     config_from_args,
     terrain_from_args,
+    vehicle_from_args,
 )
-from offroad.cli.plan import VEHICLE_OPTIONS
 from offroad.cli.points import FORMS, AppendPoint, PointArg, resolve_point
-from offroad.config import Vehicle
 from offroad.planning import options_from
 from offroad.surface import NO_DIRECTION, NO_SOURCE, corridor, cost_surface
 
@@ -105,19 +104,9 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         default=None,
         help="keep the vehicle's footprint off impassable cells (as offroad plan)",
     )
-    v = p.add_argument_group("vehicle (heading limits and footprint, as offroad plan)")
-    defaults = Vehicle()
-    for option, name, text in VEHICLE_OPTIONS:
-        value = getattr(defaults, name)
-        shown = "off" if value is None else f"{value:g}"
-        v.add_argument(
-            option,
-            dest=f"vehicle_{name}",
-            metavar=option[2:].upper().replace("-", "_"),
-            type=float,
-            default=None,
-            help=f"{text} (default {shown})".replace("%", "%%"),
-        )
+    add_vehicle_options(
+        p.add_argument_group("vehicle (heading limits and footprint, as offroad plan)")
+    )
     o = p.add_argument_group("outputs (GeoTIFFs with the DEM's CRS and transform)")
     o.add_argument("--out", type=Path, help="accumulated cost, float64, nodata -1")
     o.add_argument("--direction", type=Path, help="step toward the source, uint8 codes, nodata 255")
@@ -132,18 +121,6 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
 def _points(args: argparse.Namespace, which: str, label: str) -> list[PointArg]:
     given = getattr(args, which.replace("-", "_"), None) or []
     return [PointArg(option, text, f"{label} {i}") for i, (option, text) in enumerate(given)]
-
-
-def _vehicle(args: argparse.Namespace) -> Vehicle:
-    config = config_from_args(args)
-    base = config.vehicle() if config is not None else Vehicle()
-    known = {f.name for f in fields(Vehicle)}
-    changes = {
-        name: getattr(args, f"vehicle_{name}")
-        for _, name, _ in VEHICLE_OPTIONS
-        if name in known and getattr(args, f"vehicle_{name}", None) is not None
-    }
-    return replace(base, **changes) if changes else base
 
 
 def _options(args: argparse.Namespace) -> dict[str, Any]:
@@ -176,7 +153,7 @@ def cmd_cost_surface(args: argparse.Namespace) -> int:
         raise UsageError(f"--max-cost must be >= 0, got {args.max_cost:g}")
     if not (np.isfinite(args.tolerance) and args.tolerance >= 0):
         raise UsageError(f"--tolerance must be a number >= 0, got {args.tolerance:g}")
-    vehicle = _vehicle(args)
+    vehicle = vehicle_from_args(args)
     options = _options(args)
     options_from("optimal", vehicle, options)  # validates names and values before any work
     terrain, _ = terrain_from_args(args)

@@ -13,7 +13,6 @@ import argparse
 import math
 import sys
 from collections.abc import Sequence
-from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -23,14 +22,16 @@ from offroad.cli._common import (
     EXIT_INFEASIBLE,
     EXIT_NO_PATH,
     EXIT_OK,
+    VEHICLE_OPTIONS,
     UsageError,
     add_dem_arguments,
     add_terrain_options,
+    add_vehicle_options,
     config_from_args,
     terrain_from_args,
+    vehicle_from_args,
 )
 from offroad.cli.points import FORMS, AppendPoint, PointArg, PointError, point_args, resolve_point
-from offroad.config import Vehicle
 from offroad.configfile import effective_config
 from offroad.errors import (
     GoalBlockedError,
@@ -77,20 +78,6 @@ REASONS: dict[type[OffroadError], str] = {
     NoPathError: "no_path",
     PlannerTimeoutError: "timeout",
 }
-
-#: The vehicle options: option, `Vehicle` field, help (the default is appended from
-#: ``Vehicle()``). One row per option: a new Vehicle field needs only a new row.
-VEHICLE_OPTIONS: tuple[tuple[str, str, str], ...] = (
-    ("--vehicle-width-m", "width_m", "track width, m"),
-    ("--wheelbase-m", "wheelbase_m", "wheelbase, m"),
-    ("--max-steering-deg", "max_steering_deg", "max front-wheel steering angle, degrees"),
-    ("--max-curvature", "max_curvature_per_m", "curvature limit, 1/m"),
-    ("--safety-distance-m", "safety_distance_m", "clearance kept beyond half the width, m"),
-    ("--max-pitch-up-percent", "max_pitch_up_percent", "steepest climb along the heading, %"),
-    ("--max-pitch-down-percent", "max_pitch_down_percent", "steepest descent along the heading, %"),
-    ("--max-roll-percent", "max_roll_percent", "steepest side slope across the heading, %"),
-    ("--roll-penalty", "roll_penalty", "cost per metre roll_penalty*(roll%/100)^2"),
-)
 
 #: The search options: option, `PlanOptions` field, type, help.
 PLAN_OPTIONS: tuple[tuple[str, str, type, str], ...] = (
@@ -193,18 +180,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         action="store_true",
         help="exit 3 when the smoothed route is not feasible (the outputs are still written)",
     )
-    v = p.add_argument_group("vehicle")
-    defaults = Vehicle()
-    for option, name, text in VEHICLE_OPTIONS:
-        v.add_argument(
-            option,
-            dest=f"vehicle_{name}",
-            metavar=option[2:].upper().replace("-", "_"),
-            type=float,
-            default=None,
-            # argparse %-formats help strings: a literal % must be doubled.
-            help=f"{text} (default {_default_text(getattr(defaults, name))})".replace("%", "%%"),
-        )
+    add_vehicle_options(p.add_argument_group("vehicle"))
     o = p.add_argument_group("outputs")
     o.add_argument(
         "--out",
@@ -225,24 +201,6 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     tiled_plan.add_options(p)
     add_terrain_options(p)
     p.set_defaults(func=cmd_plan)
-
-
-def _default_text(value: float | None) -> str:
-    """A vehicle default for the help: the number, or "off" for a limit that is off."""
-    return "off" if value is None else f"{value:g}"
-
-
-def _vehicle(args: argparse.Namespace) -> Vehicle:
-    """``--config``'s [vehicle] with the vehicle options on top (:data:`VEHICLE_OPTIONS`)."""
-    config = config_from_args(args)
-    base = config.vehicle() if config is not None else Vehicle()
-    known = {f.name for f in fields(Vehicle)}
-    changes = {
-        name: getattr(args, f"vehicle_{name}")
-        for _, name, _ in VEHICLE_OPTIONS
-        if name in known and getattr(args, f"vehicle_{name}", None) is not None
-    }
-    return replace(base, **changes) if changes else base
 
 
 def _sample_spacing(args: argparse.Namespace) -> float | None:
@@ -310,7 +268,7 @@ def _infeasible_line(smoothed: Any, legs: Sequence[Any]) -> str:
 
 def cmd_plan(args: argparse.Namespace) -> int:
     """Runs `offroad plan`."""
-    vehicle = _vehicle(args)
+    vehicle = vehicle_from_args(args)
     planner, options, smooth, smoother = _plan_settings(args)
     spacing = _sample_spacing(args)
     opts = options_from(planner, vehicle, options)  # validates names and values before any work
