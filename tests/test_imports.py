@@ -34,6 +34,7 @@ HEAVY_HOMES = {
             "offroad.tiled.source",
             "offroad.tiled.writer",
             "offroad.tiled.layerfile",
+            "offroad.tiled.build",
         }
     ),
     "fiona": frozenset({"offroad.vector_io"}),

@@ -88,6 +88,7 @@ class RawAsc(TypedDict):
 __version__: str
 STEPS_24: list[tuple[int, int]]
 __all__ = [
+    "STEPS_24",
     "GoalBlockedError",
     "GoalOutsideMapError",
     "InternalError",

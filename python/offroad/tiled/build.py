@@ -55,6 +55,10 @@ class TiledLayers:
         return len(self.chunks[0]) * len(self.chunks[1])
 
 
+#: GDAL's block cache during a build (rasterio hands an integer to GDAL as bytes).
+GDAL_CACHE_BYTES = 256 * 2**20
+
+
 def _tile_px(value: object) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
         raise InvalidParameterError(f"tile_px must be an integer >= 1, got {value!r}")
@@ -187,7 +191,12 @@ def build_layers(
         read_array(grid, chunks), cell_size_m=grid.cell_size_m, params=params, seed=seed, **extra
     )
     _quiet_tile_fit_warnings()
-    with atomic_path(out) as tmp:
+    import rasterio
+
+    # GDAL's block cache (5 % of RAM by default, global to the process) would keep
+    # decoded DEM blocks and written layer blocks: measured 2.35 GB peak on 16384²
+    # with it, against under 1 GB on 8192². The tiles hold what they need.
+    with rasterio.Env(GDAL_CACHEMAX=GDAL_CACHE_BYTES), atomic_path(out) as tmp:
         block = block_side(layers.chunks)
         with LayerWriter(tmp, grid, block=block, tags=_tags(params, seed, grid, halo)) as writer:
             if client is None:
