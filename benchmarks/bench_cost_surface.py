@@ -8,8 +8,9 @@ the 8 moves with corner cutting (`cost_surface_on_costmap(..., corner_cutting=Tr
 (the timings do not depend on the unit). Each tool runs in its own process, the
 input already loaded (offroad and Whitebox) or imported into the GRASS database
 (r.cost), and only the call is timed; the best of `--repeat` runs is kept. Peak
-memory is the process's peak RSS during the calls (VmHWM, reset with
-/proc/self/clear_refs once the input is loaded) over its RSS then, per cell. The
+memory is the largest peak RSS of one call (VmHWM, reset with /proc/self/clear_refs
+before each call) over the RSS before it, per cell (Whitebox's includes its output
+copied to numpy). The
 outputs are checked equal (max relative difference).
 
 Not run in CI. Needs `pip install whitebox-workflows` (the test extra) and
@@ -74,16 +75,17 @@ def worker(tool: str, path: str, repeat: int, cell_m: float) -> dict[str, float]
     if tool == "offroad":
         import offroad
 
-        base = _reset_peak()
-        best = np.inf
+        best, peak = np.inf, 0.0
         acc = None
         for _ in range(repeat):
             acc = None
+            base = _reset_peak()
             t = time.perf_counter()
             s = offroad.cost_surface_on_costmap(
                 cost, src, cell_size_m=cell_m, corner_cutting=True, allocation=False
             )
             best = min(best, time.perf_counter() - t)
+            peak = max(peak, (_peak_kib() - base) * 1024.0)
             acc = s.cost
             del s
         np.save(out, acc)
@@ -108,20 +110,20 @@ def worker(tool: str, path: str, repeat: int, cell_m: float) -> dict[str, float]
         wbe.verbose = False
         c, s0 = wbe.read_raster(str(tif)), wbe.read_raster(str(srcf))
         del cost, one
-        base = _reset_peak()
-        best = np.inf
+        best, peak = np.inf, 0.0
         acc = None
         for _ in range(repeat):
             acc = None
+            base = _reset_peak()
             t = time.perf_counter()
             acc_r, back_r = wbe.cost_distance(s0, c)
             best = min(best, time.perf_counter() - t)
             acc = acc_r.to_numpy()
+            peak = max(peak, (_peak_kib() - base) * 1024.0)
             del acc_r, back_r
         np.save(out, np.where(acc < 0, np.inf, acc))
     else:
         raise SystemExit(f"unknown tool {tool}")
-    peak = (_peak_kib() - base) * 1024.0
     return {"seconds": best, "peak_bytes_per_cell": peak / cost_cells(n)}
 
 
