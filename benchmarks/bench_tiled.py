@@ -53,6 +53,16 @@ def _ends(path: str) -> tuple[tuple[int, int], tuple[int, int]]:
         return out[0], out[1]
 
 
+def _line(name: str, r: dict[str, object], cells: int, cores: int) -> str:
+    if "error" in r:
+        return f"  {name:8s} {r['error']}"
+    rate = cells / float(r["seconds"]) / cores  # type: ignore[arg-type]
+    return (
+        f"  {name:8s} {r['seconds']:8.1f} s  peak {r['peak_mb']:7.0f} MB  {rate / 1e3:8.0f} k cells/s/core"
+        f"  J {r['J']:.6f}  settled {r['settled']}"
+    )
+
+
 def worker(step: str, args: list[str]) -> dict[str, object]:
     clock = time.perf_counter()
     if step == "layers":
@@ -67,7 +77,8 @@ def worker(step: str, args: list[str]) -> dict[str, object]:
         layers, tile, gb = args
         a, b = _ends(layers)
         clock = time.perf_counter()
-        r = plan(layers, a, b, mode=step, memory_gb=float(gb), tile_px=int(tile), progress=False)
+        tiles = int(tile) or None  # 0: the mode's default tile
+        r = plan(layers, a, b, mode=step, memory_gb=float(gb), tile_px=tiles, progress=False)
         result = {
             "J": r.cost_j,
             "lower_bound": r.lower_bound,
@@ -107,7 +118,12 @@ def main() -> None:
     ap.add_argument("--sizes", type=int, nargs="+", default=[4096, 8192])
     ap.add_argument("--work", type=Path, default=Path("/tmp/offroad-big"))
     ap.add_argument("--tile-px", type=int, default=1024, help="tile of the layer build")
-    ap.add_argument("--plan-tile-px", type=int, default=1024, help="tile of the tiled search")
+    ap.add_argument(
+        "--plan-tile-px",
+        type=int,
+        default=1024,
+        help="tile of the exact search (the corridor uses its default)",
+    )
     ap.add_argument("--memory-gb", type=float, default=2.0)
     ap.add_argument("--in-memory-up-to", type=int, default=8192)
     ap.add_argument("--worker", nargs="+")
@@ -136,17 +152,11 @@ def main() -> None:
         print(
             f"  layers   {lay['seconds']:8.1f} s  peak {lay['peak_mb']:7.0f} MB  {rate / 1e3:8.0f} k cells/s/core"
         )
+        # The corridor first: on the largest maps the exact run is the long one.
+        corr = run("corridor", layers, 0, a.memory_gb)
+        print(_line("corridor", corr, cells, cores), flush=True)
         exact = run("exact", layers, a.plan_tile_px, a.memory_gb)
-        corr = run("corridor", layers, a.plan_tile_px, a.memory_gb)
-        for name, r in (("exact", exact), ("corridor", corr)):
-            if "error" in r:
-                print(f"  {name:8s} {r['error']}")
-                continue
-            rate = cells / float(r["seconds"]) / cores  # type: ignore[arg-type]
-            print(
-                f"  {name:8s} {r['seconds']:8.1f} s  peak {r['peak_mb']:7.0f} MB  {rate / 1e3:8.0f} k cells/s/core"
-                f"  J {r['J']:.6f}  settled {r['settled']}"
-            )
+        print(_line("exact", exact, cells, cores), flush=True)
         if "error" not in exact and "error" not in corr:
             print(
                 f"  corridor/exact: {float(exact['seconds']) / float(corr['seconds']):.1f}x faster, "  # type: ignore[arg-type]
