@@ -196,6 +196,7 @@ def cost_surface_on_costmap(
 def flood_window(
     terrain: Any,
     labels: npt.NDArray[np.float64],
+    roots: npt.NDArray[np.bool_],
     max_cost: float | None,
     options: Any,
     vehicle: Any = ...,

@@ -119,18 +119,21 @@ pub fn cost_surface_on_costmap<'py>(
     surface_dict(py, s)
 }
 
-/// A flood of a terrain window from known costs (`labels`: the cost so far
-/// of each cell, `inf` where none; every finite one a source with that
-/// initial cost), settling no cell costing more than `max_cost`: the tile
-/// step of `offroad.tiled`'s exact search. Returns the dict of
-/// `cost_surface` (no allocation).
+/// A flood of a terrain window from known costs: `labels` holds the cost
+/// so far of each cell (`inf` where none); the cells where `roots` is true
+/// start the flood at their label, the other finite labels only bound it
+/// (a cell is settled, and expanded, only when found cheaper than its
+/// label); no cell costing more than `max_cost` is settled. The tile step
+/// of `offroad.tiled`'s exact search: `cost` is `inf` wherever the flood
+/// settled nothing (not improved). Returns the dict of `cost_surface`.
 #[pyfunction]
-#[pyo3(signature = (terrain, labels, max_cost, options, vehicle=None))]
-#[allow(clippy::needless_pass_by_value)] // pyo3 hands the array over by value
+#[pyo3(signature = (terrain, labels, roots, max_cost, options, vehicle=None))]
+#[allow(clippy::needless_pass_by_value)] // pyo3 hands the arrays over by value
 pub fn flood_window<'py>(
     py: Python<'py>,
     terrain: &Bound<'py, PyAny>,
     labels: PyReadonlyArray2<'py, f64>,
+    roots: PyReadonlyArray2<'py, bool>,
     max_cost: Option<f64>,
     options: &Bound<'py, PyAny>,
     vehicle: Option<&Bound<'py, PyAny>>,
@@ -140,15 +143,19 @@ pub fn flood_window<'py>(
     let layers = Layers::from_terrain(terrain)?;
     let view = layers.view()?;
     let shape = view.shape;
-    if shape_of(&labels) != shape {
-        return Err(InvalidInputError::new_err("labels must have the window's shape"));
+    if shape_of(&labels) != shape || shape_of(&roots) != shape {
+        return Err(InvalidInputError::new_err("labels and roots must have the window's shape"));
     }
-    let seeds = slice2(&labels, "labels")?;
+    let (known, start) = (slice2(&labels, "labels")?, slice2(&roots, "roots")?);
     let mut q = query((Vec::new(), Vec::new()), max_cost, false, false);
-    for (o, &g) in seeds.iter().enumerate() {
+    for (o, (&g, &root)) in known.iter().zip(start).enumerate() {
         if g.is_finite() {
-            q.sources.push(shape.cell(o));
-            q.source_costs.push(g);
+            if root {
+                q.sources.push(shape.cell(o));
+                q.source_costs.push(g);
+            } else {
+                q.bounds.push((shape.cell(o), g));
+            }
         }
     }
     q.limits = opts.limits();

@@ -1,18 +1,21 @@
 """The exact tiled search: Dijkstra over a layers file larger than memory, one tile at
 a time (label-correcting over tiles, the pattern of tiled Priority-Flood).
 
-Each tile keeps its state on disk: the cost so far of every cell (float64) and the
+Each tile keeps its state on disk: the cost so far of every cell (float64), the
 step toward the start it came by (uint8: 0 none, 255 the start, else the direction
-code + 1). A *visit* of a tile reads the tile with a ring of `REACH` cells of its
-neighbours (every move and every cell a move crosses lies within 2 cells) plus one
-more ring for the slope window of the heading limits, blocked; it floods that window
-from every known cost in it (the core's exact engine, `_core.flood_window`), keeps
+code + 1) and which costs other tiles lowered since its last visit. A *visit* of a
+tile reads the tile with a ring of `REACH` cells of its neighbours (every move and
+every cell a move crosses lies within 2 cells) plus one more ring for the slope
+window of the heading limits, blocked; it floods that window from the tile's lowered
+costs, every other known cost in the window bounding the flood (a cell is settled
+again only when found cheaper: the core's exact engine, `_core.flood_window`), keeps
 every cost it lowered, and hands the lowered costs of the ring to the neighbours
 they belong to, which become pending with the least of them as their key. The
 pending tiles are visited least key first; the search ends when the least key is at
 least the goal's cost, since a path through a pending cell costs at least its key.
-At the end every move of the graph is relaxed (each lies inside the window of the
-tile it starts in), so the goal's cost is the exact optimum of the whole map.
+At the end every move of the graph is relaxed from the final cost of the cell it
+starts in (each lies inside the window of that cell's tile, and a cell's tile visits
+it whenever its cost drops), so the goal's cost is the exact optimum of the map.
 
 Memory: the layer windows and the tile states are kept in an LRU cache bounded by
 `budget_bytes`; what falls out is written back to disk (states) or read again
@@ -99,31 +102,37 @@ class _Lru:
         return list(self._items.items())
 
 
+#: A tile's state: the cost so far of each cell, the direction byte it came by, and
+#: whether its cost was lowered by another tile's visit since this tile's last one.
+State = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
 class _States:
-    """Per-tile (cost, direction) arrays, spilled to `.npy` files in a work directory."""
+    """Per-tile states (:data:`State`), spilled to `.npz` files in a work directory."""
 
     def __init__(self, tiling: Tiling, budget: int, workdir: Path) -> None:
         self.tiling, self.dir = tiling, workdir
         self.dirty: set[tuple[int, int]] = set()
-        self.cache = _Lru(budget, lambda s: s[0].nbytes + s[1].nbytes, self._spill)
+        self.cache = _Lru(budget, lambda s: sum(a.nbytes for a in s), self._spill)
 
     def _file(self, tile: tuple[int, int]) -> Path:
         return self.dir / f"state_{tile[0]}_{tile[1]}.npz"
 
-    def _spill(self, tile: tuple[int, int], state: tuple[np.ndarray, np.ndarray]) -> None:
+    def _spill(self, tile: tuple[int, int], state: State) -> None:
         if tile in self.dirty:
-            np.savez(self._file(tile), cost=state[0], code=state[1])
+            np.savez(self._file(tile), cost=state[0], code=state[1], fresh=state[2])
             self.dirty.discard(tile)
 
-    def _load(self, tile: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    def _load(self, tile: tuple[int, int]) -> State:
         f = self._file(tile)
         if f.exists():
             with np.load(f) as z:
-                return z["cost"], z["code"]
+                return z["cost"], z["code"], z["fresh"]
         r0, r1, c0, c1 = self.tiling.bounds(tile)
-        return np.full((r1 - r0, c1 - c0), np.inf), np.zeros((r1 - r0, c1 - c0), np.uint8)
+        shape = (r1 - r0, c1 - c0)
+        return np.full(shape, np.inf), np.zeros(shape, np.uint8), np.zeros(shape, dtype=bool)
 
-    def get(self, tile: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    def get(self, tile: tuple[int, int]) -> State:
         return self.cache.get(tile, lambda: self._load(tile))
 
 
@@ -218,10 +227,11 @@ def tiled_dijkstra(
         states = _States(tiling, budget_bytes // 3, Path(work))
         if windows is None:
             windows = Windows(layers, tiling, budget_bytes - budget_bytes // 3)
-        cost0, code0 = states.get(tiling.tile_of(start))
+        cost0, code0, fresh0 = states.get(tiling.tile_of(start))
         s0 = tiling.bounds(tiling.tile_of(start))
         cost0[start[0] - s0[0], start[1] - s0[2]] = 0.0
         code0[start[0] - s0[0], start[1] - s0[2]] = ROOT
+        fresh0[start[0] - s0[0], start[1] - s0[2]] = True
         states.dirty.add(tiling.tile_of(start))
         best = np.inf
         pending: dict[tuple[int, int], float] = {tiling.tile_of(start): 0.0}
@@ -241,15 +251,24 @@ def tiled_dijkstra(
             w0, w1, v0, v1 = _window(tiling, tile)
             terrain = windows.terrain(tile, region)
             labels = np.full((w1 - w0, v1 - v0), np.inf)
+            roots = np.zeros((w1 - w0, v1 - v0), dtype=bool)
             parts = _overlaps(tiling, (w0, w1, v0, v1))
             for other, (sr, sc, wr, wc) in parts:
-                labels[wr, wc] = states.get(other)[0][sr, sc]
+                state = states.get(other)
+                labels[wr, wc] = state[0][sr, sc]
+                if other == tile:
+                    # The flood starts from the costs others lowered since the last visit;
+                    # every other known cost only bounds it.
+                    roots[wr, wc] = state[2][sr, sc]
+                    state[2][sr, sc] = False
+                    states.dirty.add(other)
             labels[terrain.impassable] = np.inf
             labels[labels >= best] = np.inf
-            if not np.isfinite(labels).any():
+            roots &= np.isfinite(labels)
+            if not roots.any():
                 continue
             raw = _core.flood_window(
-                terrain, labels, None if np.isinf(best) else float(best), opts, vehicle
+                terrain, labels, roots, None if np.isinf(best) else float(best), opts, vehicle
             )
             steps = [(int(a), int(b)) for a, b in raw["steps"]]
             settled += int(raw["settled"])
@@ -259,13 +278,14 @@ def tiled_dijkstra(
                 lower = better[wr, wc]
                 if not lower.any():
                     continue
-                c, d = states.get(other)
+                c, d, fresh = states.get(other)
                 c[sr, sc] = np.where(lower, new[wr, wc], c[sr, sc])
                 d[sr, sc] = np.where(lower, code[wr, wc].astype(np.uint16) + 1, d[sr, sc]).astype(
                     np.uint8
                 )
                 states.dirty.add(other)
                 if other != tile:
+                    fresh[sr, sc] |= lower
                     k = float(new[wr, wc][lower].min())
                     if k < pending.get(other, np.inf):
                         pending[other] = k

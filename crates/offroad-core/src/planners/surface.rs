@@ -57,6 +57,10 @@ pub struct SurfaceQuery {
     pub allocation: bool,
     /// Expansion and time limits.
     pub limits: Limits,
+    /// Known costs of other cells (not roots): each keeps its label unless
+    /// the flood finds it cheaper, and only cheaper cells are settled (then
+    /// `inf` in [`CostSurface::cost`] means "not improved").
+    pub bounds: Vec<(Cell, f64)>,
 }
 
 /// An accumulated-cost surface, per row-major cell.
@@ -238,7 +242,11 @@ fn roots_and_stop(grid: Padded, query: &SurfaceQuery) -> Result<(Vec<(usize, f64
     let mut targets: Vec<usize> = query.targets.iter().map(|&c| grid.idx(c)).collect();
     targets.sort_unstable();
     targets.dedup();
-    Ok((roots, Stop { targets, max_cost: query.max_cost, limits: query.limits }))
+    if let Some((c, g)) = query.bounds.iter().find(|(_, g)| !(g.is_finite() && *g >= 0.0)) {
+        return Err(invalid(format!("the known cost of {c:?} must be a finite number >= 0, got {g}")));
+    }
+    let bounds = query.bounds.iter().map(|&(c, g)| (grid.idx(c), g)).collect();
+    Ok((roots, Stop { targets, max_cost: query.max_cost, limits: query.limits, bounds }))
 }
 
 /// The surface of a flood: parent moves turned into direction codes (the

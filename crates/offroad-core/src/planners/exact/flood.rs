@@ -11,7 +11,7 @@
 //! cell on a cost raster), not the search's plus the outputs'.
 
 use super::one_thread::InNodes;
-use super::relax::Wavefront;
+use super::relax::{Labels, Wavefront};
 use super::{MoveTable, Node, Padded, StepModel, ROOT};
 use crate::error::Result;
 use crate::grid::Cell;
@@ -27,6 +27,11 @@ pub(in crate::planners) struct Stop {
     pub max_cost: Option<f64>,
     /// Expansion and time limits.
     pub limits: Limits,
+    /// Known costs of cells that are not roots (padded index, cost): a cell
+    /// starts with that label and is settled (and expanded) only when the
+    /// flood finds it cheaper; the continuation of a flood from the cells
+    /// whose costs changed.
+    pub bounds: Vec<(usize, f64)>,
 }
 
 /// The settled part of a flood, per original row-major cell.
@@ -60,6 +65,9 @@ pub(super) fn run<const N: usize, M: StepModel>(
     let key = |g: f64, _: Cell| g;
     let labels = InNodes { nodes };
     let mut front = Wavefront::empty(grid, (moves, model), labels, key, span);
+    for &(p, g) in &stop.bounds {
+        front.labels.improve(p, g);
+    }
     // The least initial cost first: it anchors the queue's window.
     let mut order: Vec<&(usize, f64)> = roots.iter().collect();
     order.sort_by(|a, b| a.1.total_cmp(&b.1));
@@ -227,6 +235,21 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Known costs bound the flood: a cell whose label is already as cheap is
+    /// neither improved nor expanded again.
+    #[test]
+    fn bounds_prune_and_stay() {
+        let (grid, moves, nodes) = row(6);
+        // (0, 3) is known at cost 1 (cheaper than the 3 from the root at (0, 0)).
+        let stop = Stop { bounds: vec![(grid.idx((0, 3)), 1.0)], ..Stop::default() };
+        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &[(grid.idx((0, 0)), 0.0)], &stop).unwrap();
+        let inf = f64::INFINITY;
+        // The root reaches (0, 1) and (0, 2); (0, 3) keeps its bound, unsettled, so the
+        // flood stops there and (0, 4), (0, 5) stay unreached.
+        assert_eq!(out.cost, vec![0.0, 1.0, 2.0, inf, inf, inf]);
+        assert_eq!(out.counters.closed, 3);
     }
 
     /// No roots: nothing settles.
