@@ -6,7 +6,7 @@
   (:mod:`offroad.tiled.coarse`, read block by block) is searched exactly
   (`plan_on_costmap`), then the exact tiled search runs only in a band of coarse blocks
   around the coarse route (2 blocks either side); the band is doubled while that lowers
-  J (at most `max_widen` times). Its `lower_bound` is what it proves cheaply: the least
+  J by more than 0.1 % (at most `max_widen` times). Its `lower_bound` is what it proves cheaply: the least
   per-metre rate of the map times the straight distance (every move pays at least that
   rate over its length); its quality is measured against ``mode="exact"``.
 
@@ -48,6 +48,8 @@ MODES = ("corridor", "exact")
 _BYTES_PER_WINDOW_CELL = 110
 #: Bytes of a tile's state per cell (cost float64, direction uint8).
 _STATE_BYTES = 9
+#: The corridor is widened again only while that lowers J by more than this fraction.
+WIDEN_GAIN = 1e-3
 #: The corridor's default tile side.
 CORRIDOR_TILE_PX = 256
 #: The corridor's first half-width, in coarse blocks either side of the coarse route.
@@ -99,7 +101,8 @@ def _resum(
     """(J, terrain cost, risk) of the path, evaluated window by window."""
     rows, cols = layers.shape
     j = terrain = risk = 0.0
-    chunk = 2048
+    # Small chunks: a chunk's window is its bounding box (a diagonal of n cells reads n²).
+    chunk = 128
     for i in range(0, len(cells) - 1, chunk):
         part = cells[i : i + chunk + 1]
         r0, c0 = part.min(axis=0) - RING
@@ -252,7 +255,7 @@ def _corridor(layers, tiling, ends, opts, vehicle, budget, report, factor, max_w
             half *= 2
             continue
         runs += 1
-        improved = best is None or out.cost < best.cost * (1 - 1e-12)
+        improved = best is None or out.cost < best.cost * (1 - WIDEN_GAIN)
         if best is None or out.cost < best.cost:
             best = out
         if not improved or region.everything or runs > max_widen:
