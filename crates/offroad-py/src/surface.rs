@@ -83,12 +83,25 @@ pub fn cost_surface<'py>(
     let shape = view.shape;
     let ends = (cells_arg("source", sources, shape)?, cells_arg("target", targets, shape)?);
     let mut q = query(ends, max_cost, backward, allocation);
-    q.limits = opts.limits();
     q.source_costs = source_costs.unwrap_or_default();
-    let gradient = layers.gradient_for(terrain, &vehicle)?;
+    run_on_terrain(py, terrain, (&layers, &view), q, (&opts, &vehicle))
+}
+
+/// Runs `q` on the terrain's view with `opts`' limits and the vehicle's
+/// gradient (when its heading limits read it), interruptibly; the dict of
+/// [`surface_dict`].
+fn run_on_terrain<'py>(
+    py: Python<'py>,
+    terrain: &Bound<'py, PyAny>,
+    (layers, view): (&Layers<'py>, &offroad_core::TerrainView<'_>),
+    mut q: SurfaceQuery,
+    (opts, vehicle): (&offroad_core::planners::PlanOptions, &offroad_core::Vehicle),
+) -> PyResult<Bound<'py, PyDict>> {
+    q.limits = opts.limits();
+    let gradient = layers.gradient_for(terrain, vehicle)?;
     let grad = gradient.as_ref().map(|(east, north)| Gradient { east, north });
-    let s = interruptible(py, shape.len(), || {
-        guard(|| planners::cost_surface(&view, grad, &q, &opts, &vehicle))
+    let s = interruptible(py, view.shape.len(), || {
+        guard(|| planners::cost_surface(view, grad, &q, opts, vehicle))
     })?;
     surface_dict(py, s)
 }
@@ -158,11 +171,5 @@ pub fn flood_window<'py>(
             }
         }
     }
-    q.limits = opts.limits();
-    let gradient = layers.gradient_for(terrain, &vehicle)?;
-    let grad = gradient.as_ref().map(|(east, north)| Gradient { east, north });
-    let s = interruptible(py, shape.len(), || {
-        guard(|| planners::cost_surface(&view, grad, &q, &opts, &vehicle))
-    })?;
-    surface_dict(py, s)
+    run_on_terrain(py, terrain, (&layers, &view), q, (&opts, &vehicle))
 }
