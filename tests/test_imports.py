@@ -30,6 +30,7 @@ HEAVY_HOMES = {
     "rasterio": frozenset(
         {
             "offroad.io",
+            "offroad.geo",
             "offroad.vector_io",
             "offroad.tiled.source",
             "offroad.tiled.writer",

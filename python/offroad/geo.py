@@ -1,0 +1,170 @@
+"""Coordinates and rasters across CRSs, on a DEM's grid: WGS84 lon/lat to the DEM's
+CRS and its bounds in lon/lat, whether a CRS is geographic, and a class raster in any
+CRS and resolution reprojected onto the DEM grid (rasterio/GDAL). Re-exported by
+:mod:`offroad.io`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from offroad.dem import Dem
+from offroad.errors import InvalidInputError
+
+__all__ = ["is_geographic", "lonlat_bounds", "lonlat_to_xy", "reproject_to_dem"]
+
+
+def lonlat_to_xy(dem: Dem, lon: float, lat: float) -> tuple[float, float]:
+    """WGS84 longitude/latitude (degrees) → (x, y) in the DEM's CRS.
+
+    Raises:
+        InvalidInputError: the DEM has no CRS, or the point cannot be transformed.
+    """
+    if dem.crs is None:
+        raise InvalidInputError(
+            "longitude/latitude points need a georeferenced DEM (this one has no CRS)"
+        )
+    if not (
+        math.isfinite(lon)
+        and math.isfinite(lat)
+        and -180.0 <= lon <= 360.0
+        and -90.0 <= lat <= 90.0
+    ):
+        raise InvalidInputError(f"({lon}, {lat}) is not a longitude/latitude pair in degrees")
+    from rasterio.crs import CRS
+    from rasterio.errors import CRSError
+    from rasterio.warp import transform
+
+    try:
+        xs, ys = transform(CRS.from_epsg(4326), CRS.from_user_input(dem.crs), [lon], [lat])
+    except (CRSError, ValueError) as exc:
+        raise InvalidInputError(
+            f"cannot transform ({lon}, {lat}) to the DEM's CRS: {exc}"
+        ) from None
+    x, y = float(xs[0]), float(ys[0])
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise InvalidInputError(f"({lon}, {lat}) has no position in the DEM's CRS")
+    return x, y
+
+
+def lonlat_bounds(dem: Dem) -> tuple[float, float, float, float]:
+    """``(west, south, east, north)`` of a georeferenced DEM in WGS84 degrees (the
+    DEM's bounds transformed with densified edges).
+
+    Raises:
+        InvalidInputError: the DEM has no CRS, or its bounds cannot be transformed.
+    """
+    if dem.crs is None:
+        raise InvalidInputError("the DEM has no CRS, so it has no longitude/latitude bounds")
+    from rasterio.crs import CRS
+    from rasterio.errors import CRSError
+    from rasterio.warp import transform_bounds
+
+    try:
+        w, s, e, n = transform_bounds(
+            CRS.from_user_input(dem.crs), CRS.from_epsg(4326), *dem.bounds, densify_pts=21
+        )
+    except (CRSError, ValueError) as exc:
+        raise InvalidInputError(f"cannot transform the DEM's bounds to lon/lat: {exc}") from None
+    return float(w), float(s), float(e), float(n)
+
+
+def is_geographic(dem: Dem) -> bool:
+    """Whether the DEM's CRS is geographic (x, y are longitude and latitude in degrees)."""
+    if dem.crs is None:
+        return False
+    from rasterio.crs import CRS
+    from rasterio.errors import CRSError
+
+    try:
+        return bool(CRS.from_user_input(dem.crs).is_geographic)
+    except CRSError:
+        return False
+
+
+def reproject_to_dem(
+    path: str | os.PathLike[str], dem: Dem, what: str = "raster"
+) -> tuple[np.ndarray, np.ndarray]:
+    """Reads band 1 of a raster of class codes in any CRS and resolution onto
+    ``dem``'s grid with nearest-neighbour resampling (rasterio/GDAL's ``reproject``
+    with the exact transformer): each DEM cell takes the code of the land-cover
+    cell that contains its centre.
+
+    Returns ``(values, valid)``: int64 codes of ``dem.shape`` and a bool mask, False
+    at the raster's nodata cells and at DEM cells outside its extent (``values`` is 0
+    there). A DEM without a CRS takes only a raster without one on the same grid
+    (:func:`load_raster_like`).
+
+    Raises:
+        InvalidInputError: unreadable file, non-integer codes, a CRS on one side only.
+    """
+    import rasterio
+    from rasterio.crs import CRS
+    from rasterio.enums import Resampling
+    from rasterio.errors import NotGeoreferencedWarning, RasterioError
+    from rasterio.warp import reproject
+
+    p = Path(path)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", NotGeoreferencedWarning)
+            src = rasterio.open(p)
+        with src:
+            if src.count < 1:
+                raise InvalidInputError(f"{p}: the {what} raster has no bands")
+            band = src.read(1, masked=True)
+            src_transform, src_crs = src.transform, src.crs
+    except RasterioError as exc:
+        raise InvalidInputError(f"{p}: not a readable {what} raster ({exc})") from None
+    if not np.issubdtype(band.dtype, np.number) or np.issubdtype(band.dtype, np.complexfloating):
+        raise InvalidInputError(f"{p}: band 1 of the {what} raster has type {band.dtype}")
+    src_valid = ~np.ma.getmaskarray(band)
+    data = np.asarray(band.filled(0))
+    if np.issubdtype(data.dtype, np.floating):
+        src_valid &= np.isfinite(data)
+        data = np.where(src_valid, data, 0)
+        if np.any(data != np.round(data)):
+            raise InvalidInputError(f"{p}: the {what} raster must hold integer class codes")
+    data = data.astype(np.int64)
+    if dem.crs is None or src_crs is None:
+        if (dem.crs is None) != (src_crs is None):
+            side = "the DEM has no CRS" if dem.crs is None else f"{p} has no CRS"
+            raise InvalidInputError(
+                f"{p}: cannot reproject the {what} raster onto the DEM grid: {side}"
+            )
+        if data.shape != dem.shape:
+            raise InvalidInputError(
+                f"{p}: the {what} raster has shape {data.shape}, the DEM {dem.shape}; "
+                "without a CRS it must be on the DEM grid"
+            )
+        return data, src_valid
+    dst_transform = rasterio.Affine(*dem.transform)
+    dst_crs = CRS.from_user_input(dem.crs)
+    values = np.zeros(dem.shape, dtype=np.int64)
+    valid = np.zeros(dem.shape, dtype=np.uint8)
+    try:
+        for source, destination in ((data, values), (src_valid.astype(np.uint8), valid)):
+            reproject(
+                source,
+                destination,
+                src_transform=src_transform,
+                src_crs=src_crs,
+                src_nodata=None,
+                dst_transform=dst_transform,
+                dst_crs=dst_crs,
+                dst_nodata=None,
+                resampling=Resampling.nearest,
+                # The exact transformer: GDAL's default approximation (0.125 pixel)
+                # may move a class boundary by a cell.
+                tolerance=0.0,
+            )
+    except RasterioError as exc:
+        raise InvalidInputError(f"{p}: cannot reproject the {what} raster ({exc})") from None
+    ok = valid.astype(bool)
+    values[~ok] = 0
+    return values, ok
