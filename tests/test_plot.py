@@ -53,7 +53,7 @@ def test_route_title_names_the_numbers(route: tuple[Scenario, PlanResult]) -> No
     assert r.smoothed is not None
     head, smooth_line = plot.route_title(r, r.smoothed).split("\n")
     assert head == f"ta-bvns: {r.search_nodes:,} search nodes, grid path {r.length_m:.1f} m"
-    assert smooth_line.startswith(f"smoothed (bezier) {r.smoothed.length_m:.1f} m, ")
+    assert smooth_line.startswith(f"smoothed (g2) {r.smoothed.length_m:.1f} m, ")
     assert smooth_line.endswith("feasible") == r.smoothed.feasible
     assert plot.route_title(r) == head
 
@@ -66,7 +66,7 @@ def test_plot_route_draws_on_the_given_ax(route: tuple[Scenario, PlanResult]) ->
     for lab in (
         "searched cells",
         "ta-bvns grid path",
-        "smoothed (bezier)",
+        "smoothed (g2)",
         "filtered (key nodes)",
         "start",
         "goal",
@@ -129,7 +129,7 @@ def test_route_on_a_geographic_dem_is_drawn_in_lon_lat() -> None:
     ax = Figure().add_subplot()
     assert plot.plot_route(t, r, r.smoothed, ax) is ax
     grid = _line(ax, "ta-bvns grid path")
-    smoothed = _line(ax, "smoothed (bezier)")
+    smoothed = _line(ax, "smoothed (g2)")
     # The grid path goes through the cell centres: x0 + (c + 0.5)·sx, y0 − (r + 0.5)·sy.
     np.testing.assert_allclose(grid[0], [-97.5 + 3.5e-4, 33.2 - 3.5e-4], rtol=0, atol=1e-12)
     np.testing.assert_allclose(grid[-1], [-97.5 + 36.5e-4, 33.2 - 26.5e-4], rtol=0, atol=1e-12)

@@ -202,7 +202,7 @@ def test_a_curvature_peak_between_the_old_samples_is_caught() -> None:
     at_points = float(np.abs(_bezier_kappa(p, np.arange(n_old + 1) / n_old)).max())
     assert n_old == 9 and at_points < 0.18 < 0.2 < dense < 0.213
     narrow = Vehicle(width_m=0.5, max_curvature_per_m=0.2)
-    sp = offroad.smooth(t, cells, vehicle=narrow, smooth_params=params)
+    sp = offroad.smooth(t, cells, vehicle=narrow, smooth_params=params, smoother="bezier")
     assert [tuple(c) for c in sp.key_cells] == [(45, 2), (45, 42), (5, 42)]
     # The old check would have passed this curve (every sample within 0.2); the exact one
     # refuses it, so the corner stays sharp and the path is reported infeasible.
@@ -215,11 +215,12 @@ def test_a_curvature_peak_between_the_old_samples_is_caught() -> None:
         cells,
         vehicle=narrow,
         smooth_params=SmoothParams(alpha_start=0.4, alpha_min=0.4, repair_corners=False),
+        smoother="bezier",
     )
     assert not auto.feasible and {v.kind for v in auto.violations} == {"curvature"}
     # With kappa_max above the true peak the cubic is kept and its samples lie on it.
     wide_turn = Vehicle(width_m=0.5, max_curvature_per_m=0.22)
-    sp = offroad.smooth(t, cells, vehicle=wide_turn, smooth_params=params)
+    sp = offroad.smooth(t, cells, vehicle=wide_turn, smooth_params=params, smoother="bezier")
     assert sp.feasible, sp.violations[:3]
     corner = int(np.argmin(np.hypot(*(sp.xy - t.dem.local_to_xy([[42.5, -45.5]])[0]).T)))
     piece = t.dem.xy_to_local(sp.xy[corner:])

@@ -290,3 +290,20 @@ def test_cost_step_cells_is_deprecated_and_changes_nothing(paper_scenarios):
     again = offroad.smooth(sc.terrain, r, filter_params=coarse)
     np.testing.assert_array_equal(again.key_cells, base.key_cells)
     np.testing.assert_array_equal(again.xy, base.xy)
+
+
+def test_the_default_smoother_keeps_the_budget_on_ten_inflated_paper_maps():
+    """The issue's budget on the ten 50 m maps with the default (G2) smoother and the
+    footprint inflated: every smoothed `optimal` path feasible, J at most 10 % above the
+    grid path's and the median at most 5 % (docs/smoothing.md has all 30 maps)."""
+    assert offroad.DEFAULT_SMOOTHER == "g2"
+    ratios = []
+    for seed in range(10):
+        sc = offroad.scenarios.paper(50, seed=seed)
+        r = offroad.plan(sc.terrain, sc.start, sc.goal, "optimal", inflate_by_vehicle=True)
+        sp = offroad.smooth(sc.terrain, r)
+        assert sp.smoother == "g2" and sp.feasible, (seed, [v.kind for v in sp.violations])
+        ratios.append(
+            offroad.evaluate(sc.terrain, sp).cost_j / offroad.evaluate(sc.terrain, r).cost_j
+        )
+    assert max(ratios) <= 1.10 and float(np.median(ratios)) <= 1.05, ratios

@@ -36,11 +36,20 @@ from offroad.metrics import PathMetrics, evaluate, evaluate_cells, evaluate_xy
 from offroad.planning import PLANNERS, PlanOptions, PlanResult, plan, plan_on_costmap
 from offroad.route import Route, WaypointBlockedError, WaypointOutsideMapError, plan_route
 from offroad.router import Router
-from offroad.smoothing import SMOOTHERS, FilterParams, SmoothedPath, SmoothParams, Violation, smooth
+from offroad.smoothing import (
+    DEFAULT_SMOOTHER,
+    SMOOTHERS,
+    FilterParams,
+    SmoothedPath,
+    SmoothParams,
+    Violation,
+    smooth,
+)
 from offroad.surface import CostSurface, corridor, cost_surface, cost_surface_on_costmap
 from offroad.terrain import LAYER_NAMES, Terrain
 
 __all__ = [
+    "DEFAULT_SMOOTHER",
     "LAYER_NAMES",
     "PLANNERS",
     "SMOOTHERS",

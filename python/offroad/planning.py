@@ -31,7 +31,7 @@ from offroad.errors import (
     StartBlockedError,
     UnknownNameError,
 )
-from offroad.smoothing import SmoothedPath, SmootherName, SmoothParams
+from offroad.smoothing import DEFAULT_SMOOTHER, SmoothedPath, SmootherName, SmoothParams
 from offroad.smoothing import smooth as smooth_path
 
 if TYPE_CHECKING:
@@ -255,7 +255,7 @@ def plan(
     options: PlanOptions | None = None,
     vehicle: Vehicle | None = None,
     smooth: bool = False,
-    smoother: SmootherName = "bezier",
+    smoother: SmootherName = DEFAULT_SMOOTHER,
     sample_spacing_m: float | None = None,
     **overrides: Any,
 ) -> PlanResult:

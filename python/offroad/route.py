@@ -63,7 +63,7 @@ from offroad.planning import (
     smooth_params_for,
     why_impassable,
 )
-from offroad.smoothing import SmoothedPath, SmootherName, Violation
+from offroad.smoothing import DEFAULT_SMOOTHER, SmoothedPath, SmootherName, Violation
 
 if TYPE_CHECKING:
     from offroad.router import Router
@@ -239,7 +239,7 @@ def plan_route(
     options: PlanOptions | None = None,
     vehicle: Vehicle | None = None,
     smooth: bool = False,
-    smoother: SmootherName = "bezier",
+    smoother: SmootherName = DEFAULT_SMOOTHER,
     sample_spacing_m: float | None = None,
     router: Router | None = None,
     **overrides: Any,

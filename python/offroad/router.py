@@ -35,7 +35,7 @@ from offroad._atomic import atomic_path
 from offroad.config import Vehicle
 from offroad.errors import InvalidInputError, InvalidParameterError
 from offroad.planning import PlanOptions, PlanResult, _cell, _result, options_from, path_length_m
-from offroad.smoothing import SmootherName
+from offroad.smoothing import DEFAULT_SMOOTHER, SmootherName
 from offroad.smoothing import smooth as smooth_path
 from offroad.terrain import Terrain
 
@@ -190,7 +190,7 @@ class Router:
         *,
         options: PlanOptions | None = None,
         smooth: bool = False,
-        smoother: SmootherName = "bezier",
+        smoother: SmootherName = DEFAULT_SMOOTHER,
         **overrides: Any,
     ) -> PlanResult:
         """The exact `optimal` route from `start` to `goal` ((row, col) cells), as

@@ -28,6 +28,11 @@ if TYPE_CHECKING:
 SmootherName = Literal["bezier", "g2"]
 #: The smoother names.
 SMOOTHERS: tuple[SmootherName, ...] = get_args(SmootherName)
+#: The smoother used when none is named: the curvature-continuous G2 blend, which keeps
+#: the `optimal` path's J within +8.5 % on every paper map (median +1.8 %) where the
+#: paper's Bézier cubic costs up to +28 % (docs/smoothing.md, "What smoothing costs");
+#: `offroad paper` names ``"bezier"`` to reproduce the paper.
+DEFAULT_SMOOTHER: SmootherName = "g2"
 
 
 #: The default of the deprecated `clearance_cells` (0.1 had it; it has no effect).
@@ -203,7 +208,7 @@ def smooth(
     terrain: Terrain,
     result: Any,
     vehicle: Vehicle | None = None,
-    smoother: SmootherName = "bezier",
+    smoother: SmootherName = DEFAULT_SMOOTHER,
     filter_params: FilterParams | None = None,
     smooth_params: SmoothParams | None = None,
 ) -> SmoothedPath:

@@ -53,6 +53,7 @@ from offroad.route import (
     plan_route,
 )
 from offroad.router import cached_router
+from offroad.smoothing import DEFAULT_SMOOTHER
 
 __all__ = [
     "PLAN_OPTIONS",
@@ -146,7 +147,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     g.add_argument(
         "--smoother",
         default=None,
-        help="bezier (the paper's, default) or g2 (curvature-continuous)",
+        help="g2 (curvature-continuous, default) or bezier (the paper's cubic)",
     )
     g.add_argument(
         "--sample-spacing-m",
@@ -237,7 +238,9 @@ def _plan_settings(args: argparse.Namespace) -> tuple[str, dict[str, Any], bool,
     smooth = args.smooth
     if smooth is None:
         smooth = config.smooth if config is not None and config.smooth is not None else True
-    smoother = args.smoother or (config.smoother if config is not None else None) or "bezier"
+    smoother = (
+        args.smoother or (config.smoother if config is not None else None) or DEFAULT_SMOOTHER
+    )
     return planner, options, bool(smooth), smoother
 
 
