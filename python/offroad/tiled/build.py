@@ -7,6 +7,8 @@ import dataclasses
 import json
 import os
 import time
+import uuid
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -20,6 +22,7 @@ from offroad._atomic import atomic_path
 from offroad.config import CostParams
 from offroad.errors import InvalidInputError, InvalidParameterError, UnknownNameError
 from offroad.terrain import LAYER_NAMES
+from offroad.tiled.coarse import CoarseSums, default_factor, sidecar_path
 from offroad.tiled.halo import Halo
 from offroad.tiled.layers import _quiet_tile_fit_warnings, layer_array
 from offroad.tiled.run import run_distributed, run_threaded
@@ -48,6 +51,9 @@ class TiledLayers:
     cell_size_m: tuple[float, float]
     #: Wall time of the build, seconds.
     seconds: float
+    #: The coarse sums saved beside the layers for the corridor planner
+    #: (``<out>.coarse.npz``; None when they could not be written).
+    coarse_path: Path | None = None
 
     @property
     def tiles(self) -> int:
@@ -97,9 +103,10 @@ def _input(name: str, value: object, grid: Grid, chunks: tuple[int, int]) -> da.
     return a
 
 
-def _tags(params: CostParams, seed: int, grid: Grid, halo: Halo) -> dict[str, str]:
+def _tags(params: CostParams, seed: int, grid: Grid, halo: Halo, build_id: str) -> dict[str, str]:
     dx, dy = grid.cell_size_m
     return {
+        "offroad_build_id": build_id,
         "offroad_version": str(_core.__version__),
         "offroad_layers": ",".join(LAYER_NAMES),
         "offroad_cell_size_m": f"{dx!r},{dy!r}",
@@ -196,15 +203,28 @@ def build_layers(
     # GDAL's block cache (5 % of RAM by default, global to the process) would keep
     # decoded DEM blocks and written layer blocks: measured 2.35 GB peak on 16384²
     # with it, against under 1 GB on 8192². The tiles hold what they need.
+    build_id = uuid.uuid4().hex
+    sums = CoarseSums.empty(grid.shape, default_factor(grid.shape))
+    tags = _tags(params, seed, grid, halo, build_id)
     with rasterio.Env(GDAL_CACHEMAX=GDAL_CACHE_BYTES), atomic_path(out) as tmp:
         block = block_side(layers.chunks)
-        with LayerWriter(tmp, grid, block=block, tags=_tags(params, seed, grid, halo)) as writer:
+        with LayerWriter(tmp, grid, block=block, tags=tags, coarse=sums) as writer:
             if client is None:
                 run_threaded(layers, writer, progress=progress)
             else:
                 run_distributed(layers, writer, client, progress=progress)
         if writer.finite_elevation == 0:
             raise InvalidInputError(f"{dem_path}: elevation is all NaN (nodata everywhere)")
+    coarse_path: Path | None = sidecar_path(out)
+    try:
+        sums.save(sidecar_path(out), build_id)
+    except OSError as exc:  # the layers are complete; the planner reads them instead
+        warnings.warn(
+            f"{sidecar_path(out)}: the coarse sums were not written ({exc}); the corridor "
+            "planner will read the layers for its coarse grid",
+            stacklevel=2,
+        )
+        coarse_path = None
     return TiledLayers(
         path=out,
         shape=grid.shape,
@@ -212,4 +232,5 @@ def build_layers(
         halo=halo,
         cell_size_m=grid.cell_size_m,
         seconds=time.perf_counter() - t0,
+        coarse_path=coarse_path,
     )

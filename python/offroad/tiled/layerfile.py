@@ -115,6 +115,9 @@ class LayerFile:
             raise InvalidInputError(f"{self.path}: no offroad_cell_size_m tag") from None
         self.cell_size_m = (dx, dy)
         self.params = _cost_params(tags.get("offroad_cost_params"), self.path)
+        #: The build's unique id (None for files of builds before it was written): what
+        #: ties the coarse sums beside the file to it.
+        self.build_id: str | None = tags.get("offroad_build_id")
         self.shape = (int(ds.height), int(ds.width))
         t = ds.transform
         self.transform = (t.a, t.b, t.c, t.d, t.e, t.f)

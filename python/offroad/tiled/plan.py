@@ -35,7 +35,14 @@ from offroad.errors import (
     StartBlockedError,
 )
 from offroad.planning import PlanResult, options_from, path_length_m, plan_on_costmap
-from offroad.tiled.coarse import coarse_grid, dilate
+from offroad.tiled.coarse import (
+    Coarse,
+    CoarseSums,
+    coarse_grid,
+    default_factor,
+    dilate,
+    sidecar_path,
+)
 from offroad.tiled.layerfile import LayerFile
 from offroad.tiled.search import RING, Region, Tiling, Windows, bar, tiled_dijkstra
 
@@ -215,14 +222,26 @@ def plan(
     )
 
 
+def _coarse(layers: LayerFile, f: int, risk_weight: float) -> Coarse:
+    """The coarse grid: from the sums the build saved beside the layers when they match
+    (this file, this factor, the potential when it is weighed), else read block by block."""
+    sums = CoarseSums.load(sidecar_path(layers.path), layers.build_id, layers.shape)
+    if (
+        sums is not None
+        and sums.factor == f
+        and (risk_weight == 0 or sums.potential_sum is not None)
+    ):
+        return sums.coarse(risk_weight)
+    return coarse_grid(layers, f, risk_weight)
+
+
 def _corridor(layers, tiling, ends, opts, vehicle, budget, report, factor, max_widen):  # type: ignore[no-untyped-def]
     """The coarse route, then the exact search in a band of coarse blocks around it,
     widened (doubled) while J drops."""
-    rows, cols = layers.shape
-    f = int(factor) if factor is not None else max(2, math.ceil(math.sqrt(rows * cols / 1e6)))
+    f = int(factor) if factor is not None else default_factor(layers.shape)
     if f < 1:
         raise InvalidParameterError(f"coarse_factor must be >= 1, got {factor!r}")
-    coarse = coarse_grid(layers, f, opts.risk_weight)
+    coarse = _coarse(layers, f, opts.risk_weight)
     (a, b) = ends
     rate = coarse.rate.copy()
     for r, c in ends:  # the coarse cells of the ends stay open

@@ -27,6 +27,7 @@ import numpy as np
 
 from offroad.errors import InvalidInputError
 from offroad.terrain import LAYER_NAMES
+from offroad.tiled.coarse import CoarseSums
 from offroad.tiled.source import Grid
 
 __all__ = ["BLOCK_SIDES", "LayerWriter", "block_side", "output_nodata"]
@@ -66,9 +67,19 @@ class LayerWriter:
 
     Writes are serialised by :attr:`lock`; after :meth:`close` a late write (a thread of
     an interrupted run finishing its tile) is dropped, never written to a closed file.
+    With `coarse`, each block is also added to those coarse sums (the corridor planner's
+    coarse grid, gathered as the tiles pass).
     """
 
-    def __init__(self, path: Path, grid: Grid, *, block: int, tags: dict[str, str]) -> None:
+    def __init__(
+        self,
+        path: Path,
+        grid: Grid,
+        *,
+        block: int,
+        tags: dict[str, str],
+        coarse: CoarseSums | None = None,
+    ) -> None:
         import rasterio
         from rasterio.crs import CRS
         from rasterio.errors import NotGeoreferencedWarning, RasterioError
@@ -79,6 +90,7 @@ class LayerWriter:
         #: Finite elevation cells written (0 at the end: the DEM is all nodata).
         self.finite_elevation = 0
         self.blocks_written = 0
+        self.coarse = coarse
         self._closed = False
         profile: dict[str, Any] = {
             "driver": "GTiff",
@@ -126,6 +138,15 @@ class LayerWriter:
             for i, name in enumerate(LAYER_NAMES, 1):
                 self._dst.write(self._band(block, name), i, window=window)
             self.finite_elevation += int(np.count_nonzero(np.isfinite(block["elevation"])))
+            if self.coarse is not None:
+                self.coarse.add(
+                    rows.start or 0,
+                    cols.start or 0,
+                    block["theta"],
+                    block["impassable"],
+                    block["surface_cost"],
+                    block["potential"],
+                )
             self.blocks_written += 1
 
     def close(self) -> None:
