@@ -5,6 +5,7 @@ another build, of another factor or that does not read is ignored, never trusted
 
 from __future__ import annotations
 
+import os
 import shutil
 import warnings
 from pathlib import Path
@@ -101,7 +102,8 @@ def test_a_foreign_or_broken_sidecar_is_ignored(built, tmp_path: Path) -> None:
     side = sidecar_path(layers)
     a = tuple(map(int, np.argwhere(~terrain.impassable)[0]))
     b = tuple(map(int, np.argwhere(~terrain.impassable)[-1]))
-    without = plan(layers, a, b, progress=False)  # no sidecar: the file is read
+    without = plan(layers, a, b, progress=False)  # no sidecar: the file is read...
+    assert side.is_file()  # ...and its sums kept for the next query
     with LayerFile(layers) as lf:
         build_id, shape = lf.build_id, lf.shape
     shutil.copy(out.coarse_path, side)
@@ -138,3 +140,28 @@ def test_sums_add_up_whatever_the_windows(built) -> None:
     assert parts.potential_sum is not None and whole.potential_sum is not None
     np.testing.assert_allclose(parts.potential_sum, whole.potential_sum, rtol=1e-12)
     assert parts.least == whole.least
+
+
+def test_a_file_of_an_older_build_gets_sums_tied_to_its_size_and_time(built, tmp_path: Path):
+    out, terrain = built
+    layers = tmp_path / "old.tif"
+    shutil.copy(out.path, layers)
+    with rasterio.open(layers, "r+") as ds:
+        ds.update_tags(offroad_build_id="")  # as a file written before the id existed
+    with LayerFile(layers) as lf:
+        assert lf.build_id is None and lf.identity.startswith("file:")
+        identity, shape = lf.identity, lf.shape
+    a = tuple(map(int, np.argwhere(~terrain.impassable)[0]))
+    b = tuple(map(int, np.argwhere(~terrain.impassable)[-1]))
+    first = plan(layers, a, b, progress=False)
+    sums = CoarseSums.load(sidecar_path(layers), identity, shape)
+    assert sums is not None
+    brute, _ = _brute(terrain, sums.factor, offroad.PlanOptions().risk_weight)
+    rate = sums.coarse(offroad.PlanOptions().risk_weight).rate
+    np.testing.assert_allclose(rate, brute, rtol=1e-12, equal_nan=True)
+    assert plan(layers, a, b, progress=False).cost_j == pytest.approx(first.cost_j, rel=1e-12)
+    # The file changed (its time): the old sums no longer belong to it.
+    st = layers.stat()
+    os.utime(layers, ns=(st.st_atime_ns, st.st_mtime_ns + 10**9))
+    with LayerFile(layers) as lf:
+        assert CoarseSums.load(sidecar_path(layers), lf.identity, shape) is None

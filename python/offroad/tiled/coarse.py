@@ -36,6 +36,7 @@ __all__ = [
     "Coarse",
     "CoarseSums",
     "coarse_grid",
+    "coarse_sums",
     "default_factor",
     "dilate",
     "sidecar_path",
@@ -253,14 +254,15 @@ def _read_sums(
     return _window_sums(r0, c0, f, a["theta"], imp, a["surface_cost"], a.get("potential"))
 
 
-def coarse_grid(
-    layers: LayerFile, factor: int, risk_weight: float, threads: int | None = None
-) -> Coarse:
-    """Reads `layers` block by block into the coarse rate raster, the blocks on
-    `threads` threads (default: the cores; GDAL decodes without the GIL)."""
+def coarse_sums(
+    layers: LayerFile, factor: int, potential: bool = True, threads: int | None = None
+) -> CoarseSums:
+    """Reads `layers` block by block into coarse sums (the potential's too when
+    `potential`), the windows on `threads` threads (default: the cores; GDAL decodes
+    without the GIL)."""
     rows, cols = layers.shape
     f = int(factor)
-    sums = CoarseSums.empty((rows, cols), f, potential=risk_weight != 0)
+    sums = CoarseSums.empty((rows, cols), f, potential=potential)
     step = max(f, (READ_PX // f) * f)
     windows = [
         (r0, min(r0 + step, rows), c0, min(c0 + step, cols))
@@ -269,11 +271,19 @@ def coarse_grid(
     ]
     n = max(1, threads if threads is not None else (os.cpu_count() or 1))
     path = str(layers.path)
-    work = partial(_read_sums, f=f, potential=risk_weight != 0, cache_mb=COARSE_CACHE_MB)
+    work = partial(_read_sums, f=f, potential=potential, cache_mb=COARSE_CACHE_MB)
     with ThreadPoolExecutor(max_workers=n) as pool:
         for part in pool.map(lambda w: work(path, w), windows):
             sums._merge(part)
-    return sums.coarse(risk_weight)
+    return sums
+
+
+def coarse_grid(
+    layers: LayerFile, factor: int, risk_weight: float, threads: int | None = None
+) -> Coarse:
+    """The coarse rate raster of `layers` for `risk_weight`, read block by block
+    (:func:`coarse_sums`; the potential only when it is weighed)."""
+    return coarse_sums(layers, factor, risk_weight != 0, threads).coarse(risk_weight)
 
 
 def dilate(mask: np.ndarray, width: int) -> np.ndarray:

@@ -117,7 +117,7 @@ class LayerFile:
         self.params = _cost_params(tags.get("offroad_cost_params"), self.path)
         #: The build's unique id (None for files of builds before it was written): what
         #: ties the coarse sums beside the file to it.
-        self.build_id: str | None = tags.get("offroad_build_id")
+        self.build_id: str | None = tags.get("offroad_build_id") or None
         self.shape = (int(ds.height), int(ds.width))
         t = ds.transform
         self.transform = (t.a, t.b, t.c, t.d, t.e, t.f)
@@ -125,6 +125,15 @@ class LayerFile:
         #: The CRS as `offroad.Dem` holds it ("EPSG:32633" when it has a code, else WKT).
         self.crs = ds.crs.to_string() if ds.crs is not None else None
         self._nodata = ds.nodata
+
+    @property
+    def identity(self) -> str:
+        """What ties a sidecar to this file: its build id, or for a file of an older
+        build its size and modification time."""
+        if self.build_id is not None:
+            return self.build_id
+        st = self.path.stat()
+        return f"file:{st.st_size}:{st.st_mtime_ns}"
 
     def close(self) -> None:
         """Closes the file."""

@@ -17,6 +17,7 @@ search's labels (`search_cost`).
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import sys
@@ -39,6 +40,7 @@ from offroad.tiled.coarse import (
     Coarse,
     CoarseSums,
     coarse_grid,
+    coarse_sums,
     default_factor,
     dilate,
     sidecar_path,
@@ -223,16 +225,21 @@ def plan(
 
 
 def _coarse(layers: LayerFile, f: int, risk_weight: float) -> Coarse:
-    """The coarse grid: from the sums the build saved beside the layers when they match
-    (this file, this factor, the potential when it is weighed), else read block by block."""
-    sums = CoarseSums.load(sidecar_path(layers.path), layers.build_id, layers.shape)
-    if (
-        sums is not None
-        and sums.factor == f
-        and (risk_weight == 0 or sums.potential_sum is not None)
-    ):
+    """The coarse grid: from the sums beside the layers when they match (this file,
+    this factor, the potential when it is weighed), else read block by block."""
+    side = sidecar_path(layers.path)
+    sums = CoarseSums.load(side, layers.identity, layers.shape)
+    weighed = risk_weight != 0
+    if sums is not None and sums.factor == f and (not weighed or sums.potential_sum is not None):
         return sums.coarse(risk_weight)
-    return coarse_grid(layers, f, risk_weight)
+    if f != default_factor(layers.shape):
+        return coarse_grid(layers, f, risk_weight)
+    # The default factor on a file without its sums (an older build, or a copy): read
+    # once, and kept beside the file for the next query when its directory is writable.
+    sums = coarse_sums(layers, f)
+    with contextlib.suppress(OSError):
+        sums.save(side, layers.identity)
+    return sums.coarse(risk_weight)
 
 
 def _corridor(layers, tiling, ends, opts, vehicle, budget, report, factor, max_widen):  # type: ignore[no-untyped-def]
