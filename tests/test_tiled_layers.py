@@ -12,10 +12,12 @@ import sys
 import warnings
 from pathlib import Path
 
+import dask
 import numpy as np
 import offroad
 import offroad.tiled
 import offroad.tiled.layers as tiled_layers
+import offroad.tiled.run as run
 import offroad.tiled.writer as tiled_writer
 import pytest
 import rasterio
@@ -292,6 +294,71 @@ def test_a_local_cluster_gives_the_threaded_result(
     assert_layers_equal(distributed.path, reference(dem_path, **options))
 
 
+@pytest.mark.parametrize("threads", [1, 2, 3, 16])
+@pytest.mark.parametrize(
+    "chunks",
+    [
+        ((23,), (23,)),
+        ((23, 23, 23, 28), (23, 23, 23, 23, 39)),
+        ((1024,) * 32, (1024,) * 32),
+        ((1024,), (1024,) * 40),
+        ((1024,) * 40, (1024,)),
+        ((7,) * 5 + (12,), (9,) * 11),
+    ],
+)
+def test_batches_cover_every_tile_exactly_once(
+    chunks: tuple[tuple[int, ...], tuple[int, ...]], threads: int
+) -> None:
+    """The threaded build's batches partition the map into rectangles of whole tiles,
+    row-major, each of TILES_PER_THREAD tiles per thread: at least that many (or the
+    whole map), at most that many plus one row or column of tiles."""
+    edges = [np.cumsum((0, *axis)) for axis in chunks]
+    covered = np.zeros([len(axis) for axis in chunks], dtype=int)
+    target = run.TILES_PER_THREAD * threads
+    regions = run.batches(chunks, threads)
+    sizes = []
+    for region in regions:
+        index = []
+        for s, e in zip(region, edges, strict=True):
+            assert s.start in e and s.stop in e and s.start < s.stop and s.step is None
+            index.append(slice(int(np.searchsorted(e, s.start)), int(np.searchsorted(e, s.stop))))
+        covered[tuple(index)] += 1
+        rows, cols = (i.stop - i.start for i in index)
+        assert rows * cols <= target + max(rows, cols)
+        sizes.append(rows * cols)
+    assert (covered == 1).all()
+    assert regions == sorted(regions, key=lambda r: (r[0].start, r[1].start))
+    assert sizes[0] >= min(target, covered.size)
+
+
+def test_the_threaded_build_runs_batch_after_batch(
+    dem_path: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """One thread, tiles of 16 cells (halo 6): batches of up to 3 x 3 tiles, each its own
+    computation; the file equals that of one batch (the whole map at once) bit for bit,
+    and Terrain's on the whole DEM."""
+    params = CostParams(rho_obs_m=5.0, rho_und_m=3.0)
+    regions: list[tuple[slice, slice]] = []
+    store = run.da.store
+
+    def counted(*args, **kwargs):
+        regions.append(kwargs["regions"])
+        return store(*args, **kwargs)
+
+    monkeypatch.setattr(run.da, "store", counted)
+    with dask.config.set(num_workers=1):
+        assert run.local_threads() == 1
+        batched = build_layers(dem_path, tmp_path / "batched.tif", tile_px=16, params=params)
+        assert batched.tiles >= 6 * 8 and batched.chunks[0][:5] == (16,) * 5
+        assert regions == run.batches(batched.chunks, 1) and len(regions) >= 6
+        monkeypatch.setattr(run, "TILES_PER_THREAD", 10**6)
+        whole = build_layers(dem_path, tmp_path / "whole.tif", tile_px=16, params=params)
+    assert regions[-1] == (slice(0, 97), slice(0, 131))
+    with rasterio.open(batched.path) as a, rasterio.open(whole.path) as b:
+        assert np.array_equal(a.read(), b.read(), equal_nan=True)
+    assert_layers_equal(batched.path, reference(dem_path, params=params))
+
+
 class FakeTty(io.StringIO):
     def isatty(self) -> bool:
         return True
@@ -310,9 +377,11 @@ def test_progress_only_on_a_terminal(
     build_layers(dem_path, tmp_path / "b.tif", tile_px=64, progress=False)
     assert tty.getvalue() == ""
     build_layers(dem_path, tmp_path / "b.tif", tile_px=64)
-    assert "100% Completed" in tty.getvalue()
+    assert tty.getvalue().endswith("100% 6/6 tiles\n")
+    tty.seek(0)
+    tty.truncate()
     build_layers(dem_path, tmp_path / "c.tif", tile_px=64, client=cluster_client)
-    assert "100% 6/6 tiles" in tty.getvalue()
+    assert tty.getvalue().endswith("100% 6/6 tiles\n")
 
 
 def _interrupt_on_call(n: int, func):
