@@ -1,6 +1,6 @@
 """Ctrl-C (issue #12 item 5): SIGINT stops a long call into the core within about
 a second and raises KeyboardInterrupt: the exact search on a cost raster and on a
-terrain, a cost-surface flood, a Router's landmark flood. Each case runs in a child
+terrain, a cost-surface flood, a Router's landmark flood, an in-memory terrain build. Each case runs in a child
 process twice, once to its end (how long the call takes) and once interrupted
 shortly after it starts; the interrupted call must end far sooner than a whole one."""
 
@@ -29,7 +29,14 @@ CALLS = {
     "cost_surface": "offroad.cost_surface_on_costmap(cost, (0, 0))",
     "optimal": "offroad.plan(terrain, (1, 1), (n - 2, n - 2), 'optimal', record_closed=False)",
     "router": "offroad.Router(terrain, landmarks=1)",
+    # The in-memory layer build of a 4000² DEM (seconds), stopped between its stages.
+    "terrain": "offroad.Terrain(big)",
 }
+
+BIG = """
+m = 4000
+big = offroad.Dem(np.cumsum(rng.normal(0, 0.02, (m, m)), axis=1), cell_size_m=1.0)
+"""
 
 TERRAIN = """
 z = np.cumsum(rng.normal(0, 0.02, (n, n)), axis=1)
@@ -41,6 +48,7 @@ def _child(call: str) -> subprocess.Popen[str]:
     code = (
         SETUP
         + (TERRAIN if call in ("optimal", "router") else "")
+        + (BIG if call == "terrain" else "")
         + textwrap.dedent(f"""
         print("start", flush=True)
         t = time.perf_counter()
@@ -82,3 +90,5 @@ def test_sigint_stops_a_long_call(call):
     assert out.startswith("interrupted"), (out, err)
     # The search polls about every millisecond and the binding every 50 ms.
     assert stopped_s < max(1.0, full_s / 2), (stopped_s, full_s, out)
+    if call == "terrain":  # a build of 1-2 s: without the stage checks it would run to its end
+        assert stopped_s < full_s / 2, (stopped_s, full_s, out)

@@ -1,6 +1,6 @@
 //! Cancellation ([`offroad_core::search::cancel`]): a running exact search,
-//! its two-thread variant, a cost-surface flood and a Router's landmark
-//! flood stop with `Cancelled` soon after `cancel_running` inside a
+//! its two-thread variant, a cost-surface flood, a Router's landmark
+//! flood and a terrain build stop with `Cancelled` soon after `cancel_running` inside a
 //! `Scope`; work started after the scope runs normally. One test (one thread of this binary): the
 //! epoch is process-wide.
 
@@ -8,7 +8,8 @@ use std::time::{Duration, Instant};
 
 use offroad_core::planners::{cost_surface_on_costmap, plan_on_costmap, PlanOptions, SurfaceQuery};
 use offroad_core::search::cancel::{cancel_running, Scope};
-use offroad_core::{CellSize, GridShape, OffroadError};
+use offroad_core::terrain::{build_terrain, TerrainInput};
+use offroad_core::{CellSize, CostParams, GridShape, OffroadError};
 
 /// Runs `work` on a thread, cancels it after `after`, and returns its
 /// outcome with the time from the cancellation to its end.
@@ -47,6 +48,25 @@ fn running_work_stops_and_later_work_runs() {
     let q = SurfaceQuery { sources: vec![ends.0], ..SurfaceQuery::default() };
     let (out, _) = cancelled_after(after, || cost_surface_on_costmap(&cost, shape, cell, false, &q));
     assert!(matches!(out, Err(OffroadError::Cancelled)));
+    // A terrain build stops between its stages and inside the potential's tiles.
+    let m = 2000;
+    let z: Vec<f64> =
+        (0..m * m).map(|i| ((i % m) as f64 * 0.01).sin() * 3.0 + (i / m) as f64 * 0.005).collect();
+    let input = TerrainInput {
+        shape: GridShape::new(m, m),
+        cell,
+        elevation: &z,
+        surface: None,
+        rolling_resistance: None,
+        obstacles: None,
+    };
+    let params = CostParams::default();
+    let whole = Instant::now();
+    assert!(build_terrain(&input, &params, 0).is_ok());
+    let whole = whole.elapsed();
+    let (out, stop) = cancelled_after(whole / 10, || build_terrain(&input, &params, 0));
+    assert!(matches!(out, Err(OffroadError::Cancelled)), "{:?}", out.map(|_| ()));
+    assert!(stop < whole / 2, "stopped {stop:?} after the cancel, a whole build takes {whole:?}");
     // Work started after a cancellation runs to its end.
     assert!(plan_on_costmap(&cost, shape, ends.0, ends.1, cell, false, &PlanOptions::default()).is_ok());
 }

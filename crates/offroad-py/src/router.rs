@@ -60,7 +60,9 @@ impl PyRouter {
         let (layers, gradient, opts, vehicle) = inputs(terrain, options, vehicle)?;
         let view = layers.view()?;
         let grad = gradient.as_ref().map(|(east, north)| Gradient { east, north });
-        let inner = py.detach(|| guard(|| Router::new(&view, grad, &opts, &vehicle, landmarks)))?;
+        let inner = interruptible(py, view.shape.len(), || {
+            guard(|| Router::new(&view, grad, &opts, &vehicle, landmarks))
+        })?;
         Ok(Self { inner })
     }
 

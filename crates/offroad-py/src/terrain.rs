@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::{guard, to_py};
+use crate::interrupt::interruptible;
 use crate::view::{check_shape, shape_of, slice2, to_2d};
 
 /// Builds all terrain layers of a DEM with cells of `cell_size_m = (dx, dy)`
@@ -47,7 +48,8 @@ pub fn build_terrain<'py>(
             .transpose()?,
         obstacles: obstacles.as_ref().map(|a| slice2(a, "obstacles")).transpose()?,
     };
-    let t = py.detach(|| guard(|| terrain::build_terrain(&input, &params, seed)))?;
+    // Ctrl-C stops the build between its stages (and inside the potential's tiles).
+    let t = interruptible(py, shape.len(), || guard(|| terrain::build_terrain(&input, &params, seed)))?;
     let out = PyDict::new(py);
     out.set_item("slope_percent", to_2d(py, t.slope_percent, shape)?)?;
     out.set_item("theta", to_2d(py, t.theta, shape)?)?;

@@ -26,6 +26,7 @@ use crate::error::{bad_param, invalid, Result};
 use crate::grid::Cell;
 use crate::heading::{Gradient, Heading};
 use crate::params::Vehicle;
+use crate::search::cancel;
 use crate::terrain::TerrainView;
 
 /// Exact repeated queries with landmarks; see the module notes.
@@ -70,7 +71,9 @@ impl Router {
         if vehicle.heading_limits().is_on() && layers.gradient.is_none() {
             return Err(bad_param("the vehicle's heading limits need the DEM gradient"));
         }
+        cancel::check()?; // Ctrl-C in the binding: between the stages of the build
         let (mask, engine, h_per_m) = graph_of(&layers, opts, vehicle)?;
+        cancel::check()?;
         let grad = layers.gradient.as_ref().map(|(east, north)| Gradient { east, north });
         let fingerprint = layers_fingerprint(view, grad);
         Ok(Self {

@@ -42,6 +42,20 @@ pub fn cancelled() -> bool {
     CANCELLED.load(Ordering::Relaxed)
 }
 
+/// A poll between the stages of long work that is not a search (a terrain
+/// build): `Err(Cancelled)` while the open scopes' work is cancelled.
+///
+/// # Errors
+/// [`crate::OffroadError::Cancelled`] when cancelled.
+#[inline]
+pub fn check() -> crate::Result<()> {
+    if cancelled() {
+        Err(crate::OffroadError::Cancelled)
+    } else {
+        Ok(())
+    }
+}
+
 /// A piece of work that [`cancel_running`] may cancel, open until dropped.
 #[derive(Debug)]
 pub struct Scope(());

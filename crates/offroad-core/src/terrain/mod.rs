@@ -21,6 +21,7 @@ pub use surface::is_blocking_code;
 use crate::error::Result;
 use crate::grid::{CellSize, GridShape};
 use crate::params::{CostParams, UndulationMethod};
+use crate::search::cancel::check as check_cancelled;
 
 /// The inputs of [`build_terrain`], borrowed. All slices are row-major and
 /// hold `shape.len()` cells.
@@ -221,10 +222,12 @@ pub fn build_terrain(input: &TerrainInput<'_>, params: &CostParams, seed: u64) -
     let mut slope_percent = vec![0.0; n];
     let mut theta = vec![0.0; n];
     slope::compute_slope(shape, cell, &elevation, params.slope_method, &mut slope_percent, &mut theta);
+    check_cancelled()?;
 
     let mut sigma = vec![0.0; n];
     let mut roughness = vec![0.0; n];
     undulation::compute_undulation(shape, cell, &elevation, &mut sigma, &mut roughness);
+    check_cancelled()?;
 
     let (mut surface, mut rolling_resistance, mut surface_cost, mut slope_penalty) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
@@ -273,6 +276,7 @@ pub fn build_terrain(input: &TerrainInput<'_>, params: &CostParams, seed: u64) -
 
     let mut potential = vec![0.0; n];
     compute_potential(shape, cell, &impassable, &undulating, params, PotentialMethod::Auto, &mut potential);
+    check_cancelled()?; // Ctrl-C in the binding: between stages (the potential also polls inside)
 
     Ok(Terrain {
         shape,

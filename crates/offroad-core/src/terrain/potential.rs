@@ -21,6 +21,7 @@ use super::fft::Fft2d;
 use super::par::{for_row_bands, threads_for};
 use crate::grid::{CellSize, GridShape};
 use crate::params::CostParams;
+use crate::search::cancel::cancelled;
 use rustfft::num_complex::Complex64;
 use std::sync::Mutex;
 
@@ -244,6 +245,9 @@ impl FftJob<'_> {
         let (out_c, hr, hc) = (self.out_cols(), self.halo_r, self.halo_c);
         band.fill(0.0);
         for c_first in (0..cols).step_by(out_c) {
+            if cancelled() {
+                return; // the build reports the cancellation after this stage
+            }
             let br = r_first as isize - hr as isize;
             let bc = c_first as isize - hc as isize;
             if self.load(ws, br, bc) == 0 {
