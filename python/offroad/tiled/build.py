@@ -200,9 +200,10 @@ def build_layers(
     _quiet_tile_fit_warnings()
     import rasterio
 
-    # GDAL's block cache (5 % of RAM by default, global to the process) would keep
-    # decoded DEM blocks and written layer blocks: measured 2.35 GB peak on 16384²
-    # with it, against under 1 GB on 8192². The tiles hold what they need.
+    # GDAL's block cache (5 % of RAM by default, global to the process) is bounded for
+    # the build: window reads and whole-block writes keep it small (<= 7 MB measured on
+    # 8192²), but nothing else should fill it. (The peak that grew with the map was
+    # dask's ordering of one whole-map graph, fixed by the batches of `run_threaded`.)
     build_id = uuid.uuid4().hex
     sums = CoarseSums.empty(grid.shape, default_factor(grid.shape))
     tags = _tags(params, seed, grid, halo, build_id)
