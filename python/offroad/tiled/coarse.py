@@ -48,18 +48,16 @@ READ_PX = 1024
 COARSE_CACHE_MB = 64
 #: The suffix of the coarse sums saved beside a layers file.
 SIDECAR_SUFFIX = ".coarse.npz"
-#: The coarse grid's target size, cells (the default factor keeps it about this): fine
-#: enough that the coarse route follows terrain features (on the benchmark terrain,
-#: 1 m cells, blocks of 8 cells already mislead the band: J +1.4 %, 4x the work).
-COARSE_CELLS = 4e6
+#: The coarse grid's target size, cells (the default factor keeps it about this).
+COARSE_CELLS = 1e6
 
 
 def default_factor(shape: tuple[int, int]) -> int:
-    """The corridor's default coarse factor: about 4·10⁶ blocks, at least 2 cells on a
-    side.
+    """The corridor's default coarse factor: blocks of about ``rows·cols / 10⁶`` cells,
+    at least 2 on a side.
 
     >>> default_factor((4096, 4096)), default_factor((32768, 32768)), default_factor((50, 60))
-    (3, 17, 2)
+    (5, 33, 2)
     """
     rows, cols = shape
     return max(2, math.ceil(math.sqrt(rows * cols / COARSE_CELLS)))

@@ -3,12 +3,10 @@
 - ``mode="exact"``: the tiled Dijkstra of :mod:`offroad.tiled.search` over the whole
   map, under the memory budget: the yardstick (its J equals the in-memory `optimal`'s).
 - ``mode="corridor"`` (the default): coarse to fine. The coarse rate grid
-  (:mod:`offroad.tiled.coarse`: the sums saved beside the layers, else read block by
-  block) is searched exactly (`plan_on_costmap`), then the exact tiled search runs only
-  in a band of coarse blocks around the coarse route (4 blocks either side). The band
-  then follows the fine route (the band around the coarse and the last fine route) while
-  that lowers J by more than 0.1 %, and once settled is doubled while a doubling lowers J
-  by more than 0.5 % (at most `max_widen` times). Its `lower_bound` is what it proves cheaply: the least
+  (:mod:`offroad.tiled.coarse`, read block by block) is searched exactly
+  (`plan_on_costmap`), then the exact tiled search runs only in a band of coarse blocks
+  around the coarse route (2 blocks either side); the band is doubled while that lowers
+  J by more than 0.1 % (at most `max_widen` times). Its `lower_bound` is what it proves cheaply: the least
   per-metre rate of the map times the straight distance (every move pays at least that
   rate over its length); its quality is measured against ``mode="exact"``.
 
@@ -59,16 +57,12 @@ MODES = ("corridor", "exact")
 _BYTES_PER_WINDOW_CELL = 110
 #: Bytes of a tile's state per cell (cost float64, direction uint8).
 _STATE_BYTES = 9
-#: The band is moved onto the last fine route while that lowers J by more than this fraction.
-RECENTRE_GAIN = 1e-3
-#: The band is widened again only while widening lowers J by more than this fraction.
-WIDEN_GAIN = 5e-3
-#: The most band searches one corridor plan runs (moves and widenings together).
-CORRIDOR_MAX_RUNS = 12
+#: The corridor is widened again only while that lowers J by more than this fraction.
+WIDEN_GAIN = 1e-3
 #: The corridor's default tile side.
 CORRIDOR_TILE_PX = 256
 #: The corridor's first half-width, in coarse blocks either side of the coarse route.
-CORRIDOR_HALF_BLOCKS = 4
+CORRIDOR_HALF_BLOCKS = 2
 
 
 def _cell(name: str, value: Any, shape: tuple[int, int]) -> tuple[int, int]:
@@ -270,15 +264,13 @@ def _corridor(layers, tiling, ends, opts, vehicle, budget, report, factor, max_w
         route_blocks[route[:, 0], route[:, 1]] = True
     except NoPathError:
         route_blocks[:] = True
-    # The band's runs share the windows they read (the states are each run's own).
+    # The widening runs share the windows they read (the states are each run's own).
     windows = Windows(layers, tiling, budget - budget // 3)
     best = None
-    centre = route_blocks
     half = CORRIDOR_HALF_BLOCKS
-    widened = 0
-    last_widening = math.inf  # J before the last widening
-    for _ in range(CORRIDOR_MAX_RUNS):
-        region = Region(dilate(centre, half), f)
+    runs = 0
+    while True:
+        region = Region(dilate(route_blocks, half), f)
         try:
             out = tiled_dijkstra(
                 layers, tiling, ends, region, opts, vehicle, budget, report, windows
@@ -288,27 +280,12 @@ def _corridor(layers, tiling, ends, opts, vehicle, budget, report, factor, max_w
                 raise
             half *= 2
             continue
-        if best is not None and out.cost >= best.cost * (1 - RECENTRE_GAIN):
-            # Settled at this width: widen while the last widening paid.
-            if out.cost < best.cost:
-                best = out
-            if (
-                region.everything
-                or widened >= max_widen
-                or best.cost >= last_widening * (1 - WIDEN_GAIN)
-            ):
-                break
-            last_widening = best.cost
-            widened += 1
-            half *= 2
-            continue
-        best = out
-        if region.everything:
+        runs += 1
+        improved = best is None or out.cost < best.cost * (1 - WIDEN_GAIN)
+        if best is None or out.cost < best.cost:
+            best = out
+        if not improved or region.everything or runs > max_widen:
             break
-        # The band follows the fine route (the coarse route's blocks kept).
-        centre = route_blocks.copy()
-        centre[best.cells[:, 0] // f, best.cells[:, 1] // f] = True
-    if best is None:  # pragma: no cover - every run lacked a path and the last held all
-        raise NoPathError(f"no path from {a} to {b}")
+        half *= 2
     lower = coarse.min_rate * math.hypot((b[0] - a[0]) * dy, (b[1] - a[1]) * dx)
     return best, lower
