@@ -149,3 +149,25 @@ def test_a_wall_without_a_gap_is_no_path(tmp_path):
     for mode in ("exact", "corridor"):
         with pytest.raises(offroad.NoPathError):
             plan(layers, (5, 5), (190, 190), mode=mode, tile_px=64, progress=False)
+
+
+def test_a_full_disk_for_the_tile_states_is_a_typed_error(tmp_path, monkeypatch):
+    """A state that cannot be spilled (no space left) stops the search with a
+    TooLargeError naming the directory, the space a whole-map search needs and TMPDIR."""
+    import errno
+
+    from offroad.tiled import search
+
+    def no_space(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    tiling = search.Tiling((1000, 1000), 100)
+    states = search._States(tiling, budget=1, workdir=tmp_path)  # every second state spills
+    states.get((0, 0))
+    states.dirty.add((0, 0))
+    monkeypatch.setattr(search.np, "savez", no_space)
+    with pytest.raises(
+        offroad.TooLargeError, match=r"tile states in .*No space left.*up to 10 MB.*TMPDIR"
+    ):
+        states.get((0, 1))
+    assert not list(tmp_path.iterdir())

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from offroad import _core
-from offroad.errors import InvalidParameterError, NoPathError
+from offroad.errors import InvalidParameterError, NoPathError, TooLargeError
 from offroad.tiled.layerfile import LayerFile, WindowTerrain
 
 __all__ = ["REACH", "Outcome", "Region", "Tiling", "Windows", "tiled_dijkstra"]
@@ -102,6 +102,9 @@ class _Lru:
         return list(self._items.items())
 
 
+#: Bytes per cell of a spilled state file (cost float64, code uint8, fresh bool).
+_STATE_FILE_BYTES = 10
+
 #: A tile's state: the cost so far of each cell, the direction byte it came by, and
 #: whether its cost was lowered by another tile's visit since this tile's last one.
 State = tuple[np.ndarray, np.ndarray, np.ndarray]
@@ -120,7 +123,17 @@ class _States:
 
     def _spill(self, tile: tuple[int, int], state: State) -> None:
         if tile in self.dirty:
-            np.savez(self._file(tile), cost=state[0], code=state[1], fresh=state[2])
+            try:
+                np.savez(self._file(tile), cost=state[0], code=state[1], fresh=state[2])
+            except OSError as exc:
+                rows, cols = self.tiling.shape
+                need = rows * cols * _STATE_FILE_BYTES
+                size = f"{need / 2**30:.1f} GB" if need >= 2**30 else f"{need / 2**20:.0f} MB"
+                raise TooLargeError(
+                    f"cannot keep the search's tile states in {self.dir} ({exc}); a search of "
+                    f"the whole map needs up to {size} there: free disk space or "
+                    "point TMPDIR at a larger disk"
+                ) from None
             self.dirty.discard(tile)
 
     def _load(self, tile: tuple[int, int]) -> State:
