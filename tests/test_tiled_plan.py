@@ -6,6 +6,7 @@ re-summed J is the search's; the memory budget and bad input are typed errors.""
 
 from __future__ import annotations
 
+import itertools
 import warnings
 from pathlib import Path
 
@@ -126,6 +127,9 @@ def test_memory_budget_and_bad_input_are_typed_errors(maps, tmp_path):
         plan(layers, a, b, inflate_by_vehicle=True)
     with pytest.raises(offroad.InvalidParameterError, match="tile_px"):
         plan(layers, a, b, tile_px=3)
+    for gain in (-0.1, 1.0, float("nan"), "much", True):
+        with pytest.raises(offroad.InvalidParameterError, match="widen_gain"):
+            plan(layers, a, b, widen_gain=gain)  # type: ignore[arg-type]
     dem_only = _dem(tmp_path / "plain.tif", 40, 9)
     with pytest.raises(offroad.InvalidInputError, match="not a layers file"):
         plan(dem_only, (1, 1), (30, 30))
@@ -171,3 +175,17 @@ def test_a_full_disk_for_the_tile_states_is_a_typed_error(tmp_path, monkeypatch)
     ):
         states.get((0, 1))
     assert not list(tmp_path.iterdir())
+
+
+def test_a_smaller_widen_gain_never_gives_a_dearer_corridor(maps):
+    """The bands are the same doublings whatever `widen_gain`; a smaller gain only runs
+    more of them and keeps the cheapest, so its J is never higher; every J stays at or
+    above the exact optimum."""
+    terrain, layers = maps[(2048, 3)]
+    (a, b), *_ = _ends(terrain, np.random.default_rng(0))
+    want = offroad.plan(terrain, a, b, "optimal", record_closed=False).cost_j
+    js = [plan(layers, a, b, widen_gain=g, progress=False).cost_j for g in (0.0, 1e-3, 0.05, 0.5)]
+    assert all(x <= y * (1 + 1e-12) for x, y in itertools.pairwise(js)), js
+    assert want * (1 - 1e-9) <= js[0] and js[-1] <= 1.02 * want, (want, js)
+    one = plan(layers, a, b, max_widen=0, progress=False).cost_j
+    assert one >= js[0] * (1 - 1e-12)

@@ -6,7 +6,7 @@
   (:mod:`offroad.tiled.coarse`, read block by block) is searched exactly
   (`plan_on_costmap`), then the exact tiled search runs only in a band of coarse blocks
   around the coarse route (2 blocks either side); the band is doubled while that lowers
-  J by more than 0.1 % (at most `max_widen` times). Its `lower_bound` is what it proves cheaply: the least
+  J by more than `widen_gain` (0.5 %; at most `max_widen` times). Its `lower_bound` is what it proves cheaply: the least
   per-metre rate of the map times the straight distance (every move pays at least that
   rate over its length); its quality is measured against ``mode="exact"``.
 
@@ -57,8 +57,10 @@ MODES = ("corridor", "exact")
 _BYTES_PER_WINDOW_CELL = 110
 #: Bytes of a tile's state per cell (cost float64, direction uint8).
 _STATE_BYTES = 9
-#: The corridor is widened again only while that lowers J by more than this fraction.
-WIDEN_GAIN = 1e-3
+#: The corridor is widened again only while that lowers J by more than this fraction (a
+#: quarter of the 2 % the corridor is held to; on 32768², 0.1 % took a fourth band, 2x the
+#: time, for the last 0.37 %).
+WIDEN_GAIN = 5e-3
 #: The corridor's default tile side.
 CORRIDOR_TILE_PX = 256
 #: The corridor's first half-width, in coarse blocks either side of the coarse route.
@@ -134,6 +136,7 @@ def plan(
     tile_px: int | None = None,
     coarse_factor: int | None = None,
     max_widen: int = 3,
+    widen_gain: float = WIDEN_GAIN,
     vehicle: Vehicle | None = None,
     progress: bool | None = None,
     **options: Any,
@@ -143,7 +146,8 @@ def plan(
     (see the module notes). `options` are `PlanOptions` fields of the graph
     (`risk_weight`, `optimal_neighbourhood`) and limits; `inflate_by_vehicle` is not
     supported tile by tile. `progress` (default: stderr is a terminal) prints the
-    visits on stderr.
+    visits on stderr. The corridor's band is doubled (at most `max_widen` times) while a
+    doubling lowers J by more than `widen_gain` (a fraction: 0.005 = 0.5 %).
     """
     if mode not in MODES:
         raise InvalidParameterError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
@@ -155,6 +159,12 @@ def plan(
         raise InvalidParameterError(f"memory_gb must be a number > 0, got {memory_gb!r}")
     if isinstance(max_widen, bool) or not isinstance(max_widen, int) or max_widen < 0:
         raise InvalidParameterError(f"max_widen must be an integer >= 0, got {max_widen!r}")
+    try:
+        gain = float(widen_gain)
+    except (TypeError, ValueError):
+        gain = float("nan")
+    if isinstance(widen_gain, bool) or not (0 <= gain < 1):
+        raise InvalidParameterError(f"widen_gain must be a number in [0, 1), got {widen_gain!r}")
     vehicle = Vehicle() if vehicle is None else vehicle
     opts = options_from("optimal", vehicle, options)
     if opts.inflate_by_vehicle:
@@ -192,7 +202,15 @@ def plan(
             lower = None
         else:
             out, lower = _corridor(
-                layers, tiling, (a, b), opts, vehicle, budget, report, coarse_factor, max_widen
+                layers,
+                tiling,
+                (a, b),
+                opts,
+                vehicle,
+                budget,
+                report,
+                coarse_factor,
+                (max_widen, gain),
             )
         if show:
             sys.stderr.write("\n")
@@ -242,9 +260,10 @@ def _coarse(layers: LayerFile, f: int, risk_weight: float) -> Coarse:
     return sums.coarse(risk_weight)
 
 
-def _corridor(layers, tiling, ends, opts, vehicle, budget, report, factor, max_widen):  # type: ignore[no-untyped-def]
+def _corridor(layers, tiling, ends, opts, vehicle, budget, report, factor, widening):  # type: ignore[no-untyped-def]
     """The coarse route, then the exact search in a band of coarse blocks around it,
-    widened (doubled) while J drops."""
+    widened (doubled) while J drops; `widening` is (max_widen, widen_gain)."""
+    max_widen, widen_gain = widening
     f = int(factor) if factor is not None else default_factor(layers.shape)
     if f < 1:
         raise InvalidParameterError(f"coarse_factor must be >= 1, got {factor!r}")
@@ -281,7 +300,7 @@ def _corridor(layers, tiling, ends, opts, vehicle, budget, report, factor, max_w
             half *= 2
             continue
         runs += 1
-        improved = best is None or out.cost < best.cost * (1 - WIDEN_GAIN)
+        improved = best is None or out.cost < best.cost * (1 - widen_gain)
         if best is None or out.cost < best.cost:
             best = out
         if not improved or region.everything or runs > max_widen:
