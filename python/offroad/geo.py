@@ -6,17 +6,45 @@ CRS and resolution reprojected onto the DEM grid (rasterio/GDAL). Re-exported by
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import warnings
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from offroad.dem import Dem
 from offroad.errors import InvalidInputError
 
-__all__ = ["is_geographic", "lonlat_bounds", "lonlat_to_xy", "reproject_to_dem"]
+__all__ = ["is_geographic", "lonlat_bounds", "lonlat_to_xy", "open_raster", "reproject_to_dem"]
+
+
+@contextlib.contextmanager
+def open_raster(path: str | os.PathLike[str], noun: str = "raster") -> Iterator[Any]:
+    """The raster at `path` open for reading (rasterio; no warning for a plain TIFF
+    without georeferencing), with at least one band. A GDAL failure to open or read it
+    inside the block is an :class:`InvalidInputError` naming the path and `noun`.
+
+    Raises:
+        InvalidInputError: not a readable raster, or one without bands.
+    """
+    import rasterio
+    from rasterio.errors import NotGeoreferencedWarning, RasterioError
+
+    p = Path(path)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", NotGeoreferencedWarning)
+            src = rasterio.open(p)
+        with src:
+            if src.count < 1:
+                raise InvalidInputError(f"{p}: the {noun} has no bands")
+            yield src
+    except RasterioError as exc:
+        raise InvalidInputError(f"{p}: not a readable {noun} ({exc})") from None
 
 
 def lonlat_to_xy(dem: Dem, lon: float, lat: float) -> tuple[float, float]:
@@ -106,21 +134,13 @@ def reproject_to_dem(
     import rasterio
     from rasterio.crs import CRS
     from rasterio.enums import Resampling
-    from rasterio.errors import NotGeoreferencedWarning, RasterioError
+    from rasterio.errors import RasterioError
     from rasterio.warp import reproject
 
     p = Path(path)
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", NotGeoreferencedWarning)
-            src = rasterio.open(p)
-        with src:
-            if src.count < 1:
-                raise InvalidInputError(f"{p}: the {what} raster has no bands")
-            band = src.read(1, masked=True)
-            src_transform, src_crs = src.transform, src.crs
-    except RasterioError as exc:
-        raise InvalidInputError(f"{p}: not a readable {what} raster ({exc})") from None
+    with open_raster(p, f"{what} raster") as src:
+        band = src.read(1, masked=True)
+        src_transform, src_crs = src.transform, src.crs
     if not np.issubdtype(band.dtype, np.number) or np.issubdtype(band.dtype, np.complexfloating):
         raise InvalidInputError(f"{p}: band 1 of the {what} raster has type {band.dtype}")
     src_valid = ~np.ma.getmaskarray(band)

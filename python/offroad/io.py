@@ -49,7 +49,7 @@ from offroad._atomic import atomic_path
 from offroad.dem import Dem
 from offroad.errors import InvalidInputError
 from offroad.fit import CellSizeWarning
-from offroad.geo import is_geographic, lonlat_bounds, lonlat_to_xy, reproject_to_dem
+from offroad.geo import is_geographic, lonlat_bounds, lonlat_to_xy, open_raster, reproject_to_dem
 from offroad.terrain import LAYER_NAMES, Terrain
 from offroad.vector_io import (
     DEFAULT_POINT_RADIUS_M,
@@ -281,21 +281,10 @@ def write_asc(path: str | os.PathLike[str], dem: Dem, nodata: float = -9999.0) -
 
 
 def _load_raster(p: Path) -> tuple[Dem, str | None]:
-    import rasterio
-    from rasterio.errors import NotGeoreferencedWarning, RasterioError
-
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", NotGeoreferencedWarning)
-            src = rasterio.open(p)
-        with src:
-            if src.count < 1:
-                raise InvalidInputError(f"{p}: the raster has no bands")
-            band = src.read(1, masked=True)
-            transform = src.transform
-            crs = src.crs
-    except RasterioError as exc:
-        raise InvalidInputError(f"{p}: not a readable raster ({exc})") from None
+    with open_raster(p) as src:
+        band = src.read(1, masked=True)
+        transform = src.transform
+        crs = src.crs
     if not np.issubdtype(band.dtype, np.number) or np.issubdtype(band.dtype, np.complexfloating):
         raise InvalidInputError(f"{p}: band 1 has non-real type {band.dtype}")
     elevation = band.astype(np.float64).filled(np.nan)

@@ -22,6 +22,7 @@ from dask.base import tokenize
 from offroad.dem import Dem
 from offroad.errors import InvalidInputError
 from offroad.fit import CellSizeWarning
+from offroad.geo import open_raster
 from offroad.io import metres_per_degree
 
 __all__ = ["Grid", "WindowReader", "open_grid", "read_array"]
@@ -52,24 +53,13 @@ class Grid:
 
 
 def _open(p: Path, what: str) -> Grid:
-    import rasterio
-    from rasterio.errors import NotGeoreferencedWarning, RasterioError
-
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", NotGeoreferencedWarning)
-            src = rasterio.open(p)
-        with src:
-            if src.count < 1:
-                raise InvalidInputError(f"{p}: the {what} has no bands")
-            dtype = np.dtype(src.dtypes[0])
-            a, b, c, d, e, f = (float(v) for v in tuple(src.transform)[:6])
-            identity = bool(src.transform.is_identity)
-            crs = src.crs
-            nodata = None if src.nodata is None else float(src.nodata)
-            rows, cols = int(src.height), int(src.width)
-    except RasterioError as exc:
-        raise InvalidInputError(f"{p}: not a readable {what} ({exc})") from None
+    with open_raster(p, what) as src:
+        dtype = np.dtype(src.dtypes[0])
+        a, b, c, d, e, f = (float(v) for v in tuple(src.transform)[:6])
+        identity = bool(src.transform.is_identity)
+        crs = src.crs
+        nodata = None if src.nodata is None else float(src.nodata)
+        rows, cols = int(src.height), int(src.width)
     if not np.issubdtype(dtype, np.number) or np.issubdtype(dtype, np.complexfloating):
         raise InvalidInputError(f"{p}: band 1 has non-real type {dtype}")
     transform = (a, b, c, d, e, f)
