@@ -33,6 +33,10 @@ impl StepModel for HalfSum {
     fn step(&self, link: &Link, at: impl Fn(u8) -> (f64, ())) -> f64 {
         link.dist * (at(link.cells[0]).0 + at(link.cells[usize::from(link.m)]).0)
     }
+    /// Both end cells' half costs, each at least the least factor.
+    fn least_step(&self, least_factor: f64, shortest_m: f64) -> f64 {
+        2.0 * least_factor * shortest_m
+    }
 }
 
 /// Least finite cost of a cost raster (a NaN or infinite cost blocks its

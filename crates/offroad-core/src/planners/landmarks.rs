@@ -36,19 +36,25 @@
 //! h(v)) ≤ (1 − δ)(c + ε) ≤ c` for every move of cost `c ≥ c_min`, the
 //! heuristic is consistent again and stays admissible (it only shrinks).
 //!
-//! **Selection (farthest point).** A seed: the passable cell nearest the
-//! map centre whose forward flood reaches at least half the passable cells
-//! (else, of the [`SEED_TRIES`] nearest, the one reaching most: a seed in a
-//! pocket, or one whose moves the heading limits refuse, would cover
-//! nothing); its flood marks the passable component the landmarks cover
-//! (the cells it reaches) and gives every cell a score `d(seed, v)`. Each next landmark is the candidate of largest score (ties:
-//! lowest row-major index), and after its floods every score becomes
-//! `min(score, d(L, v) + d(v, L))` (non-finite terms count 0). So each
-//! landmark lies as far as the graph's own costs allow from the seed and
-//! from every landmark before it: landmarks on the periphery, spread around
-//! it, which is where ALT's bounds are tight (a goal "behind" a landmark
-//! seen from the start gets `d(L,t) − d(L,v) ≈ d(v,t)`), and the rule needs
-//! no parameter and only the distances already computed.
+//! **Selection (around the map's border).** A seed: the passable cell
+//! nearest the map centre whose forward flood reaches at least half the
+//! passable cells (else, of the [`SEED_TRIES`] nearest, the one reaching
+//! most: a seed in a pocket, or one whose moves the heading limits refuse,
+//! would cover nothing); the cells its flood reaches are the component the
+//! landmarks cover. Landmark `k` of `K` is the component cell nearest (in
+//! cells; ties: lowest row-major index; not a landmark already) to the point
+//! at `k/K` of the way around the map's border, clockwise from the top-left
+//! corner: for 8, the four corners and the four edge midpoints. ALT's bounds
+//! are tight for a query whose goal lies "behind" a landmark seen from its
+//! start (`d(L,t) − d(L,v) ≈ d(v,t)`), so landmarks spread evenly around
+//! the periphery serve every direction of query. This replaced the
+//! farthest-point rule (each landmark the cell of largest `d(L,v) + d(v,L)`
+//! to the landmarks before it), which on terrain with steep cones put
+//! several landmarks on one summit (costly to reach from everywhere, so
+//! "far", and useless as a landmark): on a 1024² DEM with 20 far-apart
+//! queries, `h(start)/J*` went from median 0.918 (min 0.547) to 0.970 (min
+//! 0.844). The rule needs only the seed's flood, and each landmark's floods
+//! are independent of the others'.
 
 use crate::grid::{Cell, GridShape};
 
@@ -90,15 +96,17 @@ pub struct Landmarks {
     capacity: usize,
     cells: Vec<Cell>,
     dist: Vec<f32>,
-    /// The farthest-point scores while landmarks are added (empty after a
-    /// load: a loaded set is complete).
-    score: Vec<f64>,
+    /// The component the landmarks are chosen in (from the seed's flood;
+    /// empty before it and after a load: a loaded set is complete).
+    component: Vec<bool>,
 }
 
-/// What a query keeps of its goal `t`: per landmark `lower(d(L,t))` and `d(t,L)↑`.
+/// What a query keeps of its goal `t`: the terms of its bound, as (column
+/// of a cell's row, goal value): forward `lower(d(L,t))` (minus the cell's
+/// `d(L,v)↑`), backward `d(t,L)↑` (subtracted from the cell's `lower(d(v,L))`).
 pub(super) struct GoalBounds {
-    fwd_lo: Vec<f64>,
-    bwd_up: Vec<f64>,
+    fwd: Vec<(usize, f64)>,
+    bwd: Vec<(usize, f64)>,
 }
 
 impl Landmarks {
@@ -109,14 +117,14 @@ impl Landmarks {
             capacity,
             cells: Vec::new(),
             dist: vec![f32::INFINITY; shape.len() * 2 * capacity],
-            score: Vec::new(),
+            component: Vec::new(),
         }
     }
 
     /// A complete set read back from its parts (see `router_io`).
     pub(super) fn from_parts(shape: GridShape, cells: Vec<Cell>, dist: Vec<f32>) -> Self {
         assert_eq!(dist.len(), shape.len() * 2 * cells.len(), "2 distances a landmark and cell");
-        Self { shape, capacity: cells.len(), cells, dist, score: Vec::new() }
+        Self { shape, capacity: cells.len(), cells, dist, component: Vec::new() }
     }
 
     /// The map's shape.
@@ -198,29 +206,49 @@ impl Landmarks {
         all.into_iter().map(|(_, i)| shape.cell(i)).collect()
     }
 
-    /// Starts the farthest-point scores from the seed's forward flood.
-    pub(super) fn start_scores(&mut self, from_seed: Vec<f64>) {
-        self.score = from_seed.into_iter().map(|d| if d.is_finite() { d } else { -1.0 }).collect();
+    /// The component of the selection: the cells the seed's forward flood reached.
+    pub(super) fn start_component(&mut self, from_seed: &[f64]) {
+        self.component = from_seed.iter().map(|d| d.is_finite()).collect();
     }
 
-    /// The next landmark by the farthest-point rule: the candidate of
-    /// largest positive score (ties: lowest index); `None` when the scores
-    /// are not started, the set is full or every candidate is a landmark.
+    /// The point (row, column, fractional) at `k/n` of the way around the
+    /// border of `shape`, clockwise from the top-left corner.
+    fn border_point(shape: GridShape, k: usize, n: usize) -> (f64, f64) {
+        let (rows, cols) = ((shape.rows - 1) as f64, (shape.cols - 1) as f64);
+        let t = 2.0 * (rows + cols) * k as f64 / n as f64;
+        if t < cols {
+            (0.0, t)
+        } else if t < cols + rows {
+            (t - cols, cols)
+        } else if t < 2.0 * cols + rows {
+            (rows, cols - (t - cols - rows))
+        } else {
+            (rows - (t - 2.0 * cols - rows), 0.0)
+        }
+    }
+
+    /// The next landmark by the border rule of the module notes; `None`
+    /// when the component is not known, the set is full or every component
+    /// cell is a landmark.
     pub(super) fn next_cell(&self) -> Option<Cell> {
-        if self.room() == 0 {
+        if self.room() == 0 || self.component.is_empty() {
             return None;
         }
+        let (tr, tc) = Self::border_point(self.shape, self.cells.len(), self.capacity);
+        let taken: Vec<usize> = self.cells.iter().map(|&c| self.shape.idx(c)).collect();
         let mut best: Option<(f64, usize)> = None;
-        for (i, &s) in self.score.iter().enumerate() {
-            if s > 0.0 && best.is_none_or(|(b, _)| s > b) {
-                best = Some((s, i));
+        for (i, _) in self.component.iter().enumerate().filter(|(_, &inside)| inside) {
+            let (r, c) = self.shape.cell(i);
+            let d2 = (r as f64 - tr).powi(2) + (c as f64 - tc).powi(2);
+            if best.is_none_or(|(b, _)| d2 < b) && !taken.contains(&i) {
+                best = Some((d2, i));
             }
         }
         best.map(|(_, i)| self.shape.cell(i))
     }
 
     /// Adds the landmark `cell` with its forward and backward exact
-    /// distances (per row-major cell) and updates the scores.
+    /// distances (per row-major cell).
     pub(super) fn push(&mut self, cell: Cell, fwd: &[f64], bwd: &[f64]) {
         assert!(self.room() > 0, "room for one more landmark");
         let (k, stride, cap) = (self.cells.len(), self.stride(), self.capacity);
@@ -228,38 +256,32 @@ impl Landmarks {
             self.dist[v * stride + k] = up(f);
             self.dist[v * stride + cap + k] = up(b);
         }
-        if !self.score.is_empty() {
-            let fin = |d: f64| if d.is_finite() { d } else { 0.0 };
-            for (s, (&f, &b)) in self.score.iter_mut().zip(fwd.iter().zip(bwd)) {
-                if *s > 0.0 {
-                    *s = s.min(fin(f) + fin(b));
-                }
-            }
-        }
         self.cells.push(cell);
     }
 
-    /// The goal's terms of the bounds.
+    /// The goal's terms of the bounds, every landmark both ways.
     pub(super) fn goal(&self, t: usize) -> GoalBounds {
         let (k, base, cap) = (self.cells.len(), t * self.stride(), self.capacity);
         GoalBounds {
-            fwd_lo: (0..k).map(|i| lower(self.dist[base + i])).collect(),
-            bwd_up: (0..k).map(|i| f64::from(self.dist[base + cap + i])).collect(),
+            fwd: (0..k).map(|i| (i, lower(self.dist[base + i]))).collect(),
+            bwd: (0..k).map(|i| (cap + i, f64::from(self.dist[base + cap + i]))).collect(),
         }
     }
 
     /// The ALT lower bound of `d(v, t)` (≥ 0) for the goal of `goal`.
     #[inline]
     pub(super) fn bound(&self, goal: &GoalBounds, v: usize) -> f64 {
-        let (base, cap) = (v * self.stride(), self.capacity);
+        let base = v * self.stride();
         let row = &self.dist[base..base + self.stride()];
         let mut h = 0.0f64;
-        for (i, (&ft, &bt)) in goal.fwd_lo.iter().zip(&goal.bwd_up).enumerate() {
-            let fwd = ft - f64::from(row[i]);
+        for &(col, ft) in &goal.fwd {
+            let fwd = ft - f64::from(row[col]);
             if fwd.is_finite() {
                 h = h.max(fwd);
             }
-            let bwd = lower(row[cap + i]) - bt;
+        }
+        for &(col, bt) in &goal.bwd {
+            let bwd = lower(row[col]) - bt;
             if bwd.is_finite() {
                 h = h.max(bwd);
             }
@@ -332,20 +354,43 @@ mod tests {
         assert_eq!(marks.bytes_per_cell(), 24);
     }
 
-    /// Farthest point: the seed is the passable cell nearest the centre; the
-    /// first landmark the farthest from it; the next the farthest from both.
+    /// The seed is the passable cell nearest the centre; landmark `k` of
+    /// `K` the component cell nearest the point `k/K` around the border.
     #[test]
-    fn farthest_point_selection() {
+    fn border_selection() {
         let shape = GridShape::new(1, 5);
         assert_eq!(Landmarks::seeds(shape, |i| i != 2, 2), vec![(0, 1), (0, 3)]);
         assert_eq!(Landmarks::seeds(shape, |_| true, 9).len(), 5);
         assert!(Landmarks::seeds(shape, |_| false, 3).is_empty());
-        let mut marks = Landmarks::new(shape, 3);
-        assert_eq!(marks.next_cell(), None, "no scores yet");
-        // From the seed (0, 2) on a symmetric unit row.
-        marks.start_scores(vec![2.0, 1.0, 0.0, 1.0, 2.0]);
-        assert_eq!(marks.next_cell(), Some((0, 0)), "ties: lowest index");
-        marks.push((0, 0), &[0.0, 1.0, 2.0, 3.0, 4.0], &[0.0, 1.0, 2.0, 3.0, 4.0]);
-        assert_eq!(marks.next_cell(), Some((0, 4)));
+        // A 5×9 map: the border is 2·(4 + 8) = 24 cells around; 8 landmarks
+        // are 3 apart: the corners, the edge midpoints.
+        let shape = GridShape::new(5, 9);
+        let points: Vec<(f64, f64)> = (0..8).map(|k| Landmarks::border_point(shape, k, 8)).collect();
+        let want =
+            [(0.0, 0.0), (0.0, 3.0), (0.0, 6.0), (1.0, 8.0), (4.0, 8.0), (4.0, 5.0), (4.0, 2.0), (3.0, 0.0)];
+        assert_eq!(points, want);
+        let mut marks = Landmarks::new(shape, 8);
+        assert_eq!(marks.next_cell(), None, "no component yet");
+        // The top-left corner and the rest of the top row's left half are
+        // outside the component: the first landmark is the nearest inside.
+        let inf = f64::INFINITY;
+        let reach: Vec<f64> = (0..shape.len()).map(|i| if i < 3 || i == 9 { inf } else { 1.0 }).collect();
+        marks.start_component(&reach);
+        assert_eq!(marks.next_cell(), Some((1, 1)), "√2 from the corner; (2, 0) is 2 away, (0, 3) 3");
+        let row = vec![0.0; shape.len()];
+        marks.push((1, 1), &row, &row);
+        assert_eq!(marks.next_cell(), Some((0, 3)));
+        marks.push((0, 3), &row, &row);
+        assert_eq!(marks.next_cell(), Some((0, 6)));
+        // A landmark is not chosen twice: on a 1×2 map the third point,
+        // (0, 0.67), is nearest (0, 1), then (0, 0), both taken.
+        let shape = GridShape::new(1, 2);
+        let mut two = Landmarks::new(shape, 3);
+        two.start_component(&[0.0, 1.0]);
+        for want in [(0, 0), (0, 1)] {
+            assert_eq!(two.next_cell(), Some(want));
+            two.push(want, &[0.0, 1.0], &[0.0, 1.0]);
+        }
+        assert_eq!(two.next_cell(), None);
     }
 }

@@ -96,8 +96,8 @@ impl Router {
         &self.marks
     }
 
-    /// Computes the next landmark by the farthest-point rule (the seed's
-    /// flood first), its forward and backward floods on two threads when
+    /// Computes the next landmark by the border rule of `landmarks` (the
+    /// seed's flood first), its forward and backward floods on two threads when
     /// `threads ≥ 2`. Returns the landmark, or `None` when the set is full
     /// or the component has no farther cell.
     ///
@@ -125,7 +125,7 @@ impl Router {
                 }
             }
             let Some((_, d)) = best else { return Ok(None) };
-            self.marks.start_scores(d);
+            self.marks.start_component(&d);
         }
         let Some(cell) = self.marks.next_cell() else { return Ok(None) };
         let engine = &*self.engine;
@@ -181,18 +181,10 @@ impl Router {
             let grid = self.engine.grid();
             let bounds = self.marks.goal(t);
             let (cell, rate, keep) = (view.cell, self.h_per_m, self.consistent_scale());
-            // A cell is pushed from several neighbours: its bound once (NaN = not yet).
-            let mut memo = vec![f64::NAN; grid.len()];
-            let memo = std::cell::Cell::from_mut(memo.as_mut_slice()).as_slice_of_cells();
+            // Memoised by the engine: a cell pushed from several neighbours is bounded once.
             let h = |p: usize| {
-                let known = memo[p].get();
-                if !known.is_nan() {
-                    return known;
-                }
                 let c = grid.cell(p);
-                let v = keep * self.marks.bound(&bounds, shape.idx(c)).max(rate * cell.dist_m(c, goal));
-                memo[p].set(v);
-                v
+                keep * self.marks.bound(&bounds, shape.idx(c)).max(rate * cell.dist_m(c, goal))
             };
             self.engine.astar((start, goal), &h, (opts.limits(), eps), opts.record_closed)?
         };

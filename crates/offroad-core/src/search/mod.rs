@@ -46,6 +46,7 @@
 mod bidirectional;
 pub(crate) mod bucket;
 pub mod cancel;
+pub(crate) mod dial;
 pub(crate) mod radix;
 
 pub use bidirectional::{bidirectional, BiOutcome, Side};

@@ -11,10 +11,11 @@
 //! cell on a cost raster), not the search's plus the outputs'.
 
 use super::one_thread::InNodes;
-use super::relax::{Labels, Wavefront};
+use super::relax::{Labels, Queue, Wavefront};
 use super::{MoveTable, Node, Padded, StepModel, ROOT};
 use crate::error::Result;
 use crate::grid::Cell;
+use crate::search::dial::DialQueue;
 use crate::search::{Counters, Limiter, Limits};
 
 /// When a flood stops, besides an empty queue.
@@ -50,7 +51,11 @@ pub(in crate::planners) struct Flooded {
 
 /// Dijkstra over `moves` from every padded index of `roots` at its initial
 /// cost (`(index, g0)`, `g0 ≥ 0`) on `nodes` (consumed), with a queue window
-/// `span`, until `stop` says so.
+/// `span`, until `stop` says so. `least_step` is a lower bound of every
+/// step's cost ([`StepModel::least_step`]): when positive the flood runs on
+/// Dial's memory-ordered buckets of that width (exact, `search::dial`), else
+/// (or when the window would need too many buckets) on the sorted bucket
+/// queue.
 ///
 /// # Errors
 /// [`crate::OffroadError::Timeout`] when a limit is hit first.
@@ -58,13 +63,42 @@ pub(super) fn run<const N: usize, M: StepModel>(
     grid: Padded,
     (moves, model): (&MoveTable<N>, &M),
     nodes: Vec<Node<M::X>>,
-    span: f64,
+    (span, least_step): (f64, f64),
     roots: &[(usize, f64)],
     stop: &Stop,
 ) -> Result<Flooded> {
     let key = |g: f64, _: Cell| g;
     let labels = InNodes { nodes };
-    let mut front = Wavefront::empty(grid, (moves, model), labels, key, span);
+    // A hair under the bound: the model's rounding never makes a step cheaper than a bucket.
+    let width = least_step * (1.0 - 1e-9);
+    let front = if let Some(dial) = DialQueue::new(width, span) {
+        let front = Wavefront::with_queue(grid, (moves, model), labels, key, dial);
+        let front = settle(front, roots, stop, |f| f.heap.floor())?;
+        (front.counters, front.labels.nodes, front.parent)
+    } else {
+        let front = Wavefront::empty(grid, (moves, model), labels, key, span);
+        let front = settle(front, roots, stop, |_| f64::INFINITY)?;
+        (front.counters, front.labels.nodes, front.parent)
+    };
+    let (counters, nodes, parent) = front;
+    let (cost, parent) = unpad(grid, nodes, parent);
+    Ok(Flooded { cost, parent, counters })
+}
+
+/// The flood loop on either queue. `floor(front)` is a lower bound of every
+/// key still queued: a popped cell over the budget ends the flood when the
+/// floor is over it too (always, on the sorted queue: `inf`), else it is
+/// left unsettled and the bucket goes on (Dial's buckets are not sorted).
+fn settle<'p, const N: usize, M: StepModel, K, Q>(
+    mut front: Wavefront<'p, N, M, InNodes<M::X>, K, Q>,
+    roots: &[(usize, f64)],
+    stop: &Stop,
+    floor: impl Fn(&Wavefront<'p, N, M, InNodes<M::X>, K, Q>) -> f64,
+) -> Result<Wavefront<'p, N, M, InNodes<M::X>, K, Q>>
+where
+    K: Fn(f64, Cell) -> f64,
+    Q: Queue,
+{
     for &(p, g) in &stop.bounds {
         front.labels.improve(p, g);
     }
@@ -86,7 +120,10 @@ pub(super) fn run<const N: usize, M: StepModel>(
         }
         let Some((i, gi)) = front.pop() else { break };
         if gi > budget {
-            break;
+            if floor(&front) > budget {
+                break;
+            }
+            continue;
         }
         front.close(i, gi);
         if unsettled > 0 && stop.targets.binary_search(&i).is_ok() {
@@ -98,9 +135,7 @@ pub(super) fn run<const N: usize, M: StepModel>(
         prefetch_next(&front);
         front.expand(i, gi);
     }
-    let counters = front.counters;
-    let (cost, parent) = unpad(grid, front.labels.nodes, front.parent);
-    Ok(Flooded { cost, parent, counters })
+    Ok(front)
 }
 
 /// Starts loading the node of the cell the queue pops next (and the rows
@@ -108,7 +143,7 @@ pub(super) fn run<const N: usize, M: StepModel>(
 /// that cache miss (one of 4·10^6 cells ran about 1.1x faster; the A*
 /// searches showed no clear gain and do not use it).
 #[inline]
-fn prefetch_next<const N: usize, M: StepModel, K>(front: &Wavefront<'_, N, M, InNodes<M::X>, K>)
+fn prefetch_next<const N: usize, M: StepModel, K, Q: Queue>(front: &Wavefront<'_, N, M, InNodes<M::X>, K, Q>)
 where
     K: Fn(f64, Cell) -> f64,
 {
@@ -180,32 +215,40 @@ mod tests {
     /// nearer root; the parents point away from the roots.
     #[test]
     fn two_roots_share_a_row() {
-        let (grid, moves, nodes) = row(7);
-        let roots = [(grid.idx((0, 1)), 0.0), (grid.idx((0, 5)), 0.0)];
-        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &roots, &Stop::default()).unwrap();
-        assert_eq!(out.cost, vec![1.0, 0.0, 1.0, 2.0, 1.0, 0.0, 1.0]);
-        // East is move 2, west move 6: (0, 3) is reached first from the west root (LIFO ties aside, 2 either way).
-        assert_eq!(out.parent[0], 6);
-        assert_eq!(out.parent[2], 2);
-        assert_eq!((out.parent[1], out.parent[5]), (ROOT, ROOT));
-        assert_eq!(out.counters.closed, 7);
+        // Both queues: sorted (no step bound), and Dial's buckets (every step ≥ 1).
+        for least in [0.0, 1.0] {
+            let (grid, moves, nodes) = row(7);
+            let roots = [(grid.idx((0, 1)), 0.0), (grid.idx((0, 5)), 0.0)];
+            let out = run(grid, (&moves, &EndCell), nodes, (2.0, least), &roots, &Stop::default()).unwrap();
+            assert_eq!(out.cost, vec![1.0, 0.0, 1.0, 2.0, 1.0, 0.0, 1.0]);
+            // East is move 2, west move 6: (0, 3) is reached first from the west root (LIFO ties aside, 2 either way).
+            assert_eq!(out.parent[0], 6);
+            assert_eq!(out.parent[2], 2);
+            assert_eq!((out.parent[1], out.parent[5]), (ROOT, ROOT));
+            assert_eq!(out.counters.closed, 7);
+        }
     }
 
     /// A budget leaves the far cells unsettled; a target stops the flood
     /// once it is settled.
     #[test]
     fn budget_and_targets() {
-        let (grid, moves, nodes) = row(6);
-        let stop = Stop { max_cost: Some(2.5), ..Stop::default() };
-        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &[(grid.idx((0, 0)), 0.0)], &stop).unwrap();
-        let inf = f64::INFINITY;
-        assert_eq!(out.cost, vec![0.0, 1.0, 2.0, inf, inf, inf]);
-        assert_eq!(out.parent[3], ROOT);
-        let (grid, moves, nodes) = row(6);
-        let stop = Stop { targets: vec![grid.idx((0, 3))], ..Stop::default() };
-        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &[(grid.idx((0, 0)), 0.0)], &stop).unwrap();
-        assert_eq!(out.cost, vec![0.0, 1.0, 2.0, 3.0, inf, inf]);
-        assert_eq!(out.counters.closed, 4);
+        // Both queues: sorted (no step bound), and Dial's buckets (every step ≥ 1).
+        for least in [0.0, 1.0] {
+            let (grid, moves, nodes) = row(6);
+            let stop = Stop { max_cost: Some(2.5), ..Stop::default() };
+            let out = run(grid, (&moves, &EndCell), nodes, (2.0, least), &[(grid.idx((0, 0)), 0.0)], &stop)
+                .unwrap();
+            let inf = f64::INFINITY;
+            assert_eq!(out.cost, vec![0.0, 1.0, 2.0, inf, inf, inf]);
+            assert_eq!(out.parent[3], ROOT);
+            let (grid, moves, nodes) = row(6);
+            let stop = Stop { targets: vec![grid.idx((0, 3))], ..Stop::default() };
+            let out = run(grid, (&moves, &EndCell), nodes, (2.0, least), &[(grid.idx((0, 0)), 0.0)], &stop)
+                .unwrap();
+            assert_eq!(out.cost, vec![0.0, 1.0, 2.0, 3.0, inf, inf]);
+            assert_eq!(out.counters.closed, 4);
+        }
     }
 
     /// The in-place packing keeps every cell's value, odd and even counts,
@@ -241,22 +284,29 @@ mod tests {
     /// neither improved nor expanded again.
     #[test]
     fn bounds_prune_and_stay() {
-        let (grid, moves, nodes) = row(6);
-        // (0, 3) is known at cost 1 (cheaper than the 3 from the root at (0, 0)).
-        let stop = Stop { bounds: vec![(grid.idx((0, 3)), 1.0)], ..Stop::default() };
-        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &[(grid.idx((0, 0)), 0.0)], &stop).unwrap();
-        let inf = f64::INFINITY;
-        // The root reaches (0, 1) and (0, 2); (0, 3) keeps its bound, unsettled, so the
-        // flood stops there and (0, 4), (0, 5) stay unreached.
-        assert_eq!(out.cost, vec![0.0, 1.0, 2.0, inf, inf, inf]);
-        assert_eq!(out.counters.closed, 3);
+        // Both queues: sorted (no step bound), and Dial's buckets (every step ≥ 1).
+        for least in [0.0, 1.0] {
+            let (grid, moves, nodes) = row(6);
+            // (0, 3) is known at cost 1 (cheaper than the 3 from the root at (0, 0)).
+            let stop = Stop { bounds: vec![(grid.idx((0, 3)), 1.0)], ..Stop::default() };
+            let out = run(grid, (&moves, &EndCell), nodes, (2.0, least), &[(grid.idx((0, 0)), 0.0)], &stop)
+                .unwrap();
+            let inf = f64::INFINITY;
+            // The root reaches (0, 1) and (0, 2); (0, 3) keeps its bound, unsettled, so the
+            // flood stops there and (0, 4), (0, 5) stay unreached.
+            assert_eq!(out.cost, vec![0.0, 1.0, 2.0, inf, inf, inf]);
+            assert_eq!(out.counters.closed, 3);
+        }
     }
 
     /// No roots: nothing settles.
     #[test]
     fn no_roots() {
-        let (grid, moves, nodes) = row(3);
-        let out = run(grid, (&moves, &EndCell), nodes, 2.0, &[], &Stop::default()).unwrap();
-        assert!(out.cost.iter().all(|c| c.is_infinite()));
+        // Both queues: sorted (no step bound), and Dial's buckets (every step ≥ 1).
+        for least in [0.0, 1.0] {
+            let (grid, moves, nodes) = row(3);
+            let out = run(grid, (&moves, &EndCell), nodes, (2.0, least), &[], &Stop::default()).unwrap();
+            assert!(out.cost.iter().all(|c| c.is_infinite()));
+        }
     }
 }

@@ -16,13 +16,15 @@
 
 use super::bounded;
 use super::flood::{self, Flooded, Stop};
-use super::one_thread::InNodes;
-use super::relax::Wavefront;
+use std::sync::Mutex;
+
+use super::relax::{Labels, Wavefront};
 use super::two_threads::reversed;
-use super::{walk_back, MoveTable, Node, Padded, StepModel};
+use super::{walk_back, MoveTable, Node, Padded, StepModel, ROOT};
 use crate::error::Result;
 use crate::grid::Cell;
 use crate::planners::types::Searched;
+use crate::search::bucket::BucketQueue;
 use crate::search::{Counters, Limiter, Limits};
 
 /// A padded raster with its moves (both directions), step model and nodes,
@@ -34,6 +36,62 @@ pub(in crate::planners) struct Graph<const N: usize, M: StepModel> {
     model: M,
     nodes: Vec<Node<M::X>>,
     max_w: f64,
+    /// The least finite step factor (`inf` when none).
+    min_w: f64,
+    /// Clean scratches of finished queries, for the next ones.
+    pool: Mutex<Vec<Scratch<M::X>>>,
+}
+
+/// What a query of [`Graph::astar`] needs besides the graph: its copy of the
+/// nodes (its labels inside, as `one_thread`: a neighbour's factor and `g`
+/// on one cache line), the parent moves, the memoised heuristic (NaN = not
+/// yet) and the cells it touched.
+struct Scratch<X> {
+    nodes: Vec<Node<X>>,
+    parent: Vec<u8>,
+    memo: Vec<f64>,
+    touched: Vec<u32>,
+}
+
+impl<X: Copy> Scratch<X> {
+    /// Puts every touched cell back as in `base` (labels, parents, memo).
+    fn reset(&mut self, base: &[Node<X>]) {
+        for &j in &self.touched {
+            let j = j as usize;
+            self.nodes[j].g = base[j].g;
+            self.parent[j] = ROOT;
+            self.memo[j] = f64::NAN;
+        }
+        self.touched.clear();
+    }
+}
+
+/// Labels in a scratch's nodes that list each cell when first labelled.
+struct Tracked<'s, X> {
+    nodes: &'s mut [Node<X>],
+    touched: &'s mut Vec<u32>,
+}
+
+impl<X: Copy> Labels<X> for Tracked<'_, X> {
+    #[inline]
+    fn node(&self, j: usize) -> (f64, X) {
+        (self.nodes[j].w, self.nodes[j].x)
+    }
+    #[inline]
+    fn g(&self, j: usize) -> f64 {
+        self.nodes[j].g
+    }
+    #[inline]
+    fn improve(&mut self, j: usize, g: f64) {
+        if self.nodes[j].g == f64::INFINITY {
+            self.touched.push(j as u32);
+        }
+        self.nodes[j].g = g;
+    }
+    #[inline]
+    fn close(&mut self, j: usize, g: f64) {
+        self.nodes[j].g = -g;
+    }
 }
 
 impl<const N: usize, M: StepModel> Graph<N, M> {
@@ -41,7 +99,20 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
     pub fn new(grid: Padded, moves: MoveTable<N>, model: M, (nodes, max_w): (Vec<Node<M::X>>, f64)) -> Self {
         assert!(moves.reach() <= grid.pad, "the border must cover every move");
         let back = reversed(&moves);
-        Self { grid, moves, back, model, nodes, max_w }
+        let min_w = nodes.iter().map(|n| n.w).fold(f64::INFINITY, f64::min);
+        Self { grid, moves, back, model, nodes, max_w, min_w, pool: Mutex::new(Vec::new()) }
+    }
+
+    /// A lower bound of every step's cost (0 when a step may be free): the
+    /// bucket width of the floods.
+    fn least_step(&self) -> f64 {
+        let shortest = self.moves.dist.iter().copied().fold(f64::INFINITY, f64::min);
+        let least = self.model.least_step(self.min_w, shortest);
+        if least.is_finite() {
+            least
+        } else {
+            0.0
+        }
     }
 
     /// The queue window of a search whose priorities change by at most `1 +
@@ -55,6 +126,8 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
     pub fn block(&mut self, o: usize) {
         let p = self.grid.pad_index(o);
         self.nodes[p].w = f64::INFINITY;
+        // The scratches hold copies of the factors: made again on next use.
+        self.pool.get_mut().unwrap_or_else(std::sync::PoisonError::into_inner).clear();
     }
 
     /// The exact cost from `root` to every cell (`backward`: from every cell
@@ -83,7 +156,7 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
         stop: &Stop,
     ) -> Result<Flooded> {
         let moves = if backward { &self.back } else { &self.moves };
-        flood::run(self.grid, (moves, &self.model), nodes, self.span(0.0), roots, stop)
+        flood::run(self.grid, (moves, &self.model), nodes, (self.span(0.0), self.least_step()), roots, stop)
     }
 
     /// [`Graph::flood_from`] on the graph's own nodes, consuming it (a
@@ -102,10 +175,16 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
     }
 
     /// A* from `start` to `goal` with priority `g + h(padded index)` (`h`
-    /// admissible, 0 at the goal), the labels of its own; the limits as the
-    /// one-thread search. With `eps`, the bounded search of `bounded` (stops
-    /// once the goal's label is within `1 + eps` of the least open `f`) and
-    /// its proven lower bound.
+    /// admissible, 0 at the goal; evaluated once a cell, memoised), the
+    /// labels of its own; the limits as the one-thread search. With `eps`,
+    /// the bounded search of `bounded` (stops once the goal's label is
+    /// within `1 + eps` of the least open `f`) and its proven lower bound.
+    ///
+    /// The labels live in a [`Scratch`] taken from the graph's pool (made
+    /// on first use: a copy of the nodes, 1 parent byte and 8 memo bytes a
+    /// padded cell) and reset cell by cell from the list of cells the search
+    /// touched before it goes back, so a query costs what it searches, not a
+    /// copy of the whole raster.
     ///
     /// # Errors
     /// [`crate::OffroadError::Timeout`] when a limit is hit first.
@@ -116,37 +195,87 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
         (limits, eps): (Limits, Option<f64>),
         record_closed: bool,
     ) -> Result<(Searched, Option<f64>)> {
+        let mut scratch = self.take_scratch();
+        let out = self.astar_on(&mut scratch, (start, goal), h, (limits, eps), record_closed);
+        scratch.reset(&self.nodes);
+        self.pool.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(scratch);
+        out
+    }
+
+    /// A scratch from the pool, or a new one.
+    fn take_scratch(&self) -> Scratch<M::X> {
+        let kept = self.pool.lock().unwrap_or_else(std::sync::PoisonError::into_inner).pop();
+        kept.unwrap_or_else(|| Scratch {
+            nodes: self.nodes.clone(),
+            parent: vec![ROOT; self.nodes.len()],
+            memo: vec![f64::NAN; self.nodes.len()],
+            touched: Vec::new(),
+        })
+    }
+
+    /// [`Graph::astar`] on a clean `scratch` (left dirty: see [`Scratch::reset`]).
+    fn astar_on(
+        &self,
+        scratch: &mut Scratch<M::X>,
+        (start, goal): (Cell, Cell),
+        h: impl Fn(usize) -> f64,
+        (limits, eps): (Limits, Option<f64>),
+        record_closed: bool,
+    ) -> Result<(Searched, Option<f64>)> {
         let grid = self.grid;
         let (s, t) = (grid.idx(start), grid.idx(goal));
-        let key = |g: f64, c: Cell| g + h(grid.idx(c));
-        let labels = InNodes { nodes: self.nodes.clone() };
-        let mut front = Wavefront::new(grid, (&self.moves, &self.model), labels, key, self.span(1.0), s);
-        let (found, bound) = if let Some(eps) = eps {
-            let stop = bounded::run(&mut front, t, eps, limits)?;
-            (stop.found, Some(stop.lower_bound))
+        let memo = std::cell::Cell::from_mut(scratch.memo.as_mut_slice()).as_slice_of_cells();
+        let key = |g: f64, c: Cell| {
+            let p = grid.idx(c);
+            let known = memo[p].get();
+            g + if known.is_nan() {
+                let v = h(p);
+                memo[p].set(v);
+                v
+            } else {
+                known
+            }
+        };
+        let labels = Tracked { nodes: &mut scratch.nodes, touched: &mut scratch.touched };
+        let parent = std::mem::take(&mut scratch.parent);
+        let mut front = Wavefront::with_parents(
+            grid,
+            (&self.moves, &self.model),
+            labels,
+            key,
+            BucketQueue::new(self.span(1.0)),
+            parent,
+        );
+        front.seed(s, 0.0);
+        let run = if let Some(eps) = eps {
+            bounded::run(&mut front, t, eps, limits).map(|stop| (stop.found, Some(stop.lower_bound)))
         } else {
             let limiter = Limiter::new(limits);
             let mut next_check = 0;
-            let found = loop {
+            loop {
                 let closed = front.counters.closed;
                 if closed >= next_check {
-                    limiter.check(closed)?;
+                    if let Err(e) = limiter.check(closed) {
+                        break Err(e);
+                    }
                     next_check = limiter.next_check(closed);
                 }
-                let Some((i, gi)) = front.pop() else { break false };
+                let Some((i, gi)) = front.pop() else { break Ok((false, None)) };
                 front.close(i, gi);
                 if i == t {
-                    break true;
+                    break Ok((true, None));
                 }
                 front.expand(i, gi);
-            };
-            (found, None)
+            }
         };
-        let g = |p: usize| front.labels.nodes[p].g;
-        let path = found.then(|| walk_back(&front.parent, &self.moves, t));
+        let counters = front.counters;
+        scratch.parent = std::mem::take(&mut front.parent);
+        let (found, bound) = run?;
+        let g = |p: usize| scratch.nodes[p].g;
+        let path = found.then(|| walk_back(&scratch.parent, &self.moves, t));
         let searched = Searched {
             path: path.map(|p| p.into_iter().map(|q| grid.unpad_index(q)).collect()),
-            forward: front.counters,
+            forward: counters,
             backward: Counters::default(),
             meeting: None,
             closed: Searched::mask(grid.shape, record_closed, |o| {
@@ -213,5 +342,50 @@ mod tests {
         let g = column();
         let (out, bound) = g.astar(((2, 0), (0, 0)), |_| 0.0, (Limits::default(), Some(0.0)), false).unwrap();
         assert_eq!((out.cost, bound), (4.0, Some(4.0)));
+    }
+
+    /// A 6×7 grid of varied factors (one blocked cell), deterministic.
+    fn field() -> Graph<8, North> {
+        let shape = GridShape::new(6, 7);
+        let grid = Padded::new(shape, 1).unwrap();
+        let moves = MoveTable::<8>::new(&EIGHT, grid.width, UNIT, false);
+        let nodes = grid.nodes((), |i| (if i == 17 { f64::INFINITY } else { 1.0 + (i * 7 % 5) as f64 }, ()));
+        Graph::new(grid, moves, North, nodes)
+    }
+
+    /// The pooled scratch is reset after every query (a finished one, a
+    /// timed-out one, a bounded one): each answer equals that of a fresh
+    /// graph, whatever ran before it; a block drops the pool.
+    #[test]
+    fn queries_reuse_a_clean_scratch() {
+        let shared = field();
+        let cells: Vec<Cell> =
+            (0..6).flat_map(|r| (0..7).map(move |c| (r, c))).filter(|&c| c != (2, 3)).collect();
+        let none = (Limits::default(), None);
+        let tight = Limits { max_expansions: Some(3), max_time_ms: None };
+        for (n, &a) in cells.iter().enumerate() {
+            let b = cells[(n * 11 + 5) % cells.len()];
+            if a == b {
+                continue;
+            }
+            let _ = shared.astar((a, b), |_| 0.0, (tight, None), false); // may time out, or not
+            let _ = shared.astar((b, a), |_| 0.0, (Limits::default(), Some(0.5)), true).unwrap();
+            let got = shared.astar((a, b), |_| 0.0, none, true).unwrap().0;
+            let fresh = field().astar((a, b), |_| 0.0, none, true).unwrap().0;
+            assert_eq!(
+                (got.cost.to_bits(), &got.path, got.forward),
+                (fresh.cost.to_bits(), &fresh.path, fresh.forward)
+            );
+            assert_eq!(got.closed, fresh.closed);
+        }
+        assert_eq!(shared.pool.lock().unwrap().len(), 1, "one query at a time: one scratch");
+        let mut shared = shared;
+        shared.block(10);
+        assert!(shared.pool.get_mut().unwrap().is_empty());
+        let (a, b) = ((0, 0), (5, 6));
+        let got = shared.astar((a, b), |_| 0.0, none, false).unwrap().0;
+        let mut fresh = field();
+        fresh.block(10);
+        assert_eq!(got.cost, fresh.astar((a, b), |_| 0.0, none, false).unwrap().0.cost);
     }
 }

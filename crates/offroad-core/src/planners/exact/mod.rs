@@ -113,6 +113,14 @@ pub(super) trait StepModel {
     type X: Copy;
     /// Cost of the move; `inf` when its end cell is blocked (`w = inf`).
     fn step(&self, link: &Link, at: impl Fn(u8) -> (f64, Self::X)) -> f64;
+    /// A lower bound of every step's cost when every passable cell's factor
+    /// is at least `least_factor` and every move at least `shortest_m` long
+    /// (the floods' bucket width, `flood`). The default: the D4 models charge
+    /// each metre of a move at one of its cells' factors (the charged
+    /// lengths sum to the move's length) and only add to it (climb, roll).
+    fn least_step(&self, least_factor: f64, shortest_m: f64) -> f64 {
+        least_factor * shortest_m
+    }
 }
 
 /// A move set of `N` moves compiled for a padded raster (fixed-size arrays,

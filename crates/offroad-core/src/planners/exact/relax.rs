@@ -14,7 +14,49 @@
 use super::{MoveTable, Padded, StepModel, ROOT, SELF};
 use crate::grid::Cell;
 use crate::search::bucket::BucketQueue;
+use crate::search::dial::DialQueue;
 use crate::search::Counters;
+
+/// The open list of a [`Wavefront`]: the exactly ordered bucket queue (the
+/// searches) or Dial's memory-ordered buckets (the floods, `flood`).
+pub(super) trait Queue {
+    /// Queues `node` with priority `key`.
+    fn push(&mut self, key: f64, node: u32);
+    /// The next node, `None` when empty.
+    fn pop(&mut self) -> Option<u32>;
+    /// The node `pop` returns next, when known cheaply (a prefetch hint).
+    fn peek_current(&self) -> Option<u32>;
+}
+
+impl Queue for BucketQueue {
+    #[inline]
+    fn push(&mut self, key: f64, node: u32) {
+        BucketQueue::push(self, key, node);
+    }
+    #[inline]
+    fn pop(&mut self) -> Option<u32> {
+        BucketQueue::pop(self)
+    }
+    #[inline]
+    fn peek_current(&self) -> Option<u32> {
+        BucketQueue::peek_current(self)
+    }
+}
+
+impl Queue for DialQueue {
+    #[inline]
+    fn push(&mut self, key: f64, node: u32) {
+        DialQueue::push(self, key, node);
+    }
+    #[inline]
+    fn pop(&mut self) -> Option<u32> {
+        DialQueue::pop(self)
+    }
+    #[inline]
+    fn peek_current(&self) -> Option<u32> {
+        DialQueue::peek_current(self)
+    }
+}
 
 /// Where one search keeps its cost-to-come labels (sign bit set = closed)
 /// and reads the cells' step factors and extra data.
@@ -30,7 +72,7 @@ pub(super) trait Labels<X> {
 }
 
 /// One search from one root: its labels, parent moves, queue and counters.
-pub(super) struct Wavefront<'p, const N: usize, M, L, K> {
+pub(super) struct Wavefront<'p, const N: usize, M, L, K, Q = BucketQueue> {
     /// The padded layout.
     pub grid: Padded,
     /// The moves this search relaxes (the reversed ones for a backward search).
@@ -42,7 +84,7 @@ pub(super) struct Wavefront<'p, const N: usize, M, L, K> {
     /// Parent move index of each padded cell ([`ROOT`] for the root and the unreached).
     pub parent: Vec<u8>,
     /// Open cells by priority.
-    pub heap: BucketQueue,
+    pub heap: Q,
     /// Closed cells, pushes, re-openings.
     pub counters: Counters,
     /// `key(g, cell)`: the priority of a cell reached with cost `g`.
@@ -78,16 +120,40 @@ where
         key: K,
         span: f64,
     ) -> Self {
-        Self {
-            grid,
-            moves,
-            model,
-            labels,
-            parent: vec![ROOT; grid.len()],
-            heap: BucketQueue::new(span),
-            counters: Counters::default(),
-            key,
-        }
+        Wavefront::with_queue(grid, (moves, model), labels, key, BucketQueue::new(span))
+    }
+}
+
+impl<'p, const N: usize, M, L, K, Q> Wavefront<'p, N, M, L, K, Q>
+where
+    M: StepModel,
+    L: Labels<M::X>,
+    K: Fn(f64, Cell) -> f64,
+    Q: Queue,
+{
+    /// A search with no root yet on the open list `heap`.
+    pub fn with_queue(
+        grid: Padded,
+        (moves, model): (&'p MoveTable<N>, &'p M),
+        labels: L,
+        key: K,
+        heap: Q,
+    ) -> Self {
+        Self::with_parents(grid, (moves, model), labels, key, heap, vec![ROOT; grid.len()])
+    }
+
+    /// [`Wavefront::with_queue`] on a parent array of the caller's (every
+    /// entry [`ROOT`], one per padded cell).
+    pub fn with_parents(
+        grid: Padded,
+        (moves, model): (&'p MoveTable<N>, &'p M),
+        labels: L,
+        key: K,
+        heap: Q,
+        parent: Vec<u8>,
+    ) -> Self {
+        debug_assert_eq!(parent.len(), grid.len(), "one parent a padded cell");
+        Self { grid, moves, model, labels, parent, heap, counters: Counters::default(), key }
     }
 
     /// Adds a root with cost-to-come `g ≥ 0` (a flood from several sources,
