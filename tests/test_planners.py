@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import os
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -195,11 +196,20 @@ def test_parallel_exact_search_finds_the_same_optimum():
     cost = rng.uniform(1.0, 10.0, (600, 600))
     cost[rng.random(cost.shape) < 0.1] = np.inf
     cost[0, 0] = cost[-1, -1] = 1.0
-    one = offroad.plan_on_costmap(cost, (0, 0), (599, 599), record_closed=False)
-    two = offroad.plan_on_costmap(cost, (0, 0), (599, 599), record_closed=False, parallel=True)
+    one = offroad.plan_on_costmap(cost, (0, 0), (599, 599), record_closed=False, parallel=False)
+    two = offroad.plan_on_costmap(cost, (0, 0), (599, 599), record_closed=False)
     assert two.cost_j == pytest.approx(one.cost_j, rel=1e-12)
     assert tuple(two.cells[0]) == (0, 0) and tuple(two.cells[-1]) == (599, 599)
-    assert two.backward_nodes > 0 and one.backward_nodes == 0
-    again = offroad.plan_on_costmap(cost, (0, 0), (599, 599), record_closed=False)
-    np.testing.assert_array_equal(again.cells, one.cells)  # the default is deterministic
-    assert again.search_nodes == one.search_nodes
+    assert one.backward_nodes == 0
+    assert two.backward_nodes > 0 or os.cpu_count() == 1  # the default: both ends on two threads
+    for parallel in (False, True):  # both are deterministic: the same answer every run
+        first = one if not parallel else two
+        again = offroad.plan_on_costmap(
+            cost, (0, 0), (599, 599), record_closed=False, parallel=parallel
+        )
+        np.testing.assert_array_equal(again.cells, first.cells)
+        assert (again.search_nodes, again.backward_nodes) == (
+            first.search_nodes,
+            first.backward_nodes,
+        )
+        assert again.cost_j == first.cost_j

@@ -60,10 +60,11 @@ class PlanOptions:
     `risk_weight · Σ P·d` to the objective J; `max_expansions` and `max_time_ms`
     bound the search (hitting one raises `PlannerTimeoutError`).
     `optimal_neighbourhood` is 24 (every move any planner can make, so no planner
-    beats it on J) or 8. `parallel=True` lets `optimal` and `plan_on_costmap`
-    search from both ends on two threads on rasters of at least 2^18 cells
-    (about 1.6-2x faster on 2 cores): the same exact cost, but node counts and, on
-    exact ties, the path may vary from run to run, so it is off by default.
+    beats it on J) or 8. `parallel` (on by default) lets `optimal`, `bounded` and
+    `plan_on_costmap` search from both ends on two threads on rasters of at least
+    2^18 cells (1.6-2.6x faster on 2 cores), in lockstep phases, so the results
+    are the same every run; `parallel=False` gives the one-thread search (other
+    node counts and, on exact ties, possibly another optimal path).
     `inflate_by_vehicle=True` makes every planner treat as impassable each cell
     whose centre lies closer than the vehicle's footprint clearance
     (`Vehicle.required_clearance_m`) to an impassable cell's edge
@@ -88,7 +89,7 @@ class PlanOptions:
     max_time_ms: float | None = None
     record_closed: bool = True
     optimal_neighbourhood: int = 24
-    parallel: bool = False
+    parallel: bool = True
     inflate_by_vehicle: bool = False
     suboptimality: float = 0.05
 
@@ -364,7 +365,7 @@ def plan_on_costmap(
     max_expansions: int | None = None,
     max_time_ms: float | None = None,
     record_closed: bool = True,
-    parallel: bool = False,
+    parallel: bool = True,
 ) -> PlanResult:
     """Exact least-cost path on your own cost raster (cost per metre of each cell).
 
@@ -375,8 +376,8 @@ def plan_on_costmap(
     needs both orthogonal cells open. `cost_j` is the path's total cost,
     `length_m` its length in metres; `xy` is the cell centres in metres from the
     raster's top-left corner, y up: `((col + 0.5)·dx, -(row + 0.5)·dy)`.
-    `parallel=True` searches large rasters from both ends on two threads (see
-    `PlanOptions`).
+    `parallel` (on by default) searches large rasters from both ends on two
+    threads (see `PlanOptions`).
 
     >>> r = plan_on_costmap(np.ones((5, 5)), (0, 0), (4, 4), cell_size_m=2.0)
     >>> round(r.length_m, 4), round(r.cost_j, 4)

@@ -291,9 +291,10 @@ pub(super) fn optimal(
     mins: (f64, f64),
 ) -> Result<(Searched, f64)> {
     let eps = (opts.planner == PlannerKind::Bounded).then_some(opts.suboptimality);
-    // The two-thread search (only for `optimal` with `parallel`) needs a
+    // The two-thread searches (with `parallel` on a large raster) need a
     // symmetric bound; the one-thread searches take the directed one.
-    let bound = Bound::new(view, ends, opts, mins, eps.is_some() || !opts.parallel);
+    let two = exact::bounded_on_two_threads(view.shape, &opts.limits(), opts.parallel);
+    let bound = Bound::new(view, ends, opts, mins, !two);
     match opts.optimal_neighbourhood {
         OptimalNeighbourhood::TwentyFour => optimal_n::<24>(view, heading, ends, opts, (&bound, eps)),
         OptimalNeighbourhood::Eight => optimal_n::<8>(view, heading, ends, opts, (&bound, eps)),
@@ -321,7 +322,7 @@ where
         }
         Some(eps) => {
             let goal = problem.goal;
-            exact::bounded::search(problem, build(), eps, |c| (problem.heuristic)(c, goal))
+            exact::search_bounded(problem, build, eps, |c| (problem.heuristic)(c, goal))
         }
     }
 }

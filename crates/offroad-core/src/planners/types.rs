@@ -155,11 +155,12 @@ pub struct PlanOptions {
     pub record_closed: bool,
     /// Move set of `optimal` (default: all 24 moves of the 5×5 ring).
     pub optimal_neighbourhood: OptimalNeighbourhood,
-    /// `optimal` and [`super::plan_on_costmap`] on rasters of at least 2^18
-    /// cells: search from both ends on two threads (about 1.6–2× faster on 2
-    /// cores). The cost is the same exact optimum, but the closed-cell counts
-    /// and, on exact ties, the path may differ from run to run; off by
-    /// default, so identical inputs give bit-identical results.
+    /// `optimal`, `bounded` and [`super::plan_on_costmap`] on rasters of at
+    /// least 2^18 cells: search from both ends on two threads (in lockstep
+    /// phases, so the results are the same every run; 1.6–2.6× faster on 2
+    /// cores). On by default; off gives the one-thread search (whose node
+    /// counts and, on exact ties, path differ from the two-thread one's; a
+    /// machine with one hardware thread always runs it).
     pub parallel: bool,
     /// Treat as impassable, for every planner, each cell whose centre lies
     /// closer than the vehicle's footprint clearance (`width_m/2 +
@@ -190,7 +191,7 @@ impl Default for PlanOptions {
             max_time_ms: None,
             record_closed: true,
             optimal_neighbourhood: OptimalNeighbourhood::TwentyFour,
-            parallel: false,
+            parallel: true,
             inflate_by_vehicle: false,
             suboptimality: 0.05,
         }

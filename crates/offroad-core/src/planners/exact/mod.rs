@@ -350,11 +350,44 @@ where
 {
     assert!(problem.moves.reach() <= problem.grid.pad, "the border must cover every move");
     if worth_it(problem.grid.shape, &problem.limits, problem.parallel) {
-        two_threads::astar(problem, build)
+        two_threads::astar(problem, build, None).map(|(searched, _)| searched)
     } else {
         let (nodes, max_w) = build();
         one_thread::astar(problem, nodes, max_w)
     }
+}
+
+/// `bounded` on `problem` with suboptimality `eps`: the two-thread search
+/// with its bounded stopping rule when [`worth_it`] (the heuristic must then
+/// be symmetric, as for the exact one), else the one-thread bounded A* with
+/// `h(cell)` toward the goal. The search and its proven lower bound.
+///
+/// # Errors
+/// [`OffroadError::Timeout`] when a limit is hit first.
+pub(super) fn search_bounded<const N: usize, M, H, S>(
+    problem: &Problem<N, M, H, S>,
+    build: impl FnOnce() -> (Vec<Node<M::X>>, f64),
+    eps: f64,
+    h: impl Fn(Cell) -> f64,
+) -> Result<(Searched, f64)>
+where
+    M: StepModel + Sync,
+    M::X: Send + Sync,
+    H: Fn(Cell, Cell) -> f64 + Sync,
+    S: Fn(f64) -> f64 + Sync,
+{
+    assert!(problem.moves.reach() <= problem.grid.pad, "the border must cover every move");
+    if worth_it(problem.grid.shape, &problem.limits, problem.parallel) {
+        two_threads::astar(problem, build, Some(eps))
+    } else {
+        bounded::search(problem, build(), eps, h)
+    }
+}
+
+/// True when `bounded` with these options searches on two threads (the
+/// caller then gives it a symmetric heuristic).
+pub(super) fn bounded_on_two_threads(shape: GridShape, limits: &Limits, parallel: bool) -> bool {
+    worth_it(shape, limits, parallel)
 }
 
 /// The padded cells from the root of a search to `end`, root first, walked

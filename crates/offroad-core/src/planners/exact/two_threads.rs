@@ -11,29 +11,36 @@
 //! `−p` (backward), consistent when `h_f`, `h_b` are, shifted by `D/2` (`D` =
 //! `h_f(start)` ≥ `|h_f − h_b|` by the triangle inequality) so that keys stay
 //! non-negative. `μ` is the least `g_f(v) + g_b(v)` over cells labelled by
-//! both sides; a side stops when its top key plus the other's (published)
-//! top key reaches `μ + D` (with a relative margin for rounding, so it stops
-//! a little later, never earlier). Every label is stored and the other side's
-//! label read with `SeqCst` (Dekker's pattern): of two final labels of a cell,
-//! the later writer sees the earlier, so their sum enters `μ`.
+//! both sides. Every path not yet found has a cell open on each side, so
+//! `J* ≥ min(μ, top_f + top_b − D)` (the least open keys): the search stops
+//! when `top_f + top_b ≥ μ + D` (with a relative margin for rounding: a
+//! little later, never earlier), and, bounded with suboptimality `ε`, as soon
+//! as `μ ≤ (1 + ε)·(top_f + top_b − D)`, proving that lower bound.
+//!
+//! **Deterministic phases.** The sides run in lockstep phases of the same
+//! number of pops ([`STOP_TEST_EVERY`]); during a phase each side writes only
+//! its own half of the `g` pairs and lists the cells it labelled. At a
+//! barrier both stop; each then meets its listed cells with the other's
+//! (frozen) labels, publishes its best meeting and the key of the cell it
+//! pops next, and after a second barrier both apply the stopping rule to the
+//! same numbers. A cell labelled by both sides is met in the phase of its
+//! later label (and again whenever either label improves), so `μ` at each
+//! test is the least sum over the current labels. Nothing depends on thread
+//! timing: the counters, the meeting cell, the path and its cost are the
+//! same every run.
 //!
 //! The reported cost is the path's cost re-accumulated from the start with
 //! the engine's expressions (the unidirectional `g` of the goal, to the bit,
-//! whenever both return the same path). With ties between optimal paths the
-//! meeting cell, hence the path, may differ from run to run (thread timing);
-//! the cost is optimal either way (equal to the unidirectional one to
-//! rounding, `tests/bidir.rs`). Each side's own expansion order does not
-//! depend on the other thread, only where both stop: with a unique optimum
-//! the path and its cost are the same every run; the closed-cell counters
-//! vary slightly. The D14 paper scenarios (≤ 200², below the size that may
-//! use two threads) stay on the one-thread engine, so D15's exact node
-//! counts are unchanged.
+//! whenever both return the same path; equal to the unidirectional cost to
+//! rounding either way, `tests/bidir.rs`). The D14 paper scenarios (≤ 200²,
+//! below the size that may use two threads) stay on the one-thread engine,
+//! so D15's exact node counts are unchanged.
 
 use std::sync::atomic::{
     AtomicBool, AtomicU64,
-    Ordering::{Acquire, Relaxed, Release, SeqCst},
+    Ordering::{Acquire, Relaxed, Release},
 };
-use std::sync::OnceLock;
+use std::sync::{Barrier, OnceLock};
 
 use super::relax::{Labels, Wavefront};
 use super::{walk_back, Link, MoveTable, Node, Padded, Problem, StepModel, SELF};
@@ -46,35 +53,41 @@ use crate::search::Counters;
 /// Relative margin of the stopping rule over `μ + D` (rounding of the keys).
 const MARGIN: f64 = 1e-9;
 
-/// Pops between two publications of a side's top key and stop tests: the
-/// shared cache lines are touched rarely (a later stop, never an earlier one).
-pub(in crate::planners) const STOP_TEST_EVERY: u32 = 256;
+/// Pops of each side per phase (see the module notes): the barriers are met
+/// rarely, and a search stops at most one phase after its rule holds.
+pub(in crate::planners) const STOP_TEST_EVERY: u32 = 2048;
 
 /// An atomic on its own cache line pair (no false sharing between sides).
 #[repr(align(128))]
 struct Line(AtomicU64);
 
+/// What a side publishes at the end of a phase (two slots, by the phase's
+/// parity: a side may write the next phase's before the other has read this one's).
+struct Published {
+    /// Bits of the key of the cell the side pops next (`inf`: it ran dry).
+    top: [Line; 2],
+    /// Bits of `g_f + g_b` of its best meeting, and the cell.
+    best: [Line; 2],
+    cell: [Line; 2],
+}
+
 /// The state both threads share.
 struct Shared {
-    /// Bits of `μ` (non-negative floats order as their bits).
-    mu: Line,
-    /// Bits of each side's last published popped key.
-    top: [Line; 2],
-    /// Set by the side that decides to stop (or runs dry).
-    stop: AtomicBool,
-    /// Set by the side that saw the work cancelled ([`crate::search::cancel`]).
+    sides: [Published; 2],
+    /// Both sides wait here twice a phase.
+    barrier: Barrier,
+    /// Set by a side that saw the work cancelled ([`crate::search::cancel`]).
     cancelled: AtomicBool,
 }
 
-/// One side's labels: its half of the shared `g` pairs, the read-only nodes,
-/// and its best meeting `(g_f + g_b, cell)`, published into `μ`.
+/// One side's labels: its half of the shared `g` pairs, the read-only
+/// nodes, and the cells it labelled in the current phase.
 struct Pairs<'s, X> {
     nodes: &'s [Node<X>],
     g: &'s [[AtomicU64; 2]],
     /// 0 forward, 1 backward: this side's half of a pair.
     dir: usize,
-    mu: &'s AtomicU64,
-    best: (f64, usize),
+    fresh: Vec<u32>,
 }
 
 impl<X: Copy> Labels<X> for Pairs<'_, X> {
@@ -86,18 +99,10 @@ impl<X: Copy> Labels<X> for Pairs<'_, X> {
     fn g(&self, j: usize) -> f64 {
         f64::from_bits(self.g[j][self.dir].load(Relaxed))
     }
-    /// Stores the label, then meets the other side's label of the cell.
     #[inline]
     fn improve(&mut self, j: usize, g: f64) {
-        self.g[j][self.dir].store(g.to_bits(), SeqCst);
-        let other = f64::from_bits(self.g[j][1 - self.dir].load(SeqCst)).abs();
-        if other < f64::INFINITY {
-            let cand = g + other;
-            if cand.total_cmp(&self.best.0).then(j.cmp(&self.best.1)).is_lt() {
-                self.best = (cand, j);
-                self.mu.fetch_min(cand.to_bits(), SeqCst);
-            }
-        }
+        self.g[j][self.dir].store(g.to_bits(), Relaxed);
+        self.fresh.push(j as u32);
     }
     #[inline]
     fn close(&mut self, j: usize, g: f64) {
@@ -109,8 +114,10 @@ impl<X: Copy> Labels<X> for Pairs<'_, X> {
 struct Side {
     parent: Vec<u8>,
     counters: Counters,
-    /// Its best meeting: `(g_f + g_b, cell)`.
+    /// The best meeting of both sides: `(g_f + g_b, cell)`.
     best: (f64, usize),
+    /// The proven lower bound on the optimum when it stopped.
+    lower_bound: f64,
 }
 
 /// The moves of the backward search: move `k` goes from `v` to its
@@ -146,8 +153,8 @@ pub(super) fn reversed<const N: usize>(moves: &MoveTable<N>) -> MoveTable<N> {
     MoveTable { steps, offset: std::array::from_fn(|k| -moves.offset[k]), dist: moves.dist, need, link }
 }
 
-/// Everything one side reads: the problem, its moves, the shared state and
-/// the potentials' shift `D`.
+/// Everything one side reads: the problem, its moves, the shared state,
+/// the potentials' shift `D` and the suboptimality of a bounded search.
 struct Context<'s, const N: usize, M: StepModel, H, S> {
     problem: &'s Problem<N, M, H, S>,
     moves: [&'s MoveTable<N>; 2],
@@ -156,9 +163,19 @@ struct Context<'s, const N: usize, M: StepModel, H, S> {
     nodes: &'s [Node<M::X>],
     max_w: f64,
     g: &'s [[AtomicU64; 2]],
+    eps: Option<f64>,
 }
 
-/// One side's search until the stopping rule (or an empty queue) ends it.
+/// The better of two meetings (the lesser sum, then the lesser cell).
+fn better(a: (f64, usize), b: (f64, usize)) -> (f64, usize) {
+    if b.0.total_cmp(&a.0).then(b.1.cmp(&a.1)).is_lt() {
+        b
+    } else {
+        a
+    }
+}
+
+/// One side's search in phases until the stopping rule ends both.
 fn run_side<const FORWARD: bool, const N: usize, M, H, S>(cx: &Context<'_, N, M, H, S>) -> Side
 where
     M: StepModel,
@@ -171,56 +188,78 @@ where
     let potential = |c: Cell| 0.5 * ((p.heuristic)(c, goal) - (p.heuristic)(c, start) + d0);
     let key = |g: f64, c: Cell| if FORWARD { g + potential(c) } else { g + (d0 - potential(c)) };
     let root = p.grid.idx(if FORWARD { start } else { goal });
-    let labels =
-        Pairs { nodes: cx.nodes, g: cx.g, dir, mu: &cx.shared.mu.0, best: (f64::INFINITY, usize::MAX) };
+    let labels = Pairs { nodes: cx.nodes, g: cx.g, dir, fresh: Vec::new() };
     let span = (p.span)(cx.max_w);
     let mut front = Wavefront::new(p.grid, (cx.moves[dir], &p.model), labels, key, span, root);
     let shared = cx.shared;
-    let mut countdown = 0u32;
-    loop {
-        let Some((i, gi)) = front.pop() else {
-            shared.stop.store(true, Relaxed);
-            break;
-        };
-        if countdown == 0 {
-            countdown = p.stop_test_every;
-            if shared.stop.load(Relaxed) {
-                break;
-            }
-            if cancelled() {
-                shared.cancelled.store(true, Relaxed);
-                shared.stop.store(true, Relaxed);
-                break;
-            }
-            let ki = key(gi, p.grid.cell(i));
-            shared.top[dir].0.store(ki.to_bits(), Release);
-            // The other's top first (Acquire), then μ: every meeting the
-            // other side found before publishing its top is in μ.
-            let other_top = f64::from_bits(shared.top[1 - dir].0.load(Acquire));
-            let mu = f64::from_bits(shared.mu.0.load(Acquire)).min(front.labels.best.0);
-            if ki + other_top >= (mu + d0) * (1.0 + MARGIN) {
-                shared.stop.store(true, Relaxed);
-                break;
+    let factor = cx.eps.map(|eps| (1.0 + eps) * (1.0 - MARGIN));
+    let mut best = (f64::INFINITY, usize::MAX);
+    // The cell popped but not yet expanded (the next phase's first).
+    let mut next = front.pop();
+    for phase in 0usize.. {
+        for _ in 0..p.stop_test_every {
+            let Some((i, gi)) = next else { break };
+            front.close(i, gi);
+            front.expand(i, gi);
+            next = front.pop();
+        }
+        if cancelled() {
+            shared.cancelled.store(true, Relaxed);
+        }
+        shared.barrier.wait();
+        // Both sides stopped: meet what this one labelled with the other's labels.
+        for &j in &front.labels.fresh {
+            let j = j as usize;
+            let mine = f64::from_bits(cx.g[j][dir].load(Relaxed)).abs();
+            let other = f64::from_bits(cx.g[j][1 - dir].load(Relaxed)).abs();
+            if other < f64::INFINITY {
+                best = better(best, (mine + other, j));
             }
         }
-        countdown -= 1;
-        front.close(i, gi);
-        front.expand(i, gi);
+        front.labels.fresh.clear();
+        let top = next.map_or(f64::INFINITY, |(i, gi)| (front.key)(gi, p.grid.cell(i)));
+        let (me, slot) = (&shared.sides[dir], phase % 2);
+        me.top[slot].0.store(top.to_bits(), Release);
+        me.best[slot].0.store(best.0.to_bits(), Release);
+        me.cell[slot].0.store(best.1 as u64, Release);
+        shared.barrier.wait();
+        let them = &shared.sides[1 - dir];
+        let other_top = f64::from_bits(them.top[slot].0.load(Acquire));
+        #[allow(clippy::cast_possible_truncation)] // a padded index, stored from a usize
+        let theirs =
+            (f64::from_bits(them.best[slot].0.load(Acquire)), them.cell[slot].0.load(Acquire) as usize);
+        best = better(best, theirs);
+        let mu = best.0;
+        let (tops, dry) = (top + other_top, top == f64::INFINITY || other_top == f64::INFINITY);
+        let exact = dry || shared.cancelled.load(Relaxed) || tops >= (mu + d0) * (1.0 + MARGIN);
+        let done = if exact {
+            Some(mu)
+        } else if factor.is_some_and(|f| mu <= f * (tops - d0)) {
+            Some((tops - d0).min(mu))
+        } else {
+            None
+        };
+        if let Some(lower_bound) = done {
+            return Side { parent: front.parent, counters: front.counters, best, lower_bound };
+        }
     }
-    Side { parent: front.parent, counters: front.counters, best: front.labels.best }
+    unreachable!("the phases end by returning")
 }
 
-/// Exact A* from `start` to `goal` on two threads: the calling thread builds
-/// the nodes while the other writes both halves of every `g` pair (first
-/// touch of 2×8 bytes a cell), then each runs one side. Returns a `None`
-/// path when the goal is unreachable.
+/// Exact A* from `start` to `goal` on two threads (bounded with
+/// suboptimality `eps` when given): the calling thread builds the nodes
+/// while the other writes both halves of every `g` pair (first touch of 2×8
+/// bytes a cell), then each runs one side. Returns the search (a `None` path
+/// when the goal is unreachable) and its proven lower bound on the optimum
+/// (the cost itself when exact).
 ///
 /// # Errors
 /// [`crate::OffroadError::Cancelled`] when the work is cancelled while it runs.
 pub(super) fn astar<const N: usize, M, H, S>(
     problem: &Problem<N, M, H, S>,
     build: impl FnOnce() -> (Vec<Node<M::X>>, f64),
-) -> Result<Searched>
+    eps: Option<f64>,
+) -> Result<(Searched, f64)>
 where
     M: StepModel + Sync,
     M::X: Send + Sync,
@@ -232,10 +271,14 @@ where
     let back = reversed(moves);
     let (start, goal) = (problem.start, problem.goal);
     let d0 = (problem.heuristic)(start, goal).max((problem.heuristic)(goal, start));
-    let shared = Shared {
-        mu: Line(AtomicU64::new(f64::INFINITY.to_bits())),
+    let published = || Published {
         top: [Line(AtomicU64::new(0)), Line(AtomicU64::new(0))],
-        stop: AtomicBool::new(false),
+        best: [Line(AtomicU64::new(0)), Line(AtomicU64::new(0))],
+        cell: [Line(AtomicU64::new(0)), Line(AtomicU64::new(0))],
+    };
+    let shared = Shared {
+        sides: [published(), published()],
+        barrier: Barrier::new(2),
         cancelled: AtomicBool::new(false),
     };
     let gs: OnceLock<Vec<[AtomicU64; 2]>> = OnceLock::new();
@@ -250,7 +293,7 @@ where
             }
             std::thread::yield_now();
         };
-        let cx = Context { problem, moves: [moves, &back], shared: &shared, d0, nodes, max_w, g };
+        let cx = Context { problem, moves: [moves, &back], shared: &shared, d0, nodes, max_w, g, eps };
         if forward {
             run_side::<true, N, M, H, S>(&cx)
         } else {
@@ -271,11 +314,9 @@ where
     }
     let (nodes, _) = built.into_inner().expect("built");
     let g = gs.into_inner().unwrap_or_default();
-    let best = if bwd.best.0.total_cmp(&fwd.best.0).then(bwd.best.1.cmp(&fwd.best.1)).is_lt() {
-        bwd.best
-    } else {
-        fwd.best
-    };
+    // Both sides end on the same test with the same best meeting.
+    debug_assert_eq!(fwd.best.1, bwd.best.1, "one decision");
+    let best = fwd.best;
     let (path, cost) = if best.0 < f64::INFINITY {
         let m = best.1;
         // Start … m by the forward parents, then m … goal by the backward ones.
@@ -301,14 +342,17 @@ where
         let neg = |d: usize| u8::from(f64::from_bits(g[p][d].load(Relaxed)).is_sign_negative());
         neg(0) | neg(1) << 1
     });
-    Ok(Searched {
+    let searched = Searched {
         meeting: path.as_ref().map(|_| grid.unpad_index(best.1)),
         path,
         forward: fwd.counters,
         backward: bwd.counters,
         closed,
         cost,
-    })
+    };
+    // The re-summed cost is at most μ (labels only decrease); the bound stays proven.
+    let lower_bound = if eps.is_some() { fwd.lower_bound.min(cost) } else { cost };
+    Ok((searched, lower_bound))
 }
 
 #[cfg(test)]
@@ -356,6 +400,20 @@ mod tests {
         (start, goal): (Cell, Cell),
         cut: bool,
     ) -> (Searched, Searched, MoveTable<N>, Padded) {
+        let (uni, bi, moves, grid, _) = all_three::<N>(shape, cells, steps, (start, goal), cut, None);
+        (uni, bi, moves, grid)
+    }
+
+    /// [`both`], and with `eps` the bounded two-thread search and its lower bound.
+    #[allow(clippy::type_complexity)]
+    fn all_three<const N: usize>(
+        shape: GridShape,
+        cells: &[(bool, f64, f64)],
+        steps: &[(isize, isize)],
+        (start, goal): (Cell, Cell),
+        cut: bool,
+        eps: Option<f64>,
+    ) -> (Searched, Searched, MoveTable<N>, Padded, Option<(Searched, f64)>) {
         let grid = Padded::new(shape, if N == 24 { 2 } else { 1 }).unwrap();
         let moves = MoveTable::<N>::new(steps, grid.width, UNIT, cut);
         let build = || {
@@ -380,8 +438,9 @@ mod tests {
         };
         let (nodes, max_w) = build();
         let uni = one_thread::astar(&problem, nodes, max_w).unwrap();
-        let bi = astar(&problem, build).unwrap();
-        (uni, bi, moves, grid)
+        let bi = astar(&problem, build, None).unwrap().0;
+        let bounded = eps.map(|eps| astar(&problem, build, Some(eps)).unwrap());
+        (uni, bi, moves, grid, bounded)
     }
 
     /// The bidirectional path is a chain of allowed moves from start to goal
@@ -444,6 +503,33 @@ mod tests {
             }
             // Closed marks: bit 1 forward, bit 2 backward.
             prop_assert!(bi.closed.iter().all(|&c| c <= 3));
+        }
+
+        /// Deterministic: a second run gives the same path, meeting and
+        /// counters. Bounded (ε = 0.25): `J ≤ (1 + ε)·J*`, its lower bound
+        /// `≤ J*` and within `1 + ε` of `J`; ε = 0 is exact.
+        #[test]
+        fn deterministic_and_bounded(
+            cells in raster(13 * 11),
+            s in (0usize..13, 0usize..11),
+            t in (0usize..13, 0usize..11),
+        ) {
+            let shape = GridShape::new(13, 11);
+            let (uni, bi, _, _, bounded) = all_three::<8>(shape, &cells, &EIGHT, (s, t), false, Some(0.25));
+            let (_, again, _, _, exact) = all_three::<8>(shape, &cells, &EIGHT, (s, t), false, Some(0.0));
+            prop_assert_eq!(&bi.path, &again.path);
+            prop_assert_eq!(bi.meeting, again.meeting);
+            prop_assert_eq!((bi.forward, bi.backward), (again.forward, again.backward));
+            prop_assert_eq!(&bi.closed, &again.closed);
+            prop_assert_eq!(bi.cost.to_bits(), again.cost.to_bits());
+            let ((b, lb), (e, elb)) = (bounded.unwrap(), exact.unwrap());
+            prop_assert_eq!(b.path.is_some(), uni.path.is_some());
+            if uni.path.is_some() {
+                let tol = 1e-12 * uni.cost.max(1.0);
+                prop_assert!(b.cost <= 1.25 * uni.cost + tol, "J {} vs J* {}", b.cost, uni.cost);
+                prop_assert!(lb <= uni.cost + tol && b.cost <= 1.25 * lb + tol, "bound {} J {} J* {}", lb, b.cost, uni.cost);
+                prop_assert!((e.cost - uni.cost).abs() <= tol && (elb - uni.cost).abs() <= tol);
+            }
         }
     }
 
