@@ -37,6 +37,9 @@ impl StepModel for HalfSum {
     fn least_step(&self, least_factor: f64, shortest_m: f64) -> f64 {
         2.0 * least_factor * shortest_m
     }
+    fn step_span(&self, largest_factor: f64, longest_m: f64) -> f64 {
+        2.0 * largest_factor * longest_m
+    }
 }
 
 /// Least finite cost of a cost raster (a NaN or infinite cost blocks its

@@ -1,8 +1,10 @@
 //! Dial's bucket queue for Dijkstra floods whose every step costs at least
 //! `δ` > 0: buckets of width `δ` hold bare node indices, unsorted, and a
-//! bucket that becomes current is processed in *memory order* (its indices
-//! sorted ascending), so the cells of one ring of the wavefront are expanded
-//! row by row and their neighbours share cache lines.
+//! bucket is processed last pushed first (the cells pushed last lie beside
+//! the cells expanded last, whose lines are still in cache). Sorting each
+//! bucket into memory order was measured slower (a 2000² cost raster 0.50
+//! against 0.46 s, the landmark floods of a 1024² DEM 3.5 against 3.1 s):
+//! the sort cost more than the locality it bought.
 //!
 //! **Why a flood stays exact.** Let bucket `b` (keys in `[bδ, (b+1)δ)`) be
 //! current and every earlier bucket processed. A cell `u` popped from it is
@@ -38,7 +40,7 @@ pub(crate) struct DialQueue {
     delta: f64,
     /// Absolute index of the current bucket.
     cur: u64,
-    /// The current bucket, sorted descending (the least index pops first).
+    /// The current bucket (pops from the end: the last pushed first).
     current: Vec<u32>,
     /// Entries in `ring`.
     parked: usize,
@@ -128,7 +130,7 @@ impl DialQueue {
         self.current.last().copied()
     }
 
-    /// Pops a node of the least non-empty bucket (the least index first).
+    /// Pops a node of the least non-empty bucket (the last pushed first).
     #[inline]
     pub fn pop(&mut self) -> Option<u32> {
         if self.current.is_empty() && !self.advance() {
@@ -163,7 +165,6 @@ impl DialQueue {
                 std::mem::swap(&mut self.current, &mut self.ring[slot]);
                 self.parked -= self.current.len();
                 self.below = f64::INFINITY;
-                self.current.sort_unstable_by(|a, b| b.cmp(a));
                 return true;
             }
         }
@@ -195,9 +196,9 @@ impl DialQueue {
 mod tests {
     use super::*;
 
-    /// Pops by bucket, each bucket in index order, against a reference that
-    /// sorts by (bucket, index): spans far below and above the real one,
-    /// pushes into the current bucket, gaps of many rings.
+    /// Pops by bucket against a reference of (bucket, node) entries: spans
+    /// far below and above the real one, pushes into the current bucket,
+    /// gaps of many rings; a lower bound of the queued keys in `floor`.
     #[test]
     fn pops_by_bucket_then_index() {
         for (delta, span) in [(1.0, 0.0), (0.25, 3.0), (1.0, 100.0), (0.5, 1e4)] {
@@ -220,8 +221,7 @@ mod tests {
                     q.push(key, node);
                     reference.push(((key / delta) as u64, node, key));
                 } else if let Some(node) = q.pop() {
-                    // The least bucket present, and within it an index ≤ all
-                    // others there (pushes into the current bucket may jump in).
+                    // An entry of the least bucket present.
                     let b = reference.iter().map(|e| e.0).min().unwrap();
                     let at = reference.iter().position(|e| (e.0, e.1) == (b, node)).unwrap_or_else(|| {
                         panic!("popped {node} not in the least bucket {b} (delta {delta}, span {span})")
@@ -241,9 +241,9 @@ mod tests {
         }
     }
 
-    /// One bucket's entries pop in ascending index order.
+    /// One bucket's entries pop last pushed first, then the next bucket's.
     #[test]
-    fn a_bucket_pops_in_memory_order() {
+    fn a_bucket_pops_last_pushed_first() {
         let mut q = DialQueue::new(1.0, 4.0).unwrap();
         q.push(0.0, 50);
         assert_eq!(q.pop(), Some(50));
@@ -252,7 +252,7 @@ mod tests {
         }
         q.push(2.5, 0);
         let order: Vec<u32> = std::iter::from_fn(|| q.pop()).collect();
-        assert_eq!(order, vec![1, 3, 7, 9, 0]);
+        assert_eq!(order, vec![1, 7, 3, 9, 0]);
         assert_eq!(q.floor(), 2.0);
     }
 

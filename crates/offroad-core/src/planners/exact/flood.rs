@@ -53,7 +53,7 @@ pub(in crate::planners) struct Flooded {
 /// cost (`(index, g0)`, `g0 ≥ 0`) on `nodes` (consumed), with a queue window
 /// `span`, until `stop` says so. `least_step` is a lower bound of every
 /// step's cost ([`StepModel::least_step`]): when positive the flood runs on
-/// Dial's memory-ordered buckets of that width (exact, `search::dial`), else
+/// Dial's unsorted buckets of that width (exact, `search::dial`), else
 /// (or when the window would need too many buckets) on the sorted bucket
 /// queue.
 ///

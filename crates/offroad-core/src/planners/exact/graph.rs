@@ -118,7 +118,7 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
     /// The queue window of a search whose priorities change by at most `1 +
     /// slack` times a step along a move (a hint, see the bucket queue).
     fn span(&self, slack: f64) -> f64 {
-        self.moves.max_dist() * self.max_w * (1.0 + slack)
+        self.model.step_span(self.max_w, self.moves.max_dist()) * (1.0 + slack)
     }
 
     /// Blocks the original cell `o` (`w = inf`): every move into or across

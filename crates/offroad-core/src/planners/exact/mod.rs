@@ -121,6 +121,12 @@ pub(super) trait StepModel {
     fn least_step(&self, least_factor: f64, shortest_m: f64) -> f64 {
         least_factor * shortest_m
     }
+    /// About the largest step's cost when no factor exceeds
+    /// `largest_factor` and no move is longer than `longest_m` (a queue
+    /// window hint: climbs add to it, unbounded, and wait in the queue's side list).
+    fn step_span(&self, largest_factor: f64, longest_m: f64) -> f64 {
+        largest_factor * longest_m
+    }
 }
 
 /// A move set of `N` moves compiled for a padded raster (fixed-size arrays,

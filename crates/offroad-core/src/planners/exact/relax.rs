@@ -18,7 +18,7 @@ use crate::search::dial::DialQueue;
 use crate::search::Counters;
 
 /// The open list of a [`Wavefront`]: the exactly ordered bucket queue (the
-/// searches) or Dial's memory-ordered buckets (the floods, `flood`).
+/// searches) or Dial's unsorted buckets (the floods, `flood`).
 pub(super) trait Queue {
     /// Queues `node` with priority `key`.
     fn push(&mut self, key: f64, node: u32);
