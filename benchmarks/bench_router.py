@@ -6,9 +6,11 @@ cones, rough patches, tree-block obstacles, the Table 1 surfaces; 4096² by
 default) and the paper maps (50, 100, 200 m). Per map: `Router` preprocessing
 time (landmark selection and the exact floods), bytes per cell, then 20 random
 far-apart queries (both ends passable, start and goal at least half the map's
-diagonal apart, and connected), each answered by `offroad.plan(..., "optimal")`
-and by `router.plan(...)`; the two `J` must agree to 1e-9 (the script stops
-otherwise). Prints the medians (time, expansions) and the ratio, and writes the
+diagonal apart, and connected), each answered by today's baseline
+`offroad.plan(..., "optimal", parallel=False)` (the one-thread search, the
+default before the two-thread one), by the default `optimal` (two threads on
+large maps) and by `router.plan(...)`; the three `J` must agree to 1e-9 (the
+script stops otherwise). Prints the medians (time, expansions) and the ratio, and writes the
 raw rows to benchmarks/results/router-<n>.json.
 
     python3 benchmarks/bench_router.py                 # 4096² + paper maps
@@ -78,32 +80,40 @@ def run_map(name: str, terrain: offroad.Terrain, queries: int, landmarks: int) -
     rows = []
     for s, g in far_pairs(terrain, router, queries, rng):
         t = time.perf_counter()
-        want = offroad.plan(terrain, s, g, "optimal")
+        want = offroad.plan(terrain, s, g, "optimal", parallel=False, smooth=False)
         t_opt = time.perf_counter() - t
+        t = time.perf_counter()
+        two = offroad.plan(terrain, s, g, "optimal", smooth=False)
+        t_two = time.perf_counter() - t
         t = time.perf_counter()
         got = router.plan(s, g)
         t_rt = time.perf_counter() - t
-        if abs(got.cost_j - want.cost_j) > 1e-9 * want.cost_j:
-            raise SystemExit(f"{name} {s}->{g}: router J {got.cost_j} != optimal {want.cost_j}")
+        for other, what in ((got, "router"), (two, "two-thread optimal")):
+            if abs(other.cost_j - want.cost_j) > 1e-9 * want.cost_j:
+                raise SystemExit(f"{name} {s}->{g}: {what} J {other.cost_j} != optimal {want.cost_j}")
         rows.append(
             {
                 "start": s,
                 "goal": g,
                 "J": want.cost_j,
                 "optimal_s": t_opt,
+                "optimal_two_threads_s": t_two,
                 "router_s": t_rt,
                 "optimal_nodes": want.search_nodes,
+                "optimal_two_threads_nodes": two.search_nodes,
                 "router_nodes": got.search_nodes,
                 "router_reopenings": got.reopenings,
             }
         )
         print(
             f"  {s}->{g}: optimal {t_opt * 1e3:8.1f} ms {want.search_nodes:>9} nodes | "
+            f"two threads {t_two * 1e3:8.1f} ms {two.search_nodes:>9} | "
             f"router {t_rt * 1e3:7.1f} ms {got.search_nodes:>8} nodes ({got.reopenings} reopened)",
             flush=True,
         )
     med = statistics.median
     ratios = [r["optimal_s"] / r["router_s"] for r in rows]
+    ratios_two = [r["optimal_two_threads_s"] / r["router_s"] for r in rows]
     summary = {
         "map": name,
         "cells": terrain.shape[0] * terrain.shape[1],
@@ -114,6 +124,8 @@ def run_map(name: str, terrain: offroad.Terrain, queries: int, landmarks: int) -
         "router_ms_median": med(r["router_s"] for r in rows) * 1e3,
         "speedup_median": med(ratios),
         "speedup_min": min(ratios),
+        "optimal_two_threads_ms_median": med(r["optimal_two_threads_s"] for r in rows) * 1e3,
+        "speedup_vs_two_threads_median": med(ratios_two),
         "optimal_nodes_median": med(r["optimal_nodes"] for r in rows),
         "router_nodes_median": med(r["router_nodes"] for r in rows),
         "rows": rows,
@@ -122,7 +134,9 @@ def run_map(name: str, terrain: offroad.Terrain, queries: int, landmarks: int) -
         f"{name}: preprocessing {prep:.1f} s, {router.bytes_per_cell} B/cell, "
         f"optimal {summary['optimal_ms_median']:.1f} ms vs router {summary['router_ms_median']:.2f} ms "
         f"(median speed-up {summary['speedup_median']:.1f}x, min {summary['speedup_min']:.1f}x), "
-        f"nodes {summary['optimal_nodes_median']:.0f} vs {summary['router_nodes_median']:.0f}",
+        f"nodes {summary['optimal_nodes_median']:.0f} vs {summary['router_nodes_median']:.0f}; "
+        f"two-thread optimal {summary['optimal_two_threads_ms_median']:.1f} ms "
+        f"(router {summary['speedup_vs_two_threads_median']:.1f}x faster)",
         flush=True,
     )
     return summary

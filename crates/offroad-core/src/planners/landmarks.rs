@@ -268,7 +268,24 @@ impl Landmarks {
         }
     }
 
-    /// The ALT lower bound of `d(v, t)` (≥ 0) for the goal of `goal`.
+    /// The terms of the bounds of `d(s, v)` from the start `s` (for a search
+    /// backward from the goal): `d(L, v) − d(L, s)` and `d(s, L) − d(v, L)`,
+    /// each rounded down, in the form [`Landmarks::bound`] evaluates.
+    pub(super) fn origin(&self, s: usize) -> GoalBounds {
+        let (k, base, cap) = (self.cells.len(), s * self.stride(), self.capacity);
+        GoalBounds {
+            fwd: (0..k).map(|i| (cap + i, lower(self.dist[base + cap + i]))).collect(),
+            bwd: (0..k).map(|i| (i, f64::from(self.dist[base + i]))).collect(),
+        }
+    }
+
+    /// The largest finite stored distance (0 when none).
+    pub(super) fn top(&self) -> f64 {
+        f64::from(self.dist.iter().copied().filter(|d| d.is_finite()).fold(0.0f32, f32::max))
+    }
+
+    /// The ALT lower bound of `d(v, t)` (≥ 0) for the goal of `goal` (or of
+    /// `d(s, v)` for the start of [`Landmarks::origin`]).
     #[inline]
     pub(super) fn bound(&self, goal: &GoalBounds, v: usize) -> f64 {
         let base = v * self.stride();

@@ -20,7 +20,7 @@ use super::landmarks::{Landmarks, SEED_TRIES};
 use super::router_graph::{graph_of, mask_of, Engine, OwnedLayers};
 use super::router_io::layers_fingerprint;
 use super::types::{validate_options, PlanOptions, PlanResult, PlannerKind, Searched};
-use super::{checks, footprint, set_gap};
+use super::{checks, exact, footprint, set_gap};
 use crate::cost::path_costs_heading;
 use crate::error::{bad_param, invalid, Result};
 use crate::grid::Cell;
@@ -47,6 +47,8 @@ pub struct Router {
     pub(super) fingerprint: u64,
     /// The landmarks' [`Landmarks::rounding_slack`].
     pub(super) slack: f64,
+    /// The landmarks' [`Landmarks::top`] (kept: a scan of every distance).
+    pub(super) top: f64,
 }
 
 impl Router {
@@ -79,6 +81,7 @@ impl Router {
         Ok(Self {
             fingerprint,
             slack: 0.0,
+            top: 0.0,
             marks: Landmarks::new(view.shape, landmarks),
             mask,
             engine,
@@ -139,7 +142,7 @@ impl Router {
             (engine.flood(cell, false), engine.flood(cell, true))
         };
         self.marks.push(cell, &fwd?, &bwd?);
-        self.slack = self.marks.rounding_slack();
+        (self.slack, self.top) = (self.marks.rounding_slack(), self.marks.top());
         Ok(Some(cell))
     }
 
@@ -163,6 +166,13 @@ impl Router {
     /// As `plan_with_gradient`; `InvalidParameter` for another planner or
     /// other graph options than the router's.
     pub fn plan(&self, start: Cell, goal: Cell, opts: &PlanOptions) -> Result<PlanResult> {
+        self.plan_with(start, goal, opts, true)
+    }
+
+    /// [`Router::plan`]; `both_ends` lets a large query (with `parallel`)
+    /// search from both ends on two threads (`plan_many` runs one query a
+    /// thread instead).
+    fn plan_with(&self, start: Cell, goal: Cell, opts: &PlanOptions, both_ends: bool) -> Result<PlanResult> {
         self.check_query(opts)?;
         let view = self.layers.view();
         let shape = view.shape;
@@ -179,14 +189,28 @@ impl Router {
             (Searched::trivial(shape, start, opts.record_closed), Some(0.0))
         } else {
             let grid = self.engine.grid();
-            let bounds = self.marks.goal(t);
             let (cell, rate, keep) = (view.cell, self.h_per_m, self.consistent_scale());
+            let to_goal = self.marks.goal(t);
             // Memoised by the engine: a cell pushed from several neighbours is bounded once.
             let h = |p: usize| {
                 let c = grid.cell(p);
-                keep * self.marks.bound(&bounds, shape.idx(c)).max(rate * cell.dist_m(c, goal))
+                keep * self.marks.bound(&to_goal, shape.idx(c)).max(rate * cell.dist_m(c, goal))
             };
-            self.engine.astar((start, goal), &h, (opts.limits(), eps), opts.record_closed)?
+            if both_ends && exact::bounded_on_two_threads(shape, &opts.limits(), opts.parallel) {
+                let from_start = self.marks.origin(s);
+                let h_from = |p: usize| {
+                    let c = grid.cell(p);
+                    keep * self.marks.bound(&from_start, shape.idx(c)).max(rate * cell.dist_m(start, c))
+                };
+                // Every bound is at most twice the largest landmark distance
+                // (when the goal is reachable) or the rate times the diagonal.
+                let (rows, cols) = (shape.rows.saturating_sub(1), shape.cols.saturating_sub(1));
+                let diag = cell.dist_m((0, 0), (rows, cols));
+                let top = (2.0 * self.top).max(rate * diag) * (1.0 + 1e-9);
+                self.engine.astar_two_threads((start, goal), (&h, &h_from, top), eps, opts.record_closed)?
+            } else {
+                self.engine.astar((start, goal), &h, (opts.limits(), eps), opts.record_closed)?
+            }
         };
         let mut res = searched.into_result(shape, start, goal, clock)?;
         let limits = self.vehicle.heading_limits();
@@ -222,7 +246,7 @@ impl Router {
             loop {
                 let i = next.fetch_add(1, Relaxed);
                 let Some(&(s, g)) = pairs.get(i) else { break done };
-                done.push((i, self.plan(s, g, opts)));
+                done.push((i, self.plan_with(s, g, opts, threads == 1)));
             }
         };
         let mut all: Vec<(usize, Result<PlanResult>)> = std::thread::scope(|scope| {

@@ -3,7 +3,7 @@
 //! behind one object-safe [`Engine`] (whatever the move count and model).
 
 use super::exact::flood::{Flooded, Stop};
-use super::exact::{Graph, MoveTable, Padded, StepModel};
+use super::exact::{Graph, MoveTable, Padded, StepModel, TwoBounds};
 use super::optimal::{climbs, Climbing, Level, Steer, Steered};
 use super::types::{OptimalNeighbourhood, PlanOptions, Searched};
 use super::{checks, footprint};
@@ -24,6 +24,14 @@ pub(super) trait Engine: Send + Sync + std::panic::RefUnwindSafe {
         ends: (Cell, Cell),
         h: &dyn Fn(usize) -> f64,
         stop: (Limits, Option<f64>),
+        record: bool,
+    ) -> Result<(Searched, Option<f64>)>;
+    /// The two-thread search of `exact::Graph::astar_two_threads`.
+    fn astar_two_threads(
+        &self,
+        ends: (Cell, Cell),
+        bounds: TwoBounds<'_>,
+        eps: Option<f64>,
         record: bool,
     ) -> Result<(Searched, Option<f64>)>;
     fn block(&mut self, o: usize);
@@ -50,6 +58,15 @@ where
         record: bool,
     ) -> Result<(Searched, Option<f64>)> {
         Graph::astar(self, ends, h, stop, record)
+    }
+    fn astar_two_threads(
+        &self,
+        ends: (Cell, Cell),
+        bounds: TwoBounds<'_>,
+        eps: Option<f64>,
+        record: bool,
+    ) -> Result<(Searched, Option<f64>)> {
+        Graph::astar_two_threads(self, ends, bounds, eps, record)
     }
     fn block(&mut self, o: usize) {
         Graph::block(self, o);

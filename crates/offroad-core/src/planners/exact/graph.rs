@@ -16,10 +16,12 @@
 
 use super::bounded;
 use super::flood::{self, Flooded, Stop};
+use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
 use std::sync::Mutex;
 
 use super::relax::{Labels, Wavefront};
-use super::two_threads::reversed;
+use super::two_threads::{self, reversed};
+use super::Problem;
 use super::{walk_back, MoveTable, Node, Padded, StepModel, ROOT};
 use crate::error::Result;
 use crate::grid::Cell;
@@ -40,7 +42,14 @@ pub(in crate::planners) struct Graph<const N: usize, M: StepModel> {
     min_w: f64,
     /// Clean scratches of finished queries, for the next ones.
     pool: Mutex<Vec<Scratch<M::X>>>,
+    /// Clean `g` pairs of finished two-thread queries.
+    pairs: Mutex<Vec<Vec<[AtomicU64; 2]>>>,
 }
+
+/// The bounds of a two-thread query: toward the goal, from the start (padded
+/// index → cost), and a value at least both everywhere.
+pub(in crate::planners) type TwoBounds<'h> =
+    (&'h (dyn Fn(usize) -> f64 + Sync), &'h (dyn Fn(usize) -> f64 + Sync), f64);
 
 /// What a query of [`Graph::astar`] needs besides the graph: its copy of the
 /// nodes (its labels inside, as `one_thread`: a neighbour's factor and `g`
@@ -100,7 +109,17 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
         assert!(moves.reach() <= grid.pad, "the border must cover every move");
         let back = reversed(&moves);
         let min_w = nodes.iter().map(|n| n.w).fold(f64::INFINITY, f64::min);
-        Self { grid, moves, back, model, nodes, max_w, min_w, pool: Mutex::new(Vec::new()) }
+        Self {
+            grid,
+            moves,
+            back,
+            model,
+            nodes,
+            max_w,
+            min_w,
+            pool: Mutex::new(Vec::new()),
+            pairs: Mutex::new(Vec::new()),
+        }
     }
 
     /// A lower bound of every step's cost (0 when a step may be free): the
@@ -200,6 +219,62 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
         scratch.reset(&self.nodes);
         self.pool.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(scratch);
         out
+    }
+
+    /// The search of [`Graph::astar`] from both ends on two threads
+    /// (`two_threads`, deterministic phases): forward with the bound `h_to`
+    /// toward the goal, backward with `h_from` from the start (each
+    /// admissible and consistent, up to the rounding the kernel re-opens
+    /// for), both at most `top`, on the kept nodes (read, not copied) and a
+    /// pooled array of `g` pairs put back to `inf` cell by cell.
+    ///
+    /// # Errors
+    /// [`crate::OffroadError::Cancelled`] when the work is cancelled.
+    pub fn astar_two_threads(
+        &self,
+        (start, goal): (Cell, Cell),
+        (h_to, h_from, top): TwoBounds<'_>,
+        eps: Option<f64>,
+        record_closed: bool,
+    ) -> Result<(Searched, Option<f64>)>
+    where
+        M: Sync,
+        M::X: Send + Sync,
+    {
+        let grid = self.grid;
+        let heuristic = |a: Cell, b: Cell| if b == goal { h_to(grid.idx(a)) } else { h_from(grid.idx(a)) };
+        let span = self.span(1.0);
+        let problem = Problem {
+            grid,
+            moves: self.moves.clone(),
+            model: &self.model,
+            start,
+            goal,
+            heuristic,
+            span: |_: f64| span,
+            limits: Limits::default(),
+            record_closed,
+            parallel: true,
+            stop_test_every: two_threads::STOP_TEST_EVERY,
+        };
+        let kept = self.pairs.lock().unwrap_or_else(std::sync::PoisonError::into_inner).pop();
+        let g = kept.unwrap_or_else(|| two_threads::fresh_pairs(grid.len()));
+        // |h_to − h_from| ≤ top: keys stay non-negative with D = top.
+        let out = two_threads::astar_on(&problem, &self.back, (&self.nodes, self.max_w), &g, (top, eps));
+        let inf = f64::INFINITY.to_bits();
+        let (searched, bound, touched) = match out {
+            Ok(done) => done,
+            Err(e) => {
+                // A cancelled search's pairs are not reused (its cells are not listed).
+                return Err(e);
+            }
+        };
+        for &j in &touched {
+            g[j as usize][0].store(inf, Relaxed);
+            g[j as usize][1].store(inf, Relaxed);
+        }
+        self.pairs.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(g);
+        Ok((searched, eps.map(|_| bound)))
     }
 
     /// A scratch from the pool, or a new one.

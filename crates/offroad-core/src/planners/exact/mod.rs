@@ -46,7 +46,7 @@ mod one_thread;
 mod relax;
 mod two_threads;
 
-pub(super) use graph::Graph;
+pub(super) use graph::{Graph, TwoBounds};
 
 pub(super) use two_threads::STOP_TEST_EVERY;
 
@@ -126,6 +126,21 @@ pub(super) trait StepModel {
     /// window hint: climbs add to it, unbounded, and wait in the queue's side list).
     fn step_span(&self, largest_factor: f64, longest_m: f64) -> f64 {
         largest_factor * longest_m
+    }
+}
+
+/// A borrowed model is the model (a kept graph lends its own to a search).
+impl<M: StepModel> StepModel for &M {
+    type X = M::X;
+    #[inline]
+    fn step(&self, link: &Link, at: impl Fn(u8) -> (f64, Self::X)) -> f64 {
+        (**self).step(link, at)
+    }
+    fn least_step(&self, least_factor: f64, shortest_m: f64) -> f64 {
+        (**self).least_step(least_factor, shortest_m)
+    }
+    fn step_span(&self, largest_factor: f64, longest_m: f64) -> f64 {
+        (**self).step_span(largest_factor, longest_m)
     }
 }
 
@@ -390,8 +405,8 @@ where
     }
 }
 
-/// True when `bounded` with these options searches on two threads (the
-/// caller then gives it a symmetric heuristic).
+/// True when an exact or bounded search with these options runs on two
+/// threads (the caller then gives it a symmetric heuristic).
 pub(super) fn bounded_on_two_threads(shape: GridShape, limits: &Limits, parallel: bool) -> bool {
     worth_it(shape, limits, parallel)
 }

@@ -40,7 +40,7 @@ use std::sync::atomic::{
     AtomicBool, AtomicU64,
     Ordering::{Acquire, Relaxed, Release},
 };
-use std::sync::{Barrier, OnceLock};
+use std::sync::Barrier;
 
 use super::relax::{Labels, Wavefront};
 use super::{walk_back, Link, MoveTable, Node, Padded, Problem, StepModel, SELF};
@@ -118,6 +118,8 @@ struct Side {
     best: (f64, usize),
     /// The proven lower bound on the optimum when it stopped.
     lower_bound: f64,
+    /// Every cell it labelled (with repeats).
+    touched: Vec<u32>,
 }
 
 /// The moves of the backward search: move `k` goes from `v` to its
@@ -194,6 +196,7 @@ where
     let shared = cx.shared;
     let factor = cx.eps.map(|eps| (1.0 + eps) * (1.0 - MARGIN));
     let mut best = (f64::INFINITY, usize::MAX);
+    let mut touched = Vec::new();
     // The cell popped but not yet expanded (the next phase's first).
     let mut next = front.pop();
     for phase in 0usize.. {
@@ -216,6 +219,7 @@ where
                 best = better(best, (mine + other, j));
             }
         }
+        touched.extend_from_slice(&front.labels.fresh);
         front.labels.fresh.clear();
         let top = next.map_or(f64::INFINITY, |(i, gi)| (front.key)(gi, p.grid.cell(i)));
         let (me, slot) = (&shared.sides[dir], phase % 2);
@@ -240,7 +244,7 @@ where
             None
         };
         if let Some(lower_bound) = done {
-            return Side { parent: front.parent, counters: front.counters, best, lower_bound };
+            return Side { parent: front.parent, counters: front.counters, best, lower_bound, touched };
         }
     }
     unreachable!("the phases end by returning")
@@ -249,9 +253,10 @@ where
 /// Exact A* from `start` to `goal` on two threads (bounded with
 /// suboptimality `eps` when given): the calling thread builds the nodes
 /// while the other writes both halves of every `g` pair (first touch of 2×8
-/// bytes a cell), then each runs one side. Returns the search (a `None` path
-/// when the goal is unreachable) and its proven lower bound on the optimum
-/// (the cost itself when exact).
+/// bytes a cell), then [`astar_on`] runs the sides, with `D` = the larger of
+/// the problem's heuristic from start to goal and back. Returns the search (a
+/// `None` path when the goal is unreachable) and its proven lower bound on
+/// the optimum (the cost itself when exact).
 ///
 /// # Errors
 /// [`crate::OffroadError::Cancelled`] when the work is cancelled while it runs.
@@ -266,11 +271,47 @@ where
     H: Fn(Cell, Cell) -> f64 + Sync,
     S: Fn(f64) -> f64 + Sync,
 {
-    let grid: Padded = problem.grid;
-    let moves = &problem.moves;
-    let back = reversed(moves);
+    let len = problem.grid.len();
+    let back = reversed(&problem.moves);
     let (start, goal) = (problem.start, problem.goal);
     let d0 = (problem.heuristic)(start, goal).max((problem.heuristic)(goal, start));
+    let ((nodes, max_w), g) = std::thread::scope(|scope| {
+        let g = scope.spawn(|| fresh_pairs(len));
+        (build(), g.join().expect("writing the pairs does not panic"))
+    });
+    let (searched, bound, _) = astar_on(problem, &back, (&nodes, max_w), &g, (d0, eps))?;
+    Ok((searched, bound))
+}
+
+/// One `g` pair a padded cell, both halves `inf` (unreached).
+pub(super) fn fresh_pairs(len: usize) -> Vec<[AtomicU64; 2]> {
+    let inf = f64::INFINITY.to_bits();
+    (0..len).map(|_| [AtomicU64::new(inf), AtomicU64::new(inf)]).collect()
+}
+
+/// The two-thread search on given nodes (largest finite factor `max_w`) and
+/// `g` pairs (all `inf`), `back` the reversed moves, with the potentials'
+/// shift `d0` (at least `|h_f − h_b|` everywhere, so that keys stay
+/// non-negative) and an optional suboptimality. Also returns the padded
+/// cells whose pair it wrote (to put them back to `inf` for the next search).
+///
+/// # Errors
+/// [`crate::OffroadError::Cancelled`] when the work is cancelled while it runs.
+pub(super) fn astar_on<const N: usize, M, H, S>(
+    problem: &Problem<N, M, H, S>,
+    back: &MoveTable<N>,
+    (nodes, max_w): (&[Node<M::X>], f64),
+    g: &[[AtomicU64; 2]],
+    (d0, eps): (f64, Option<f64>),
+) -> Result<(Searched, f64, Vec<u32>)>
+where
+    M: StepModel + Sync,
+    M::X: Send + Sync,
+    H: Fn(Cell, Cell) -> f64 + Sync,
+    S: Fn(f64) -> f64 + Sync,
+{
+    let grid: Padded = problem.grid;
+    let moves = &problem.moves;
     let published = || Published {
         top: [Line(AtomicU64::new(0)), Line(AtomicU64::new(0))],
         best: [Line(AtomicU64::new(0)), Line(AtomicU64::new(0))],
@@ -281,39 +322,17 @@ where
         barrier: Barrier::new(2),
         cancelled: AtomicBool::new(false),
     };
-    let gs: OnceLock<Vec<[AtomicU64; 2]>> = OnceLock::new();
-    let inf = f64::INFINITY.to_bits();
-    let fill = || (0..grid.len()).map(|_| [AtomicU64::new(inf), AtomicU64::new(inf)]).collect();
-    let built: OnceLock<(Vec<Node<M::X>>, f64)> = OnceLock::new();
-    let run = |forward: bool| -> Side {
-        let g = gs.get_or_init(fill);
-        let (nodes, max_w) = loop {
-            if let Some((nodes, max_w)) = built.get() {
-                break (nodes.as_slice(), *max_w);
-            }
-            std::thread::yield_now();
-        };
-        let cx = Context { problem, moves: [moves, &back], shared: &shared, d0, nodes, max_w, g, eps };
-        if forward {
-            run_side::<true, N, M, H, S>(&cx)
-        } else {
-            run_side::<false, N, M, H, S>(&cx)
-        }
-    };
+    let cx = Context { problem, moves: [moves, back], shared: &shared, d0, nodes, max_w, g, eps };
     let (fwd, bwd) = std::thread::scope(|scope| {
-        let b = scope.spawn(|| {
-            gs.get_or_init(fill);
-            run(false)
-        });
-        assert!(built.set(build()).is_ok(), "built once");
-        let f = run(true);
+        let b = scope.spawn(|| run_side::<false, N, M, H, S>(&cx));
+        let f = run_side::<true, N, M, H, S>(&cx);
         (f, b.join().expect("the backward search does not panic"))
     });
+    let mut touched = fwd.touched;
+    touched.extend_from_slice(&bwd.touched);
     if shared.cancelled.load(Relaxed) {
         return Err(OffroadError::Cancelled);
     }
-    let (nodes, _) = built.into_inner().expect("built");
-    let g = gs.into_inner().unwrap_or_default();
     // Both sides end on the same test with the same best meeting.
     debug_assert_eq!(fwd.best.1, bwd.best.1, "one decision");
     let best = fwd.best;
@@ -321,7 +340,7 @@ where
         let m = best.1;
         // Start … m by the forward parents, then m … goal by the backward ones.
         let mut path = walk_back(&fwd.parent, moves, m);
-        path.extend(walk_back(&bwd.parent, &back, m).into_iter().rev().skip(1));
+        path.extend(walk_back(&bwd.parent, back, m).into_iter().rev().skip(1));
         // Re-accumulate from the start (the forward move between neighbours).
         let mut cost = 0.0;
         for w in path.windows(2) {
@@ -352,7 +371,7 @@ where
     };
     // The re-summed cost is at most μ (labels only decrease); the bound stays proven.
     let lower_bound = if eps.is_some() { fwd.lower_bound.min(cost) } else { cost };
-    Ok((searched, lower_bound))
+    Ok((searched, lower_bound, touched))
 }
 
 #[cfg(test)]
