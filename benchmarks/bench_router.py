@@ -90,7 +90,9 @@ def run_map(name: str, terrain: offroad.Terrain, queries: int, landmarks: int) -
         t_rt = time.perf_counter() - t
         for other, what in ((got, "router"), (two, "two-thread optimal")):
             if abs(other.cost_j - want.cost_j) > 1e-9 * want.cost_j:
-                raise SystemExit(f"{name} {s}->{g}: {what} J {other.cost_j} != optimal {want.cost_j}")
+                raise SystemExit(
+                    f"{name} {s}->{g}: {what} J {other.cost_j} != optimal {want.cost_j}"
+                )
         rows.append(
             {
                 "start": s,
