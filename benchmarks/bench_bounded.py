@@ -5,7 +5,9 @@ Maps: the realistic seeded DEM of bench_router.py (`layers_reference.make_dem`:
 smooth hills, steep cones, rough patches, obstacles, the Table 1 surfaces; 4096²
 by default) and the paper maps (50, 100, 200 m). Per map, 20 random far-apart
 queries (both ends passable, at least half the map's diagonal apart, connected):
-each is answered by `offroad.plan(..., "optimal")` and by `offroad.plan(...,
+each is answered by today's baseline `offroad.plan(..., "optimal",
+parallel=False)` (the one-thread search, the default before the two-thread one),
+by the default `optimal` (two threads on large maps) and by `offroad.plan(...,
 "bounded")` (wall time of the whole call: the heuristic's preparation and the
 result's costs included); the true gap J_bounded / J_optimal - 1 must be at most
 the suboptimality (the script stops otherwise). The strength of the single-query
@@ -62,9 +64,12 @@ def run_map(name: str, terrain: offroad.Terrain, queries: int, eps: float) -> di
         if len(rows) == queries:
             break
         try:
-            best, t_opt = timed(terrain, s, g, "optimal")
+            best, t_opt = timed(terrain, s, g, "optimal", parallel=False)
         except offroad.NoPathError:
             continue
+        two, t_two = timed(terrain, s, g, "optimal")
+        if abs(two.cost_j - best.cost_j) > 1e-9 * best.cost_j:
+            raise SystemExit(f"{name} {s}->{g}: two-thread J {two.cost_j} != {best.cost_j}")
         got, t_b = timed(terrain, s, g, "bounded", suboptimality=eps)
         fast, t_ta = timed(terrain, s, g, "ta-bvns")
         gap = got.cost_j / best.cost_j - 1
@@ -77,6 +82,7 @@ def run_map(name: str, terrain: offroad.Terrain, queries: int, eps: float) -> di
                 "J": best.cost_j,
                 "h_start_over_J": fast.lower_bound / best.cost_j,
                 "optimal_s": t_opt,
+                "optimal_two_threads_s": t_two,
                 "bounded_s": t_b,
                 "ta_bvns_s": t_ta,
                 "optimal_nodes": best.search_nodes,
@@ -100,6 +106,10 @@ def run_map(name: str, terrain: offroad.Terrain, queries: int, eps: float) -> di
         "suboptimality": eps,
         "queries": len(rows),
         "optimal_ms_median": med(r["optimal_s"] for r in rows) * 1e3,
+        "optimal_two_threads_ms_median": med(r["optimal_two_threads_s"] for r in rows) * 1e3,
+        "optimal_two_threads_speedup_median": med(
+            r["optimal_s"] / r["optimal_two_threads_s"] for r in rows
+        ),
         "bounded_ms_median": med(r["bounded_s"] for r in rows) * 1e3,
         "ta_bvns_ms_median": med(r["ta_bvns_s"] for r in rows) * 1e3,
         "speedup_median": med(ratios),
@@ -116,7 +126,9 @@ def run_map(name: str, terrain: offroad.Terrain, queries: int, eps: float) -> di
         f"{summary['bounded_ms_median']:.1f} ms (median speed-up {summary['speedup_median']:.2f}x, "
         f"min {summary['speedup_min']:.2f}x, nodes x{summary['node_ratio_median']:.3f}), "
         f"true gap max {summary['true_gap_max']:.4f}, h(start)/J* {summary['h_start_over_J_median']:.3f}, "
-        f"ta-bvns {summary['ta_bvns_ms_median']:.1f} ms at gap {summary['ta_bvns_gap_median']:.2f}",
+        f"ta-bvns {summary['ta_bvns_ms_median']:.1f} ms at gap {summary['ta_bvns_gap_median']:.2f}; "
+        f"two-thread optimal {summary['optimal_two_threads_ms_median']:.1f} ms "
+        f"({summary['optimal_two_threads_speedup_median']:.2f}x)",
         flush=True,
     )
     return summary

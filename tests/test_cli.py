@@ -94,7 +94,8 @@ def test_plan_json_validates_against_the_schema():
     p = run("plan", "--scenario", "paper-50", "--json", check_rc=0)
     doc = loads(p.stdout)
     jsonschema.validate(doc, routes.schema("plan"))
-    assert doc["found"] and doc["planner"] == "ta-bvns"
+    assert doc["found"] and doc["planner"] == "bounded"  # the default planner
+    assert doc["gap_bound"] is not None and doc["gap_bound"] <= 0.05 + 1e-12
     assert doc["path"]["cells"][0] == [5, 5] and doc["path"]["cells"][-1] == [45, 45]
     assert doc["feasible"] == (not doc["violations"])
     assert set(doc["times_ms"]) >= {"layers", "search", "filter", "smooth"}

@@ -128,7 +128,7 @@ def test_route_on_a_geographic_dem_is_drawn_in_lon_lat() -> None:
     assert r.smoothed is not None
     ax = Figure().add_subplot()
     assert plot.plot_route(t, r, r.smoothed, ax) is ax
-    grid = _line(ax, "ta-bvns grid path")
+    grid = _line(ax, f"{r.planner} grid path")  # the default planner's
     smoothed = _line(ax, "smoothed (g2)")
     # The grid path goes through the cell centres: x0 + (c + 0.5)·sx, y0 − (r + 0.5)·sy.
     np.testing.assert_allclose(grid[0], [-97.5 + 3.5e-4, 33.2 - 3.5e-4], rtol=0, atol=1e-12)

@@ -215,7 +215,7 @@ def effective_config(
     (every field, defaults included; ``None`` for an unset optional value): what
     `offroad plan` writes as ``config`` into the GeoJSON's route properties and
     the ``--json`` document. :func:`to_toml` turns it back into a file."""
-    opts = result.options if result.options is not None else PlanOptions(planner="ta-bvns")
+    opts = result.options if result.options is not None else PlanOptions()
     return {
         "cost": {**_plain(params), "seed": int(seed)},
         "vehicle": _plain(vehicle),

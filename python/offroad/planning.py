@@ -41,6 +41,11 @@ if TYPE_CHECKING:
 
 #: A planner name (for type checkers).
 PlannerName = Literal["astar-2d", "astar-3d", "ta-astar", "ta-bvns", "optimal", "bounded"]
+
+#: The planner of `plan` and `offroad plan` when none is named: the bounded
+#: search, a route proven within `suboptimality` (5 %) of the optimum. The
+#: paper's planners stay available by name (`offroad paper` runs them).
+DEFAULT_PLANNER: PlannerName = "bounded"
 #: Every planner name: the paper's five, then `bounded`.
 PLANNERS: tuple[PlannerName, ...] = get_args(PlannerName)
 #: The planners of the paper's tables (and `optimal`), in their order: the
@@ -74,7 +79,7 @@ class PlanOptions:
     (1 + ε) times the optimum, proven (`PlanResult.gap_bound` <= ε).
     """
 
-    planner: PlannerName = "ta-bvns"
+    planner: PlannerName = DEFAULT_PLANNER
     alpha: float = 0.1
     beta: float = 0.75
     gamma: float = 0.15
@@ -262,7 +267,8 @@ def plan(
 ) -> PlanResult:
     """Plans a path from `start` to `goal` ((row, col) cells) on `terrain`.
 
-    `planner` is one of `PLANNERS` (default: `options.planner`, else "ta-bvns");
+    `planner` is one of `PLANNERS` (default: `options.planner`, else
+    `DEFAULT_PLANNER`, "bounded": proven within 5 % of the optimum);
     `options` a `PlanOptions`, and `overrides` replace its fields by name
     (`plan(t, a, b, "optimal", max_time_ms=50)`). With `smooth=True` the result
     also holds the filtered key cells and the smoothed path (`result.smoothed`,

@@ -2,11 +2,13 @@
 
 The graph `optimal` searches (its move set, risk weight, the vehicle's heading
 limits and roll penalty, the `inflate_by_vehicle` mask) is fixed when the router
-is built; then `landmarks` landmarks are chosen farthest-point on the passable
-component and their exact forward and backward distances over the directed moves
-are stored as float32 (4 bytes per landmark and direction a cell: 64 bytes at 8).
-Every query is `optimal`'s A* with the landmark lower bound, so its `J` equals
-`offroad.plan(..., planner="optimal")`'s, with far fewer expansions. See
+is built; then `landmarks` landmarks are chosen around the map's border on the
+passable component (evenly spaced: for 8, the corners and the edge midpoints) and
+their exact forward and backward distances over the directed moves are stored as
+float32 (4 bytes per landmark and direction a cell: 64 bytes at 8). Every query is
+`optimal`'s exact search with the landmark lower bound (from both ends on two
+threads on large maps), so its `J` equals `offroad.plan(..., planner="optimal")`'s,
+with far fewer expansions. See
 docs/planners.md ("Router").
 
 >>> import offroad

@@ -66,7 +66,7 @@ impl PyRouter {
         Ok(Self { inner })
     }
 
-    /// Computes the next landmark (farthest point; its two floods on two
+    /// Computes the next landmark (around the map's border; its two floods on two
     /// threads when `threads >= 2`); `None` when the set is complete.
     #[pyo3(signature = (threads=2))]
     fn add_landmark(&mut self, py: Python<'_>, threads: usize) -> PyResult<Option<Cell>> {

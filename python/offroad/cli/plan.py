@@ -44,7 +44,7 @@ from offroad.errors import (
     StartOutsideMapError,
 )
 from offroad.metrics import evaluate
-from offroad.planning import options_from
+from offroad.planning import DEFAULT_PLANNER, options_from
 from offroad.plot import write_route_figure
 from offroad.route import (
     WaypointBlockedError,
@@ -136,7 +136,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     g.add_argument(
         "--planner",
         default=None,
-        help="astar-2d, astar-3d, ta-astar, ta-bvns (default), optimal, bounded",
+        help="astar-2d, astar-3d, ta-astar, ta-bvns, optimal, bounded (default: proven within --suboptimality of the optimum)",
     )
     g.add_argument(
         "--smooth",
@@ -228,7 +228,7 @@ def _plan_settings(args: argparse.Namespace) -> tuple[str, dict[str, Any], bool,
     """planner, PlanOptions overrides, smooth and smoother: the options over ``--config``."""
     config = config_from_args(args)
     options = dict(config.plan) if config is not None else {}
-    planner = args.planner or options.pop("planner", None) or "ta-bvns"
+    planner = args.planner or options.pop("planner", None) or DEFAULT_PLANNER
     options.pop("planner", None)
     for _, name, _, _ in PLAN_OPTIONS:
         if getattr(args, name) is not None:

@@ -49,7 +49,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
         choices=("corridor", "exact"),
         default=None,
         help="tile-by-tile planner: corridor (coarse to fine, the default) or exact "
-        "(the optimum of the whole map); --planner optimal means exact",
+        "(the optimum of the whole map); --planner optimal or --planner bounded means exact",
     )
 
 
@@ -103,7 +103,11 @@ def plan_if_tiled(
         if need <= budget * 2**30:
             return None
     _tiled_available()
-    mode = args.tiled_mode or ("exact" if planner in ("optimal", "bounded") else "corridor")
+    # The default planner on a tiled map is the corridor planner; a named exact or
+    # bounded planner asks for the tiled exact search (which proves its optimum).
+    named = getattr(args, "planner", None) is not None
+    exact = planner == "optimal" or (planner == "bounded" and named)
+    mode = args.tiled_mode or ("exact" if exact else "corridor")
     gb = 2.0 if budget is None else budget
     with tempfile.TemporaryDirectory(prefix="offroad-layers-") as work:
         layers = Path(dem)

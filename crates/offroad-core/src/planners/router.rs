@@ -4,9 +4,11 @@
 //! `inflate_by_vehicle` mask — is fixed at construction and kept
 //! (`exact::Graph`: the padded nodes once, each query its own labels), the
 //! landmark distances are computed by the exact engine's flood (forward and
-//! backward of a landmark on two threads), and every query is the
-//! one-thread A* of `optimal` with the landmark bound, so its `J` is the
-//! optimum (`tests/router.rs` checks it against `optimal`).
+//! backward of a landmark on two threads), and every query is the exact
+//! search of `optimal` with the landmark bound — from both ends on two
+//! threads on a large map (`exact::two_threads`, the bounds toward the goal
+//! and from the start), else the one-thread A* — so its `J` is the optimum
+//! (`tests/router.rs` checks it against `optimal`).
 //!
 //! [`Router::block`] applies new obstacles: a blocked cell only removes
 //! moves, so every distance can only grow, the stored landmark bounds (of

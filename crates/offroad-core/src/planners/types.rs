@@ -125,7 +125,7 @@ impl OptimalNeighbourhood {
 #[allow(clippy::struct_excessive_bools)]
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanOptions {
-    /// Which planner.
+    /// Which planner (default `bounded`: a route proven within `suboptimality` of the optimum).
     pub planner: PlannerKind,
     /// α of Eq. (9): weight of `g`.
     pub alpha: f64,
@@ -176,7 +176,7 @@ pub struct PlanOptions {
 impl Default for PlanOptions {
     fn default() -> Self {
         Self {
-            planner: PlannerKind::TaBvns,
+            planner: PlannerKind::Bounded,
             alpha: 0.1,
             beta: 0.75,
             gamma: 0.15,
