@@ -33,7 +33,14 @@ from offroad.fit import CellSizeWarning, FitWarning
 from offroad.io import load_dem, rasterize_obstacles, write_geotiff
 from offroad.landcover import landcover_layers
 from offroad.metrics import PathMetrics, evaluate, evaluate_cells, evaluate_xy
-from offroad.planning import DEFAULT_PLANNER, PLANNERS, PlanOptions, PlanResult, plan, plan_on_costmap
+from offroad.planning import (
+    DEFAULT_PLANNER,
+    PLANNERS,
+    PlanOptions,
+    PlanResult,
+    plan,
+    plan_on_costmap,
+)
 from offroad.route import Route, WaypointBlockedError, WaypointOutsideMapError, plan_route
 from offroad.router import Router
 from offroad.smoothing import (

@@ -136,7 +136,8 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     g.add_argument(
         "--planner",
         default=None,
-        help="astar-2d, astar-3d, ta-astar, ta-bvns, optimal, bounded (default: proven within --suboptimality of the optimum)",
+        help="astar-2d, astar-3d, ta-astar, ta-bvns, optimal, "
+        "bounded (the default: proven within --suboptimality of the optimum)",
     )
     g.add_argument(
         "--smooth",
