@@ -263,3 +263,58 @@ def test_bounded_on_a_router_proves_its_gap():
             assert r.cost_j <= (1 + eps) * exact.cost_j * (1 + 1e-12)
             assert r.lower_bound <= exact.cost_j * (1 + 1e-12)
             assert r.gap_bound <= eps + 1e-9
+
+
+def _connected_far_pair(terrain, router, rng) -> tuple[tuple[int, int], tuple[int, int]]:
+    """Two passable cells at least half the diagonal apart that the first landmark's
+    floods reach (so a path exists both ways)."""
+    fwd, bwd = router.distances(0)
+    free = np.argwhere(~terrain.impassable & np.isfinite(fwd) & np.isfinite(bwd))
+    rows, cols = terrain.shape
+    while True:
+        a, b = free[rng.integers(0, len(free), 2)]
+        if np.hypot(*(a - b)) >= 0.5 * np.hypot(rows, cols):
+            return (int(a[0]), int(a[1])), (int(b[0]), int(b[1]))
+
+
+def test_two_thread_searches_on_a_large_map_are_exact_bounded_and_repeatable() -> None:
+    """At 2^18 cells and more the default `optimal`, `bounded` and Router queries
+    search from both ends on two threads (lockstep phases): each `optimal` J equals
+    the one-thread search's to 1e-9, `bounded` stays within its suboptimality of it
+    with a lower bound that is one, and a second run gives the very same path and
+    node counts."""
+    terrain = _terrain(11, 512, 512, obstacle_fraction=0.1)
+    router = offroad.Router(terrain, landmarks=4)
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        s, g = _connected_far_pair(terrain, router, rng)
+        one = offroad.plan(terrain, s, g, "optimal", parallel=False)
+        assert one.backward_nodes == 0
+        answers = {
+            "optimal": offroad.plan(terrain, s, g, "optimal"),
+            "router": router.plan(s, g),
+            "router-one-thread": router.plan(s, g, parallel=False),
+        }
+        for name, r in answers.items():
+            assert r.cost_j == pytest.approx(one.cost_j, rel=1e-9), name
+            assert r.gap_bound == 0.0, name
+        assert answers["optimal"].backward_nodes > 0 and answers["router"].backward_nodes > 0
+        for eps in (0.05, 0.3):
+            b = offroad.plan(terrain, s, g, "bounded", suboptimality=eps)
+            rb = router.plan(s, g, planner="bounded", suboptimality=eps)
+            for r in (b, rb):
+                assert r.cost_j <= (1 + eps) * one.cost_j * (1 + 1e-12)
+                assert r.lower_bound <= one.cost_j * (1 + 1e-12)
+                assert r.gap_bound <= eps + 1e-12
+        repeat = {
+            "router": lambda: router.plan(s, g),  # noqa: B023 (called in this iteration)
+            "bounded": lambda: offroad.plan(terrain, s, g, "bounded"),  # noqa: B023
+        }
+        for name, run in repeat.items():
+            first, again = run(), run()
+            np.testing.assert_array_equal(again.cells, first.cells, err_msg=name)
+            assert (again.forward_nodes, again.backward_nodes, again.cost_j) == (
+                first.forward_nodes,
+                first.backward_nodes,
+                first.cost_j,
+            ), name
