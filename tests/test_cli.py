@@ -237,3 +237,14 @@ def test_no_partial_file_after_a_failure(tmp_path, monkeypatch):
     assert rc == 2
     assert not (tmp_path / "r.csv").exists()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+def test_plan_summary_states_the_proven_gap() -> None:
+    """The text summary gives the grid path's J and the gap its planner proves, the
+    same numbers as the --json document's."""
+    doc = loads(run("plan", "--scenario", "paper-50", "--json", check_rc=0).stdout)
+    text = run("plan", "--scenario", "paper-50", check_rc=0).stdout
+    j = doc["lower_bound"] * (1 + doc["gap_bound"])  # gap_bound = J / lower_bound - 1
+    want = f"grid path J {j:.1f}: at most {doc['gap_bound']:.2%} above the optimum, proven"
+    assert want in text, text
+    assert doc["planner"] == "bounded" and doc["gap_bound"] <= 0.05

@@ -346,9 +346,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
             f"{result.planner}: {legs}{len(result.cells)} cells, {result.search_nodes} search "
             f"nodes, search {result.search_time_ms:.2f} ms"
         )
+        gap = result.gap_bound
+        proven = (
+            f" (grid path J {result.cost_j:.1f}: at most {gap:.2%} above the optimum, proven)"
+            if gap is not None and math.isfinite(gap)
+            else ""
+        )
         print(
             f"  length {m.length_2d_m:.2f} m (3D {m.length_3d_m:.2f} m), terrain cost {m.terrain_cost:.1f}, "
-            f"J {m.cost_j:.1f}, max slope {m.max_slope_percent:.1f} %"
+            f"J {m.cost_j:.1f}{proven}, max slope {m.max_slope_percent:.1f} %"
         )
         if len(result.legs) > 1:
             for i, (leg, lm) in enumerate(zip(result.legs, result.leg_metrics, strict=True), 1):
