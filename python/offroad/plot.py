@@ -172,7 +172,7 @@ def route_title(result: PlanResult, smoothed: SmoothedPath | None = None) -> str
     >>> import offroad
     >>> sc = offroad.scenarios.paper(50)
     >>> route_title(offroad.plan(sc.terrain, sc.start, sc.goal)).split(":")[0]
-    'ta-bvns'
+    'bounded'
     """
     title = (
         f"{result.planner}: {result.search_nodes:,} search nodes, grid path {result.length_m:.1f} m"

@@ -38,9 +38,8 @@
 
 use std::sync::atomic::{
     AtomicBool, AtomicU64,
-    Ordering::{Acquire, Relaxed, Release},
+    Ordering::{AcqRel, Acquire, Relaxed, Release},
 };
-use std::sync::Barrier;
 
 use super::relax::{Labels, Wavefront};
 use super::{walk_back, Link, MoveTable, Node, Padded, Problem, StepModel, SELF};
@@ -71,11 +70,56 @@ struct Published {
     cell: [Line; 2],
 }
 
+/// A barrier for the two sides that a side's panic breaks instead of
+/// leaving the other waiting forever (a `std::sync::Barrier` would hang).
+#[derive(Default)]
+struct Meet {
+    arrived: AtomicU64,
+    round: AtomicU64,
+    broken: AtomicBool,
+}
+
+impl Meet {
+    /// Waits for the other side; `false` when it will never come (it panicked).
+    fn wait(&self) -> bool {
+        let round = self.round.load(Acquire);
+        if self.arrived.fetch_add(1, AcqRel) == 1 {
+            self.arrived.store(0, Relaxed);
+            self.round.fetch_add(1, Release);
+            return true;
+        }
+        let mut spins = 0u32;
+        while self.round.load(Acquire) == round {
+            if self.broken.load(Acquire) {
+                return false;
+            }
+            spins += 1;
+            if spins < 64 {
+                std::hint::spin_loop();
+            } else {
+                std::thread::yield_now();
+            }
+        }
+        true
+    }
+}
+
+/// Breaks the [`Meet`] when its side unwinds from a panic.
+struct BreakOnPanic<'s>(&'s Meet);
+
+impl Drop for BreakOnPanic<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            self.0.broken.store(true, Release);
+        }
+    }
+}
+
 /// The state both threads share.
 struct Shared {
     sides: [Published; 2],
     /// Both sides wait here twice a phase.
-    barrier: Barrier,
+    barrier: Meet,
     /// Set by a side that saw the work cancelled ([`crate::search::cancel`]).
     cancelled: AtomicBool,
 }
@@ -195,6 +239,7 @@ where
     let mut front = Wavefront::new(p.grid, (cx.moves[dir], &p.model), labels, key, span, root);
     let shared = cx.shared;
     let factor = cx.eps.map(|eps| (1.0 + eps) * (1.0 - MARGIN));
+    let _guard = BreakOnPanic(&shared.barrier);
     let mut best = (f64::INFINITY, usize::MAX);
     let mut touched = Vec::new();
     // The cell popped but not yet expanded (the next phase's first).
@@ -209,7 +254,7 @@ where
         if cancelled() {
             shared.cancelled.store(true, Relaxed);
         }
-        shared.barrier.wait();
+        assert!(shared.barrier.wait(), "the other side of the search panicked");
         // Both sides stopped: meet what this one labelled with the other's labels.
         for &j in &front.labels.fresh {
             let j = j as usize;
@@ -226,7 +271,7 @@ where
         me.top[slot].0.store(top.to_bits(), Release);
         me.best[slot].0.store(best.0.to_bits(), Release);
         me.cell[slot].0.store(best.1 as u64, Release);
-        shared.barrier.wait();
+        assert!(shared.barrier.wait(), "the other side of the search panicked");
         let them = &shared.sides[1 - dir];
         let other_top = f64::from_bits(them.top[slot].0.load(Acquire));
         #[allow(clippy::cast_possible_truncation)] // a padded index, stored from a usize
@@ -319,7 +364,7 @@ where
     };
     let shared = Shared {
         sides: [published(), published()],
-        barrier: Barrier::new(2),
+        barrier: Meet::default(),
         cancelled: AtomicBool::new(false),
     };
     let cx = Context { problem, moves: [moves, back], shared: &shared, d0, nodes, max_w, g, eps };
@@ -572,6 +617,38 @@ mod tests {
         let wall = [(false, 1.0, 0.0), (true, 1.0, 0.0), (false, 1.0, 0.0)];
         let (uni, bi, ..) = both::<8>(shape, &wall, &EIGHT, ((0, 0), (0, 2)), false);
         assert_eq!((uni.path, bi.path, bi.cost), (None, None, f64::INFINITY));
+    }
+
+    /// The barrier pairs the two sides round after round, and a side's panic
+    /// breaks it for the other instead of leaving it waiting.
+    #[test]
+    fn the_barrier_meets_and_breaks() {
+        let meet = Meet::default();
+        let counter = AtomicU64::new(0);
+        std::thread::scope(|s| {
+            s.spawn(|| {
+                for _ in 0..100 {
+                    counter.fetch_add(1, Relaxed);
+                    assert!(meet.wait());
+                    assert!(meet.wait());
+                }
+            });
+            for round in 1..=100u64 {
+                assert!(meet.wait());
+                assert_eq!(counter.load(Relaxed), round, "both passed the first barrier of the round");
+                assert!(meet.wait());
+            }
+        });
+        let meet = Meet::default();
+        let out = std::thread::scope(|s| {
+            let other = s.spawn(|| {
+                let _guard = BreakOnPanic(&meet);
+                panic!("a side fails");
+            });
+            let waited = meet.wait();
+            (waited, other.join().is_err())
+        });
+        assert_eq!(out, (false, true));
     }
 
     /// The reversed masks of the corner rule: the backward diagonal from `v`
