@@ -161,17 +161,22 @@ where
 /// the costs into the two `f64` of node `o / 2`, the parents into byte `o`.
 fn unpad<X: Copy>(grid: Padded, mut nodes: Vec<Node<X>>, mut parent: Vec<u8>) -> (Vec<f64>, Vec<u8>) {
     let n = grid.shape.len();
-    for o in 0..n {
-        let p = grid.pad_index(o);
-        let g = nodes[p].g;
-        let settled = if g.is_sign_negative() { -g } else { f64::INFINITY };
-        let node = &mut nodes[o / 2];
-        if o % 2 == 0 {
-            node.g = settled;
-        } else {
-            node.w = settled;
+    let cols = grid.shape.cols;
+    // Row by row: the padded index of cell `o` without a division per cell.
+    for r in 0..grid.shape.rows {
+        let row = grid.idx((r, 0));
+        for c in 0..cols {
+            let (o, p) = (r * cols + c, row + c);
+            let g = nodes[p].g;
+            let settled = if g.is_sign_negative() { -g } else { f64::INFINITY };
+            let node = &mut nodes[o / 2];
+            if o % 2 == 0 {
+                node.g = settled;
+            } else {
+                node.w = settled;
+            }
+            parent[o] = if settled.is_finite() { parent[p] } else { ROOT };
         }
-        parent[o] = if settled.is_finite() { parent[p] } else { ROOT };
     }
     nodes.truncate(n.div_ceil(2));
     nodes.shrink_to_fit();
