@@ -61,6 +61,11 @@ use crate::grid::{Cell, GridShape};
 /// Seeds tried at most (nearest the centre first).
 pub(super) const SEED_TRIES: usize = 8;
 
+/// The largest finite value (0 when none).
+fn largest_finite(dist: &[f32]) -> f32 {
+    dist.iter().copied().filter(|d| d.is_finite()).fold(0.0f32, f32::max)
+}
+
 /// The least `f32` at or above the distance `d ≥ 0` (`inf` for `inf`).
 pub(super) fn up(d: f64) -> f32 {
     debug_assert!(d >= 0.0, "a distance");
@@ -99,6 +104,8 @@ pub struct Landmarks {
     /// The component the landmarks are chosen in (from the seed's flood;
     /// empty before it and after a load: a loaded set is complete).
     component: Vec<bool>,
+    /// The largest finite stored distance (0 when none), kept up to date.
+    top: f32,
 }
 
 /// What a query keeps of its goal `t`: the terms of its bound, as (column
@@ -118,13 +125,15 @@ impl Landmarks {
             cells: Vec::new(),
             dist: vec![f32::INFINITY; shape.len() * 2 * capacity],
             component: Vec::new(),
+            top: 0.0,
         }
     }
 
     /// A complete set read back from its parts (see `router_io`).
     pub(super) fn from_parts(shape: GridShape, cells: Vec<Cell>, dist: Vec<f32>) -> Self {
         assert_eq!(dist.len(), shape.len() * 2 * cells.len(), "2 distances a landmark and cell");
-        Self { shape, capacity: cells.len(), cells, dist, component: Vec::new() }
+        let top = largest_finite(&dist);
+        Self { shape, capacity: cells.len(), cells, dist, component: Vec::new(), top }
     }
 
     /// The map's shape.
@@ -158,7 +167,7 @@ impl Landmarks {
     /// sums of the floods).
     #[must_use]
     pub fn rounding_slack(&self) -> f64 {
-        let top = self.dist.iter().copied().filter(|d| d.is_finite()).fold(0.0f32, f32::max);
+        let top = self.top;
         if top == 0.0 {
             return 0.0;
         }
@@ -253,8 +262,14 @@ impl Landmarks {
         assert!(self.room() > 0, "room for one more landmark");
         let (k, stride, cap) = (self.cells.len(), self.stride(), self.capacity);
         for (v, (&f, &b)) in fwd.iter().zip(bwd).enumerate() {
-            self.dist[v * stride + k] = up(f);
-            self.dist[v * stride + cap + k] = up(b);
+            let (uf, ub) = (up(f), up(b));
+            self.dist[v * stride + k] = uf;
+            self.dist[v * stride + cap + k] = ub;
+            for u in [uf, ub] {
+                if u.is_finite() && u > self.top {
+                    self.top = u;
+                }
+            }
         }
         self.cells.push(cell);
     }
@@ -281,7 +296,7 @@ impl Landmarks {
 
     /// The largest finite stored distance (0 when none).
     pub(super) fn top(&self) -> f64 {
-        f64::from(self.dist.iter().copied().filter(|d| d.is_finite()).fold(0.0f32, f32::max))
+        f64::from(self.top)
     }
 
     /// The ALT lower bound of `d(v, t)` (≥ 0) for the goal of `goal` (or of
@@ -369,6 +384,10 @@ mod tests {
         }
         assert_eq!(marks.room(), 0);
         assert_eq!(marks.bytes_per_cell(), 24);
+        // The largest finite distance, kept as landmarks come, equals a scan (and a reload's).
+        assert_eq!((marks.top(), largest_finite(marks.raw())), (6.0, 6.0));
+        let again = Landmarks::from_parts(shape, marks.cells().to_vec(), marks.raw().to_vec());
+        assert_eq!((again.top(), again.rounding_slack()), (6.0, marks.rounding_slack()));
     }
 
     /// The seed is the passable cell nearest the centre; landmark `k` of
