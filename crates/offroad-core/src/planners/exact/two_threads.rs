@@ -68,6 +68,8 @@ struct Published {
     /// Bits of `g_f + g_b` of its best meeting, and the cell.
     best: [Line; 2],
     cell: [Line; 2],
+    /// The side saw the work cancelled in this phase.
+    cancel: [AtomicBool; 2],
 }
 
 /// A barrier for the two sides that a side's panic breaks instead of
@@ -251,9 +253,9 @@ where
             front.expand(i, gi);
             next = front.pop();
         }
-        if cancelled() {
-            shared.cancelled.store(true, Relaxed);
-        }
+        // Published with the phase's numbers, so both sides decide on the same
+        // flags (a flag read from the shared state could already be the next phase's).
+        let cancel_here = cancelled();
         assert!(shared.barrier.wait(), "the other side of the search panicked");
         // Both sides stopped: meet what this one labelled with the other's labels.
         for &j in &front.labels.fresh {
@@ -271,6 +273,7 @@ where
         me.top[slot].0.store(top.to_bits(), Release);
         me.best[slot].0.store(best.0.to_bits(), Release);
         me.cell[slot].0.store(best.1 as u64, Release);
+        me.cancel[slot].store(cancel_here, Release);
         assert!(shared.barrier.wait(), "the other side of the search panicked");
         let them = &shared.sides[1 - dir];
         let other_top = f64::from_bits(them.top[slot].0.load(Acquire));
@@ -278,9 +281,13 @@ where
         let theirs =
             (f64::from_bits(them.best[slot].0.load(Acquire)), them.cell[slot].0.load(Acquire) as usize);
         best = better(best, theirs);
+        let cancel = cancel_here || them.cancel[slot].load(Acquire);
+        if cancel {
+            shared.cancelled.store(true, Relaxed);
+        }
         let mu = best.0;
         let (tops, dry) = (top + other_top, top == f64::INFINITY || other_top == f64::INFINITY);
-        let exact = dry || shared.cancelled.load(Relaxed) || tops >= (mu + d0) * (1.0 + MARGIN);
+        let exact = dry || cancel || tops >= (mu + d0) * (1.0 + MARGIN);
         let done = if exact {
             Some(mu)
         } else if factor.is_some_and(|f| mu <= f * (tops - d0)) {
@@ -361,6 +368,7 @@ where
         top: [Line(AtomicU64::new(0)), Line(AtomicU64::new(0))],
         best: [Line(AtomicU64::new(0)), Line(AtomicU64::new(0))],
         cell: [Line(AtomicU64::new(0)), Line(AtomicU64::new(0))],
+        cancel: [AtomicBool::new(false), AtomicBool::new(false)],
     };
     let shared = Shared {
         sides: [published(), published()],
