@@ -260,7 +260,8 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
         let kept = self.pairs.lock().unwrap_or_else(std::sync::PoisonError::into_inner).pop();
         let g = kept.unwrap_or_else(|| two_threads::fresh_pairs(grid.len()));
         // |h_to − h_from| ≤ top: keys stay non-negative with D = top.
-        let out = two_threads::astar_on(&problem, &self.back, (&self.nodes, self.max_w), &g, (top, eps));
+        let out =
+            two_threads::astar_on(&problem, &self.back, (&self.nodes, self.max_w), &g, (top, eps), true);
         let inf = f64::INFINITY.to_bits();
         let (searched, bound, touched) = match out {
             Ok(done) => done,

@@ -212,6 +212,8 @@ struct Context<'s, const N: usize, M: StepModel, H, S> {
     max_w: f64,
     g: &'s [[AtomicU64; 2]],
     eps: Option<f64>,
+    /// List every labelled cell (for a caller that resets its `g` pairs).
+    list_touched: bool,
 }
 
 /// The better of two meetings (the lesser sum, then the lesser cell).
@@ -266,7 +268,9 @@ where
                 best = better(best, (mine + other, j));
             }
         }
-        touched.extend_from_slice(&front.labels.fresh);
+        if cx.list_touched {
+            touched.extend_from_slice(&front.labels.fresh);
+        }
         front.labels.fresh.clear();
         let top = next.map_or(f64::INFINITY, |(i, gi)| (front.key)(gi, p.grid.cell(i)));
         let (me, slot) = (&shared.sides[dir], phase % 2);
@@ -331,7 +335,7 @@ where
         let g = scope.spawn(|| fresh_pairs(len));
         (build(), g.join().expect("writing the pairs does not panic"))
     });
-    let (searched, bound, _) = astar_on(problem, &back, (&nodes, max_w), &g, (d0, eps))?;
+    let (searched, bound, _) = astar_on(problem, &back, (&nodes, max_w), &g, (d0, eps), false)?;
     Ok((searched, bound))
 }
 
@@ -344,8 +348,9 @@ pub(super) fn fresh_pairs(len: usize) -> Vec<[AtomicU64; 2]> {
 /// The two-thread search on given nodes (largest finite factor `max_w`) and
 /// `g` pairs (all `inf`), `back` the reversed moves, with the potentials'
 /// shift `d0` (at least `|h_f − h_b|` everywhere, so that keys stay
-/// non-negative) and an optional suboptimality. Also returns the padded
-/// cells whose pair it wrote (to put them back to `inf` for the next search).
+/// non-negative) and an optional suboptimality. With `list_touched` it also
+/// returns the padded cells whose pair it wrote (to put them back to `inf`
+/// for the next search; empty otherwise).
 ///
 /// # Errors
 /// [`crate::OffroadError::Cancelled`] when the work is cancelled while it runs.
@@ -355,6 +360,7 @@ pub(super) fn astar_on<const N: usize, M, H, S>(
     (nodes, max_w): (&[Node<M::X>], f64),
     g: &[[AtomicU64; 2]],
     (d0, eps): (f64, Option<f64>),
+    list_touched: bool,
 ) -> Result<(Searched, f64, Vec<u32>)>
 where
     M: StepModel + Sync,
@@ -375,7 +381,8 @@ where
         barrier: Meet::default(),
         cancelled: AtomicBool::new(false),
     };
-    let cx = Context { problem, moves: [moves, back], shared: &shared, d0, nodes, max_w, g, eps };
+    let cx =
+        Context { problem, moves: [moves, back], shared: &shared, d0, nodes, max_w, g, eps, list_touched };
     let (fwd, bwd) = std::thread::scope(|scope| {
         let b = scope.spawn(|| run_side::<false, N, M, H, S>(&cx));
         let f = run_side::<true, N, M, H, S>(&cx);
