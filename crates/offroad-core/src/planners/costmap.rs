@@ -117,7 +117,7 @@ pub(super) fn run(
         stop_test_every: STOP_TEST_EVERY,
     };
     let build = || half_cost_nodes(grid, cost);
-    let searched = exact::search(&problem, build)?;
+    let (searched, _) = exact::search(&problem, build, None)?;
     let mut res = searched.into_result(shape, start, goal, clock)?;
     let total = res.search_cost;
     res.terrain_cost = total;

@@ -29,7 +29,7 @@
 //! h_b| ≤ h_f(start)`, keeps the rate part alone (`k0_min = 0` with
 //! `parallel`).
 
-use super::exact::{self, Link, MoveTable, Node, Padded, Problem, StepModel, STOP_TEST_EVERY};
+use super::exact::{self, Link, MoveTable, Padded, Problem, StepModel, STOP_TEST_EVERY};
 use super::types::{OptimalNeighbourhood, PlanOptions, PlannerKind, Searched};
 use crate::cost::{climb_cost, cost_per_m};
 use crate::error::Result;
@@ -293,37 +293,11 @@ pub(super) fn optimal(
     let eps = (opts.planner == PlannerKind::Bounded).then_some(opts.suboptimality);
     // The two-thread searches (with `parallel` on a large raster) need a
     // symmetric bound; the one-thread searches take the directed one.
-    let two = exact::bounded_on_two_threads(view.shape, &opts.limits(), opts.parallel);
+    let two = exact::on_two_threads(view.shape, &opts.limits(), opts.parallel);
     let bound = Bound::new(view, ends, opts, mins, !two);
     match opts.optimal_neighbourhood {
         OptimalNeighbourhood::TwentyFour => optimal_n::<24>(view, heading, ends, opts, (&bound, eps)),
         OptimalNeighbourhood::Eight => optimal_n::<8>(view, heading, ends, opts, (&bound, eps)),
-    }
-}
-
-/// The exact search of `problem`, or the bounded one with suboptimality
-/// `eps` (on the same heuristic: it pops a prefix of the exact search's pops).
-fn run<const N: usize, M, H, S>(
-    problem: &Problem<N, M, H, S>,
-    build: impl FnOnce() -> (Vec<Node<M::X>>, f64),
-    eps: Option<f64>,
-) -> Result<(Searched, f64)>
-where
-    M: StepModel + Sync,
-    M::X: Send + Sync,
-    H: Fn(Cell, Cell) -> f64 + Sync,
-    S: Fn(f64) -> f64 + Sync,
-{
-    match eps {
-        None => {
-            let searched = exact::search(problem, build)?;
-            let cost = searched.cost;
-            Ok((searched, cost))
-        }
-        Some(eps) => {
-            let goal = problem.goal;
-            exact::search_bounded(problem, build, eps, |c| (problem.heuristic)(c, goal))
-        }
     }
 }
 
@@ -372,7 +346,7 @@ fn optimal_n<const N: usize>(
             stop_test_every: STOP_TEST_EVERY,
         };
         let border = Steer { h: 0.0, k0: 0.0, east: 0.0, north: 0.0, bad: 0 };
-        return run(
+        return exact::search(
             &problem,
             || {
                 grid.nodes(border, |i| {
@@ -403,7 +377,7 @@ fn optimal_n<const N: usize>(
             parallel: opts.parallel,
             stop_test_every: STOP_TEST_EVERY,
         };
-        run(
+        exact::search(
             &problem,
             || grid.nodes([0.0; 2], |i| (factor(i), [view.elevation[i], view.slope_penalty[i]])),
             eps,
@@ -422,7 +396,7 @@ fn optimal_n<const N: usize>(
             parallel: opts.parallel,
             stop_test_every: STOP_TEST_EVERY,
         };
-        run(&problem, || grid.nodes((), |i| (factor(i), ())), eps)
+        exact::search(&problem, || grid.nodes((), |i| (factor(i), ())), eps)
     }
 }
 

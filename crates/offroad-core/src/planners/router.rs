@@ -198,7 +198,7 @@ impl Router {
                 let c = grid.cell(p);
                 keep * self.marks.bound(&to_goal, shape.idx(c)).max(rate * cell.dist_m(c, goal))
             };
-            if both_ends && exact::bounded_on_two_threads(shape, &opts.limits(), opts.parallel) {
+            if both_ends && exact::on_two_threads(shape, &opts.limits(), opts.parallel) {
                 let from_start = self.marks.origin(s);
                 let h_from = |p: usize| {
                     let c = grid.cell(p);

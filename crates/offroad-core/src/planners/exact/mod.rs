@@ -351,45 +351,21 @@ fn worth_it(shape: GridShape, limits: &Limits, parallel: bool) -> bool {
         && std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2)
 }
 
-/// The exact search of `optimal` and [`super::plan_on_costmap`]: the
-/// two-thread search when [`worth_it`], else the unidirectional one with
-/// priority `g + h(cell, goal)`. `build` makes the padded nodes and their
-/// largest finite factor (on a thread of its own while the two-thread search
-/// prepares its labels).
+/// The exact search of `optimal` and [`super::plan_on_costmap`], or with
+/// `eps` the bounded one of `bounded`: the two-thread search (its exact or
+/// bounded stopping rule) when [`worth_it`], else the unidirectional one with
+/// priority `g + h(cell, goal)` (`one_thread`, or `bounded` with `eps`: on the
+/// same heuristic it pops a prefix of the exact search's pops). `build` makes
+/// the padded nodes and their largest finite factor (on a thread of its own
+/// while the two-thread search prepares its labels). Returns the search and
+/// its proven lower bound on the optimum (the cost itself when exact).
 ///
 /// # Errors
 /// [`OffroadError::Timeout`] when a limit is hit first.
 pub(super) fn search<const N: usize, M, H, S>(
     problem: &Problem<N, M, H, S>,
     build: impl FnOnce() -> (Vec<Node<M::X>>, f64),
-) -> Result<Searched>
-where
-    M: StepModel + Sync,
-    M::X: Send + Sync,
-    H: Fn(Cell, Cell) -> f64 + Sync,
-    S: Fn(f64) -> f64 + Sync,
-{
-    assert!(problem.moves.reach() <= problem.grid.pad, "the border must cover every move");
-    if worth_it(problem.grid.shape, &problem.limits, problem.parallel) {
-        two_threads::astar(problem, build, None).map(|(searched, _)| searched)
-    } else {
-        let (nodes, max_w) = build();
-        one_thread::astar(problem, nodes, max_w)
-    }
-}
-
-/// `bounded` on `problem` with suboptimality `eps`: the two-thread search
-/// with its bounded stopping rule when [`worth_it`] (the heuristic must then
-/// be symmetric, as for the exact one), else the one-thread bounded A* with
-/// `h(cell)` toward the goal. The search and its proven lower bound.
-///
-/// # Errors
-/// [`OffroadError::Timeout`] when a limit is hit first.
-pub(super) fn search_bounded<const N: usize, M, H, S>(
-    problem: &Problem<N, M, H, S>,
-    build: impl FnOnce() -> (Vec<Node<M::X>>, f64),
-    eps: f64,
-    h: impl Fn(Cell) -> f64,
+    eps: Option<f64>,
 ) -> Result<(Searched, f64)>
 where
     M: StepModel + Sync,
@@ -399,15 +375,21 @@ where
 {
     assert!(problem.moves.reach() <= problem.grid.pad, "the border must cover every move");
     if worth_it(problem.grid.shape, &problem.limits, problem.parallel) {
-        two_threads::astar(problem, build, Some(eps))
-    } else {
-        bounded::search(problem, build(), eps, h)
+        return two_threads::astar(problem, build, eps);
     }
+    let goal = problem.goal;
+    if let Some(eps) = eps {
+        return bounded::search(problem, build(), eps, |c| (problem.heuristic)(c, goal));
+    }
+    let (nodes, max_w) = build();
+    let searched = one_thread::astar(problem, nodes, max_w)?;
+    let cost = searched.cost;
+    Ok((searched, cost))
 }
 
 /// True when an exact or bounded search with these options runs on two
 /// threads (the caller then gives it a symmetric heuristic).
-pub(super) fn bounded_on_two_threads(shape: GridShape, limits: &Limits, parallel: bool) -> bool {
+pub(super) fn on_two_threads(shape: GridShape, limits: &Limits, parallel: bool) -> bool {
     worth_it(shape, limits, parallel)
 }
 
