@@ -73,7 +73,8 @@ def test_landmark_distances_equal_an_independent_dijkstra(seed, moves, limited):
             finite = np.isfinite(want)
             assert np.array_equal(np.isfinite(got), finite)
             g, w = got[finite].astype(np.float64), want[finite]
-            assert np.all(g >= w * (1 - 1e-12)), "rounded up"
+            # Steps rounded down to f32 for the floods, distances up: within 2^-23 below.
+            assert np.all(g >= w * (1 - 1.2e-7)), "at most one f32 ulp below"
             assert np.allclose(g, w, rtol=1e-6, atol=1e-9)
         assert fwd[cell] == 0.0 and bwd[cell] == 0.0
 

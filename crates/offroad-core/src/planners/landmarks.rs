@@ -1,10 +1,13 @@
 //! Landmarks (ALT: A*, landmarks, triangle inequality) for exact repeated
 //! queries on one graph ([`super::router::Router`]).
 //!
-//! **Distances.** For each landmark `L` the exact forward distances
-//! `d(L, v)` and backward distances `d(v, L)` over the same directed moves
-//! and step costs `optimal` searches (the engine's flood, `exact::Graph`).
-//! On a directed graph the triangle inequality gives, for every cell `v`
+//! **Distances.** For each landmark `L` the forward distances `d(L, v)`
+//! and backward distances `d(v, L)` over the same directed moves and step
+//! costs `optimal` searches, each step rounded down to `f32` (the floods of
+//! `exact::StepTable`: exact distances of a graph whose every step is at
+//! most one `f32` ulp cheaper, so every bound below stays admissible and
+//! consistent for the true costs; the exact node floods of `exact::Graph`
+//! when the table's memory cannot be had). On a directed graph the triangle inequality gives, for every cell `v`
 //! and goal `t`, two lower bounds of `d(v, t)`:
 //! `d(L, t) − d(L, v)` (forward) and `d(v, L) − d(t, L)` (backward). The
 //! heuristic is their maximum over the landmarks (and 0, and `optimal`'s own
@@ -215,9 +218,9 @@ impl Landmarks {
         all.into_iter().map(|(_, i)| shape.cell(i)).collect()
     }
 
-    /// The component of the selection: the cells the seed's forward flood reached.
-    pub(super) fn start_component(&mut self, from_seed: &[f64]) {
-        self.component = from_seed.iter().map(|d| d.is_finite()).collect();
+    /// The component of the selection: the cells reachable from the seed.
+    pub(super) fn start_component(&mut self, from_seed: Vec<bool>) {
+        self.component = from_seed;
     }
 
     /// The point (row, column, fractional) at `k/n` of the way around the
@@ -409,9 +412,8 @@ mod tests {
         assert_eq!(marks.next_cell(), None, "no component yet");
         // The top-left corner and the rest of the top row's left half are
         // outside the component: the first landmark is the nearest inside.
-        let inf = f64::INFINITY;
-        let reach: Vec<f64> = (0..shape.len()).map(|i| if i < 3 || i == 9 { inf } else { 1.0 }).collect();
-        marks.start_component(&reach);
+        let reach: Vec<bool> = (0..shape.len()).map(|i| !(i < 3 || i == 9)).collect();
+        marks.start_component(reach);
         assert_eq!(marks.next_cell(), Some((1, 1)), "√2 from the corner; (2, 0) is 2 away, (0, 3) 3");
         let row = vec![0.0; shape.len()];
         marks.push((1, 1), &row, &row);
@@ -422,7 +424,7 @@ mod tests {
         // (0, 0.67), is nearest (0, 1), then (0, 0), both taken.
         let shape = GridShape::new(1, 2);
         let mut two = Landmarks::new(shape, 3);
-        two.start_component(&[0.0, 1.0]);
+        two.start_component(vec![true, true]);
         for want in [(0, 0), (0, 1)] {
             assert_eq!(two.next_cell(), Some(want));
             two.push(want, &[0.0, 1.0], &[0.0, 1.0]);

@@ -3,8 +3,9 @@
 //! 8), risk weight, the vehicle's heading limits and roll penalty, the
 //! `inflate_by_vehicle` mask — is fixed at construction and kept
 //! (`exact::Graph`: the padded nodes once, each query its own labels), the
-//! landmark distances are computed by the exact engine's flood (forward and
-//! backward of a landmark on two threads), and every query is the exact
+//! landmark distances are computed by floods over a table of its steps
+//! rounded down to `f32` (`exact::StepTable`, held while the landmarks are
+//! built; forward and backward of a landmark on two threads), and every query is the exact
 //! search of `optimal` with the landmark bound — from both ends on two
 //! threads on a large map (`exact::two_threads`, the bounds toward the goal
 //! and from the start), else the one-thread A* — so its `J` is the optimum
@@ -19,7 +20,7 @@ use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::time::Instant;
 
 use super::landmarks::{Landmarks, SEED_TRIES};
-use super::router_graph::{graph_of, mask_of, Engine, OwnedLayers};
+use super::router_graph::{graph_of, mask_of, Engine, EngineFlood, Flood, OwnedLayers};
 use super::router_io::layers_fingerprint;
 use super::types::{validate_options, PlanOptions, PlanResult, PlannerKind, Searched};
 use super::{checks, exact, footprint, set_gap};
@@ -40,6 +41,9 @@ pub struct Router {
     /// `inflate_by_vehicle`).
     mask: Vec<bool>,
     engine: Box<dyn Engine>,
+    /// The engine's step table while landmarks are still to come
+    /// (`exact::StepTable`; dropped once the set is full or on a block).
+    table: Option<Box<dyn Flood>>,
     pub(super) marks: Landmarks,
     /// `optimal`'s rate × Euclid slope (the bound is the max with it).
     h_per_m: f64,
@@ -87,6 +91,7 @@ impl Router {
             marks: Landmarks::new(view.shape, landmarks),
             mask,
             engine,
+            table: None,
             h_per_m,
             layers,
             opts: opts.clone(),
@@ -114,14 +119,33 @@ impl Router {
     /// When a flood thread panics (it does not).
     pub fn add_landmark(&mut self, threads: usize) -> Result<Option<Cell>> {
         if self.marks.room() == 0 {
+            self.table = None;
             return Ok(None);
         }
+        if self.table.is_none() {
+            self.table = self.engine.step_table();
+            cancel::check()?;
+        }
+        let added = self.next_landmark(threads);
+        if !matches!(added, Ok(Some(_))) || self.marks.room() == 0 {
+            // Done (full, nothing farther, or an error): the table is not needed any more.
+            self.table = None;
+        }
+        added
+    }
+
+    /// [`Router::add_landmark`] once the step table is made (or failed to be).
+    fn next_landmark(&mut self, threads: usize) -> Result<Option<Cell>> {
+        let floods: &dyn Flood = match &self.table {
+            Some(t) => &**t,
+            None => &EngineFlood(&*self.engine),
+        };
         if self.marks.cells().is_empty() {
             let passable = self.mask.iter().filter(|&&b| !b).count();
-            let mut best: Option<(usize, Vec<f64>)> = None;
+            let mut best: Option<(usize, Vec<bool>)> = None;
             for seed in Landmarks::seeds(self.layers.shape, |i| !self.mask[i], SEED_TRIES) {
-                let d = self.engine.flood(seed, false)?;
-                let reached = d.iter().filter(|x| x.is_finite()).count();
+                let d = floods.reach(seed)?;
+                let reached = d.iter().filter(|&&x| x).count();
                 if best.as_ref().is_none_or(|(b, _)| reached > *b) {
                     best = Some((reached, d));
                 }
@@ -130,18 +154,17 @@ impl Router {
                 }
             }
             let Some((_, d)) = best else { return Ok(None) };
-            self.marks.start_component(&d);
+            self.marks.start_component(d);
         }
         let Some(cell) = self.marks.next_cell() else { return Ok(None) };
-        let engine = &*self.engine;
         let (fwd, bwd) = if threads >= 2 {
             std::thread::scope(|s| {
-                let b = s.spawn(|| engine.flood(cell, true));
-                let f = engine.flood(cell, false);
+                let b = s.spawn(|| floods.flood(cell, true));
+                let f = floods.flood(cell, false);
                 (f, b.join().expect("a flood does not panic"))
             })
         } else {
-            (engine.flood(cell, false), engine.flood(cell, true))
+            (floods.flood(cell, false), floods.flood(cell, true))
         };
         self.marks.push(cell, &fwd?, &bwd?);
         (self.slack, self.top) = (self.marks.rounding_slack(), self.marks.top());
@@ -285,6 +308,7 @@ impl Router {
         for (o, (&now, &was)) in self.mask.iter().zip(&before).enumerate() {
             if now && !was {
                 self.engine.block(o);
+                self.table = None;
             }
         }
         Ok(())

@@ -3,7 +3,7 @@
 //! behind one object-safe [`Engine`] (whatever the move count and model).
 
 use super::exact::flood::{Flooded, Stop};
-use super::exact::{Graph, MoveTable, Padded, StepModel, TwoBounds};
+use super::exact::{Graph, MoveTable, Padded, StepModel, StepTable, TwoBounds};
 use super::optimal::{climbs, Climbing, Level, Steer, Steered};
 use super::types::{OptimalNeighbourhood, PlanOptions, Searched};
 use super::{checks, footprint};
@@ -19,6 +19,9 @@ use crate::terrain::TerrainView;
 /// and step model.
 pub(super) trait Engine: Send + Sync + std::panic::RefUnwindSafe {
     fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>>;
+    /// The landmark floods on a table of the graph's step costs
+    /// (`exact::StepTable`), `None` when its memory cannot be reserved.
+    fn step_table(&self) -> Option<Box<dyn Flood>>;
     fn astar(
         &self,
         ends: (Cell, Cell),
@@ -42,6 +45,35 @@ pub(super) trait Engine: Send + Sync + std::panic::RefUnwindSafe {
     fn steps(&self) -> Vec<(isize, isize)>;
 }
 
+/// Floods from one root over a graph's moves (forward) or to it (backward).
+pub(super) trait Flood: Send + Sync + std::panic::RefUnwindSafe {
+    /// The distances per original row-major cell (`inf` where unreachable).
+    fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>>;
+    /// The cells reachable from `root` (forward), per original row-major cell.
+    fn reach(&self, root: Cell) -> Result<Vec<bool>> {
+        Ok(self.flood(root, false)?.iter().map(|d| d.is_finite()).collect())
+    }
+}
+
+/// The floods of the engine itself (exact steps on its nodes): when the
+/// step table could not be made.
+pub(super) struct EngineFlood<'e>(pub &'e dyn Engine);
+
+impl Flood for EngineFlood<'_> {
+    fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
+        self.0.flood(root, backward)
+    }
+}
+
+impl<const N: usize> Flood for StepTable<N> {
+    fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
+        StepTable::flood(self, root, backward)
+    }
+    fn reach(&self, root: Cell) -> Result<Vec<bool>> {
+        StepTable::reach(self, root)
+    }
+}
+
 impl<const N: usize, M> Engine for Graph<N, M>
 where
     M: StepModel + Send + Sync + std::panic::RefUnwindSafe,
@@ -49,6 +81,9 @@ where
 {
     fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
         Graph::flood(self, root, backward)
+    }
+    fn step_table(&self) -> Option<Box<dyn Flood>> {
+        Graph::step_table(self).map(|t| Box::new(t) as Box<dyn Flood>)
     }
     fn astar(
         &self,

@@ -130,6 +130,13 @@ impl DialQueue {
         self.current.last().copied()
     }
 
+    /// The node popped `n + 1` pops from now if nothing is pushed before,
+    /// when it is in the current bucket (a hint for prefetching further ahead).
+    #[inline]
+    pub fn peek_ahead(&self, n: usize) -> Option<u32> {
+        self.current.len().checked_sub(n + 1).map(|i| self.current[i])
+    }
+
     /// Pops a node of the least non-empty bucket (the last pushed first).
     #[inline]
     pub fn pop(&mut self) -> Option<u32> {
@@ -195,6 +202,25 @@ impl DialQueue {
 #[allow(clippy::float_cmp)] // exact keys
 mod tests {
     use super::*;
+
+    /// The peeks name the nodes the next pops of the current bucket return
+    /// (last pushed first), and nothing beyond the bucket.
+    #[test]
+    fn peeks_ahead_in_the_current_bucket() {
+        let mut q = DialQueue::new(1.0, 4.0).unwrap();
+        q.push(0.5, 10);
+        assert_eq!(q.pop(), Some(10));
+        for (key, node) in [(1.2, 1), (1.5, 2), (1.9, 3), (2.5, 4)] {
+            q.push(key, node);
+        }
+        assert_eq!((q.peek_current(), q.peek_ahead(0)), (None, None), "bucket 1 not current yet");
+        assert_eq!(q.pop(), Some(3));
+        assert_eq!(
+            (q.peek_current(), q.peek_ahead(0), q.peek_ahead(1), q.peek_ahead(2)),
+            (Some(2), Some(2), Some(1), None)
+        );
+        assert_eq!((q.pop(), q.pop(), q.pop(), q.pop()), (Some(2), Some(1), Some(4), None));
+    }
 
     /// Pops by bucket against a reference of (bucket, node) entries: spans
     /// far below and above the real one, pushes into the current bucket,

@@ -11,7 +11,7 @@ pub mod undulation;
 
 mod fft;
 mod kernel;
-mod par;
+pub(crate) mod par;
 mod surface;
 mod validate;
 

@@ -22,7 +22,7 @@ use std::sync::Mutex;
 use super::relax::{Labels, Wavefront};
 use super::two_threads::{self, reversed};
 use super::Problem;
-use super::{walk_back, MoveTable, Node, Padded, StepModel, ROOT};
+use super::{walk_back, MoveTable, Node, Padded, StepModel, StepTable, ROOT};
 use crate::error::Result;
 use crate::grid::Cell;
 use crate::planners::types::Searched;
@@ -176,6 +176,17 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
     ) -> Result<Flooded> {
         let moves = if backward { &self.back } else { &self.moves };
         flood::run(self.grid, (moves, &self.model), nodes, (self.span(0.0), self.least_step()), roots, stop)
+    }
+
+    /// The table of this graph's forward step costs, rounded down to `f32`,
+    /// for the landmark floods (`step_table`); `None` when its memory cannot
+    /// be reserved.
+    pub fn step_table(&self) -> Option<StepTable<N>>
+    where
+        M: Sync,
+        M::X: Sync,
+    {
+        StepTable::new(self.grid, (&self.moves, &self.model), &self.nodes)
     }
 
     /// [`Graph::flood_from`] on the graph's own nodes, consuming it (a

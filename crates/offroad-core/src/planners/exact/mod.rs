@@ -44,9 +44,11 @@ pub(super) mod flood;
 mod graph;
 mod one_thread;
 mod relax;
+mod step_table;
 mod two_threads;
 
 pub(super) use graph::{Graph, TwoBounds};
+pub(super) use step_table::StepTable;
 
 pub(super) use two_threads::STOP_TEST_EVERY;
 

@@ -58,6 +58,33 @@ impl Queue for DialQueue {
     }
 }
 
+/// The cost of every move of `moves` out of padded cell `i` (whose node and
+/// neighbours `node(j)` reads: step factor and extra data), `inf` for a move
+/// the passability rule refuses (its end cell, or a cell it crosses,
+/// blocked) as well as for one the model refuses: what [`Wavefront::expand`]
+/// relaxes, for a table of steps (`step_table`).
+pub(super) fn allowed_steps<const N: usize, M: StepModel>(
+    moves: &MoveTable<N>,
+    model: &M,
+    node: impl Fn(usize) -> (f64, M::X),
+    i: usize,
+) -> [f64; N] {
+    let me = node(i);
+    let near: [(f64, M::X); N] = std::array::from_fn(|k| node(i.wrapping_add_signed(moves.offset[k])));
+    let mut open = 0u32;
+    for (k, &(w, _)) in near.iter().enumerate() {
+        open |= u32::from(w < f64::INFINITY) << k;
+    }
+    let at = |s: u8| if s == SELF { me } else { near[usize::from(s)] };
+    std::array::from_fn(|k| {
+        if open & moves.need[k] == moves.need[k] {
+            model.step(&moves.link[k], at)
+        } else {
+            f64::INFINITY
+        }
+    })
+}
+
 /// Where one search keeps its cost-to-come labels (sign bit set = closed)
 /// and reads the cells' step factors and extra data.
 pub(super) trait Labels<X> {
