@@ -229,12 +229,49 @@ def test_geographic_crs_gets_metre_cells_and_keeps_degrees(tmp_path: Path) -> No
         assert tuple(src.transform)[:6] == pytest.approx(tuple(t)[:6], rel=1e-15)
 
 
+def test_a_tall_geographic_dem_warns_with_row_cell_sizes_true_to_the_geodesic(
+    tmp_path: Path,
+) -> None:
+    # 30″ cells from 45° N to 35° N (1200 rows): the east-west cell size is taken at
+    # 40° N, and is 8 % smaller at the top row and 7 % larger at the bottom row.
+    pyproj = pytest.importorskip("pyproj")
+    deg = 30.0 / 3600.0
+    rows, cols = 1200, 3
+    t = Affine(deg, 0.0, 10.0, 0.0, -deg, 45.0)
+    _tif(tmp_path / "tall.tif", np.zeros((rows, cols)), t, "EPSG:4326")
+    with pytest.warns(offroad.GeographicScaleWarning) as seen:
+        dem = load_dem(tmp_path / "tall.tif")
+    w = seen[0].message
+    assert isinstance(w, offroad.GeographicScaleWarning)
+    geod = pyproj.Geod(ellps="WGS84")
+
+    def east_west_m(row: int) -> float:
+        # The geodesic between two neighbouring cell centres of that row.
+        lat = 45.0 - deg * (row + 0.5)
+        return float(geod.inv(10.0 + deg / 2, lat, 10.0 + 1.5 * deg, lat)[2])
+
+    assert w.top_m == pytest.approx(east_west_m(0), rel=5e-3)
+    assert w.bottom_m == pytest.approx(east_west_m(rows - 1), rel=5e-3)
+    assert w.centre_m == pytest.approx(dem.cell_size_m[0], rel=1e-12)
+    assert w.worst == pytest.approx(abs(east_west_m(0) / dem.cell_size_m[0] - 1.0), rel=1e-2)
+    assert 0.07 < w.worst < 0.09
+    assert "gdalwarp -t_srs" in str(w) and "top row" in str(w)
+    # A 0.2° tall one near 40° N: within 0.5 % at every row, no warning.
+    small = Affine(deg, 0.0, 10.0, 0.0, -deg, 40.1)
+    _tif(tmp_path / "small.tif", np.zeros((24, 3)), small, "EPSG:4326")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", offroad.GeographicScaleWarning)
+        load_dem(tmp_path / "small.tif")
+
+
 def test_geographic_crs_near_a_pole(tmp_path: Path) -> None:
     z = np.zeros((6, 6))
     deg = 1.0 / 1200.0  # 3 arc-seconds; rows centred on 89.9° N
     t = Affine(deg, 0.0, 0.0, 0.0, -deg, 89.9 + 3 * deg)
     _tif(tmp_path / "pole.tif", z, t, "EPSG:4326")
-    dem = load_dem(tmp_path / "pole.tif")
+    # So near the pole 6 rows of 3″ change the east-west size by 2.5 %: it says so.
+    with pytest.warns(offroad.GeographicScaleWarning):
+        dem = load_dem(tmp_path / "pole.tif")
     lon_m, lat_m = metres_per_degree(89.9)
     assert dem.cell_size_m == pytest.approx((deg * lon_m, deg * lat_m), rel=1e-9)
     assert dem.cell_size_m[0] == pytest.approx(0.162, abs=1e-3)  # cos φ shrinks dx
@@ -245,7 +282,9 @@ def test_geographic_crs_near_a_pole(tmp_path: Path) -> None:
     t = Affine(deg, 0.0, 0.0, 0.0, -deg, 89.9999 + 3 * deg)
     _tif(tmp_path / "pole2.tif", z, t, "EPSG:4326")
     with pytest.raises(TooLargeError, match="potential radius"):
-        Terrain(load_dem(tmp_path / "pole2.tif"))
+        with pytest.warns(offroad.GeographicScaleWarning):
+            dem = load_dem(tmp_path / "pole2.tif")
+        Terrain(dem)
 
 
 def test_projected_feet_are_converted_to_metres(tmp_path: Path) -> None:

@@ -29,7 +29,7 @@ from offroad.errors import (
     TooLargeError,
     UnknownNameError,
 )
-from offroad.fit import CellSizeWarning, FitWarning
+from offroad.fit import CellSizeWarning, FitWarning, GeographicScaleWarning
 from offroad.io import load_dem, rasterize_obstacles, write_geotiff
 from offroad.landcover import landcover_layers
 from offroad.metrics import PathMetrics, evaluate, evaluate_cells, evaluate_xy
@@ -62,6 +62,7 @@ __all__ = [
     "PLANNERS",
     "SMOOTHERS",
     "CellSizeWarning",
+    "GeographicScaleWarning",
     "CostParams",
     "CostSurface",
     "Dem",

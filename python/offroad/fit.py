@@ -151,6 +151,35 @@ class CellSizeWarning(UserWarning):
         )
 
 
+class GeographicScaleWarning(UserWarning):
+    """A DEM in a geographic CRS whose east-west cell size differs, at its top or
+    bottom row, from the one at its centre latitude by more than
+    :data:`GEOGRAPHIC_SCALE_TOLERANCE`.
+
+    The cells of a DEM are one size in metres (``Dem.cell_size_m``, at the centre
+    latitude), so lengths and costs of moves along the rows are off there by that
+    much. ``top_m``, ``centre_m``, ``bottom_m`` are the east-west cell sizes in
+    metres at those rows (WGS84), ``worst`` the largest relative difference.
+    """
+
+    def __init__(self, path: str, top_m: float, centre_m: float, bottom_m: float) -> None:
+        self.path = path
+        self.top_m, self.centre_m, self.bottom_m = top_m, centre_m, bottom_m
+        self.worst = max(abs(top_m / centre_m - 1.0), abs(bottom_m / centre_m - 1.0))
+        super().__init__(
+            f"{path}: geographic DEM: its cells are taken as {centre_m:.6g} m east-west "
+            f"(the centre latitude), but they are {top_m:.6g} m at the top row and "
+            f"{bottom_m:.6g} m at the bottom row, so east-west lengths and costs are up to "
+            f"{100.0 * self.worst:.2g} % off there; reproject it to a projected CRS "
+            "(e.g. gdalwarp -t_srs EPSG:326xx for its UTM zone) for metre-true cells"
+        )
+
+
+#: The relative east-west cell size change (top or bottom row against the centre)
+#: above which :func:`offroad.load_dem` warns (:class:`GeographicScaleWarning`).
+GEOGRAPHIC_SCALE_TOLERANCE = 0.005
+
+
 def _measure(terrain: Terrain) -> np.ndarray:
     method = terrain.params.undulation_method
     return np.asarray(terrain.roughness if method == "roughness" else terrain.sigma)

@@ -48,7 +48,7 @@ from offroad import _core
 from offroad._atomic import atomic_path
 from offroad.dem import Dem
 from offroad.errors import InvalidInputError
-from offroad.fit import CellSizeWarning
+from offroad.fit import GEOGRAPHIC_SCALE_TOLERANCE, CellSizeWarning, GeographicScaleWarning
 from offroad.geo import is_geographic, lonlat_bounds, lonlat_to_xy, open_raster, reproject_to_dem
 from offroad.terrain import LAYER_NAMES, Terrain
 from offroad.vector_io import (
@@ -312,11 +312,23 @@ def _load_raster(p: Path) -> tuple[Dem, str | None]:
             lat = f + e * rows / 2.0
             lon_m, lat_m = metres_per_degree(lat)
             cell_m = (a * lon_m, -e * lat_m)
+            warn_geographic_scale(p, a, (f + e / 2.0, lat, f + e * (rows - 0.5)))
         else:
             unit, factor = crs.linear_units_factor
             cell_m = (a * factor, -e * factor) if unit else crs_cell
     dem = Dem(elevation, cell_size_m=cell_m, origin=(c, f), crs=crs_str, crs_cell_size=crs_cell)
     return dem, None
+
+
+def warn_geographic_scale(p: Path, a_deg: float, lats: tuple[float, float, float]) -> None:
+    """A :class:`GeographicScaleWarning` when the east-west cell size at the top or
+    bottom row's latitude (``lats``: top row, centre, bottom row) differs from the
+    centre's by more than :data:`~offroad.fit.GEOGRAPHIC_SCALE_TOLERANCE`."""
+    top, centre, bottom = (a_deg * metres_per_degree(max(-90.0, min(90.0, x)))[0] for x in lats)
+    if centre > 0.0 and max(abs(top / centre - 1.0), abs(bottom / centre - 1.0)) > (
+        GEOGRAPHIC_SCALE_TOLERANCE
+    ):
+        warnings.warn(GeographicScaleWarning(str(p), top, centre, bottom), stacklevel=4)
 
 
 def write_geotiff(

@@ -23,7 +23,7 @@ from offroad.dem import Dem
 from offroad.errors import InvalidInputError
 from offroad.fit import CellSizeWarning
 from offroad.geo import open_raster
-from offroad.io import metres_per_degree
+from offroad.io import metres_per_degree, warn_geographic_scale
 
 __all__ = ["Grid", "WindowReader", "open_grid", "read_array"]
 
@@ -81,6 +81,7 @@ def _open(p: Path, what: str) -> Grid:
         if crs.is_geographic:
             lon_m, lat_m = metres_per_degree(f + e * rows / 2.0)
             cell_m = (a * lon_m, -e * lat_m)
+            warn_geographic_scale(p, a, (f + e / 2.0, f + e * rows / 2.0, f + e * (rows - 0.5)))
         else:
             unit, factor = crs.linear_units_factor
             cell_m = (a * factor, -e * factor) if unit else cell_m
