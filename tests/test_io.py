@@ -256,6 +256,13 @@ def test_a_tall_geographic_dem_warns_with_row_cell_sizes_true_to_the_geodesic(
     assert w.worst == pytest.approx(abs(east_west_m(0) / dem.cell_size_m[0] - 1.0), rel=1e-2)
     assert 0.07 < w.worst < 0.09
     assert "gdalwarp -t_srs" in str(w) and "top row" in str(w)
+    # The tiled reader (metadata only) says the same.
+    from offroad.tiled.source import open_grid
+
+    with pytest.warns(offroad.GeographicScaleWarning) as tiled:
+        grid = open_grid(tmp_path / "tall.tif")
+    assert grid.cell_size_m == pytest.approx(dem.cell_size_m, rel=1e-12)
+    assert tiled[0].message.top_m == pytest.approx(w.top_m, rel=1e-12)  # type: ignore[union-attr]
     # A 0.2° tall one near 40° N: within 0.5 % at every row, no warning.
     small = Affine(deg, 0.0, 10.0, 0.0, -deg, 40.1)
     _tif(tmp_path / "small.tif", np.zeros((24, 3)), small, "EPSG:4326")
