@@ -26,6 +26,10 @@ pub(super) trait Queue {
     fn pop(&mut self) -> Option<u32>;
     /// The node `pop` returns next, when known cheaply (a prefetch hint).
     fn peek_current(&self) -> Option<u32>;
+    /// The node `pop` returns `n + 1` pops from now, when known cheaply.
+    fn peek_ahead(&self, _n: usize) -> Option<u32> {
+        None
+    }
 }
 
 impl Queue for BucketQueue {
@@ -55,6 +59,10 @@ impl Queue for DialQueue {
     #[inline]
     fn peek_current(&self) -> Option<u32> {
         DialQueue::peek_current(self)
+    }
+    #[inline]
+    fn peek_ahead(&self, n: usize) -> Option<u32> {
+        DialQueue::peek_ahead(self, n)
     }
 }
 

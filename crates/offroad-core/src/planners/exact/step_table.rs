@@ -31,10 +31,11 @@
 //! [`StepTable::reach`] walks the allowed moves without costs (well under
 //! a second on that DEM, against a full flood before).
 
-use super::relax::allowed_steps;
+use super::relax::{allowed_steps, Queue};
 use super::{Node, Padded, StepModel};
 use crate::error::Result;
 use crate::grid::Cell;
+use crate::search::bucket::BucketQueue;
 use crate::search::dial::DialQueue;
 use crate::search::{Limiter, Limits};
 use crate::terrain::par::for_row_bands;
@@ -151,27 +152,25 @@ impl<const N: usize> StepTable<N> {
     pub fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
         let mut g = vec![f64::INFINITY; self.grid.len()];
         let root = self.grid.idx(root);
-        let mut queue = if self.least > 0.0 && self.least.is_finite() {
+        let dial = if self.least > 0.0 && self.least.is_finite() {
             DialQueue::new(self.least * (1.0 - 1e-9), self.span)
         } else {
             None
         };
-        if let Some(q) = queue.as_mut() {
-            if backward {
-                self.settle::<true>(&mut g, root, q)?;
-            } else {
-                self.settle::<false>(&mut g, root, q)?;
-            }
-        } else {
-            self.settle_sorted(&mut g, root, backward)?;
+        match (dial, backward) {
+            (Some(mut q), true) => self.settle::<true>(&mut g, root, &mut q)?,
+            (Some(mut q), false) => self.settle::<false>(&mut g, root, &mut q)?,
+            (None, true) => self.settle::<true>(&mut g, root, &mut BucketQueue::new(self.span))?,
+            (None, false) => self.settle::<false>(&mut g, root, &mut BucketQueue::new(self.span))?,
         }
         Ok(self.unpad(&g))
     }
 
     /// The flood loop on Dial's buckets (exact: a bucket is narrower than
-    /// any step, so no cell of it improves another). Labels: `inf`
-    /// unreached, `≥ 0` open, negative (sign bit) closed.
-    fn settle<const BACKWARD: bool>(&self, g: &mut [f64], root: usize, q: &mut DialQueue) -> Result<()> {
+    /// any step, so no cell of it improves another), or on the sorted bucket
+    /// queue when a step may be free. Labels: `inf` unreached, `≥ 0` open,
+    /// negative (sign bit) closed.
+    fn settle<const BACKWARD: bool>(&self, g: &mut [f64], root: usize, q: &mut impl Queue) -> Result<()> {
         g[root] = 0.0;
         q.push(0.0, root as u32);
         let limiter = Limiter::new(Limits::default());
@@ -201,40 +200,6 @@ impl<const N: usize> StepTable<N> {
                 if gm < g[j] {
                     g[j] = gm;
                     q.push(gm, j as u32);
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// The same flood on a binary heap (every step may be free: no bucket width).
-    fn settle_sorted(&self, g: &mut [f64], root: usize, backward: bool) -> Result<()> {
-        use std::cmp::Reverse;
-        let mut heap = std::collections::BinaryHeap::new();
-        let key = |x: f64| Reverse(x.to_bits());
-        g[root] = 0.0;
-        heap.push((key(0.0), root));
-        let limiter = Limiter::new(Limits::default());
-        let mut closed = 0u64;
-        while let Some((_, i)) = heap.pop() {
-            let gi = g[i];
-            if gi.is_sign_negative() {
-                continue;
-            }
-            limiter.check(closed)?;
-            closed += 1;
-            g[i] = -gi;
-            for k in 0..N {
-                let (j, c) = if backward {
-                    let j = i.wrapping_add_signed(-self.offset[k]);
-                    (j, self.cost[j][k])
-                } else {
-                    (i.wrapping_add_signed(self.offset[k]), self.cost[i][k])
-                };
-                let gm = gi + f64::from(c);
-                if gm < g[j] {
-                    g[j] = gm;
-                    heap.push((key(gm), j));
                 }
             }
         }
@@ -290,7 +255,9 @@ mod tests {
     const ROOTS: [Cell; 4] = [(0, 0), (6, 5), (12, 10), (3, 9)];
 
     /// A 13×11 graph of the 24 moves on 1.3 × 0.9 m cells, random factors
-    /// and heights, about a tenth of the cells blocked (never a root).
+    /// and heights, about a tenth of the cells blocked (never a root); from
+    /// seed 3 on a fifth of the cells flat and free (factor 0, height 0), so
+    /// some steps cost nothing and the floods run on the sorted queue.
     fn graph(seed: u64) -> Graph<24, Hilly> {
         let shape = GridShape::new(13, 11);
         let grid = Padded::new(shape, 2).unwrap();
@@ -300,8 +267,13 @@ mod tests {
         let cells: Vec<(f64, f64)> = (0..shape.len())
             .map(|o| {
                 let blocked = rng.next_f64() < 0.1 && !ROOTS.contains(&shape.cell(o));
+                let free = seed >= 3 && rng.next_f64() < 0.2;
                 let w = if blocked { f64::INFINITY } else { 0.37 + 2.0 * rng.next_f64() };
-                (w, 5.0 * rng.next_f64())
+                if free && !blocked {
+                    (0.0, 0.0)
+                } else {
+                    (w, 5.0 * rng.next_f64())
+                }
             })
             .collect();
         let nodes = grid.nodes(0.0, |i| cells[i]);
@@ -316,6 +288,7 @@ mod tests {
         for seed in 0..6 {
             let g = graph(seed);
             let table = g.step_table().expect("a tiny table fits");
+            assert_eq!(table.least == 0.0, seed >= 3, "free steps exactly from seed 3");
             for root in ROOTS {
                 for backward in [false, true] {
                     let exact = g.flood(root, backward).unwrap();
