@@ -158,7 +158,8 @@ class GeographicScaleWarning(UserWarning):
 
     The cells of a DEM are one size in metres (``Dem.cell_size_m``, at the centre
     latitude), so lengths and costs of moves along the rows are off there by that
-    much. ``top_m``, ``centre_m``, ``bottom_m`` are the east-west cell sizes in
+    much; ``load_dem(path, reproject="utm")`` (``--reproject utm``) gives metre-true
+    cells. ``top_m``, ``centre_m``, ``bottom_m`` are the east-west cell sizes in
     metres at those rows (WGS84), ``worst`` the largest relative difference.
     """
 
@@ -167,11 +168,23 @@ class GeographicScaleWarning(UserWarning):
         self.top_m, self.centre_m, self.bottom_m = top_m, centre_m, bottom_m
         self.worst = max(abs(top_m / centre_m - 1.0), abs(bottom_m / centre_m - 1.0))
         super().__init__(
-            f"{path}: geographic DEM: its cells are taken as {centre_m:.6g} m east-west "
-            f"(the centre latitude), but they are {top_m:.6g} m at the top row and "
-            f"{bottom_m:.6g} m at the bottom row, so east-west lengths and costs are up to "
-            f"{100.0 * self.worst:.2g} % off there; reproject it to a projected CRS "
-            "(e.g. gdalwarp -t_srs EPSG:326xx for its UTM zone) for metre-true cells"
+            f"{self._what()}; load it with load_dem(path, reproject='utm') or warp it "
+            "(gdalwarp -t_srs EPSG:326xx, its UTM zone) for metre-true cells"
+        )
+
+    def _what(self) -> str:
+        return (
+            f"{self.path}: geographic DEM: its cells are taken as {self.centre_m:.6g} m "
+            f"east-west (the centre latitude), but they are {self.top_m:.6g} m at the top "
+            f"row and {self.bottom_m:.6g} m at the bottom row, so east-west lengths and "
+            f"costs are up to {100.0 * self.worst:.2g} % off there"
+        )
+
+    def cli_text(self) -> str:
+        """The command-line wording, naming ``--reproject``."""
+        return (
+            f"{self._what()}; give --reproject utm (or, for --tiled, warp it first: "
+            "gdalwarp -t_srs EPSG:326xx) for metre-true cells"
         )
 
 

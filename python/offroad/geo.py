@@ -19,7 +19,15 @@ import numpy as np
 from offroad.dem import Dem
 from offroad.errors import InvalidInputError
 
-__all__ = ["is_geographic", "lonlat_bounds", "lonlat_to_xy", "open_raster", "reproject_to_dem"]
+__all__ = [
+    "is_geographic",
+    "lonlat_bounds",
+    "lonlat_to_xy",
+    "open_raster",
+    "reproject_dem",
+    "reproject_to_dem",
+    "utm_crs",
+]
 
 
 @contextlib.contextmanager
@@ -188,3 +196,89 @@ def reproject_to_dem(
     ok = valid.astype(bool)
     values[~ok] = 0
     return values, ok
+
+
+def utm_crs(lon: float, lat: float) -> str:
+    """The WGS84 UTM zone of the point ``(lon, lat)`` (degrees), as ``EPSG:326zz``
+    (north) or ``EPSG:327zz`` (south): metre-true to 0.1 % within about 3° of the
+    zone's meridian at mid latitudes (scale factor 0.9996 on it).
+
+    >>> utm_crs(10.5, 45.0), utm_crs(-70.6, -33.4), utm_crs(179.99, 0.0)
+    ('EPSG:32632', 'EPSG:32719', 'EPSG:32660')
+
+    Raises:
+        InvalidInputError: not a longitude/latitude pair, or beyond UTM's 84° N / 80° S.
+    """
+    if not (math.isfinite(lon) and math.isfinite(lat) and -180.0 <= lon <= 180.0):
+        raise InvalidInputError(f"({lon}, {lat}) is not a longitude/latitude pair in degrees")
+    if not -80.0 <= lat <= 84.0:
+        raise InvalidInputError(
+            f"latitude {lat:g}° is beyond UTM (80° S to 84° N): give a polar projected CRS "
+            "instead (e.g. EPSG:3413 or EPSG:3031)"
+        )
+    zone = min(int((lon + 180.0) // 6.0) + 1, 60)
+    return f"EPSG:{32600 + zone if lat >= 0.0 else 32700 + zone}"
+
+
+def reproject_dem(dem: Dem, target: str = "utm") -> Dem:
+    """``dem`` warped onto a projected CRS with square metre cells, so that every cell
+    is one size in metres (a geographic DEM's east-west size otherwise shrinks with
+    ``cos φ`` from row to row, docs/terrain.md).
+
+    ``target`` is ``"utm"`` (the UTM zone of the DEM's centre, :func:`utm_crs`) or any
+    projected CRS rasterio understands (``"EPSG:32633"``, a WKT or PROJ string). The
+    new grid covers the DEM's extent (GDAL's ``calculate_default_transform``) with
+    cells of the finer of the DEM's two metric cell sizes; elevations are resampled
+    bilinearly, nodata (NaN) stays nodata and cells outside the source are nodata.
+
+    Raises:
+        InvalidInputError: the DEM has no CRS, or ``target`` is not a projected CRS.
+    """
+    from rasterio.crs import CRS
+    from rasterio.enums import Resampling
+    from rasterio.errors import CRSError, RasterioError
+    from rasterio.transform import Affine
+    from rasterio.warp import calculate_default_transform, reproject
+
+    if dem.crs is None:
+        raise InvalidInputError("reprojecting needs a georeferenced DEM (this one has no CRS)")
+    src_crs = CRS.from_user_input(dem.crs)
+    if target == "utm":
+        left, bottom, right, top = lonlat_bounds(dem)
+        target = utm_crs((left + right) / 2.0, (bottom + top) / 2.0)
+    try:
+        dst_crs = CRS.from_user_input(target)
+    except CRSError as exc:
+        raise InvalidInputError(f"not a CRS: {target!r} ({exc})") from None
+    if not dst_crs.is_projected:
+        raise InvalidInputError(f"{target} is not a projected CRS: give one in metres, or utm")
+    unit, factor = dst_crs.linear_units_factor
+    res_m = min(dem.cell_size_m)
+    res = res_m / factor if unit else res_m
+    rows, cols = dem.shape
+    left, bottom, right, top = dem.bounds
+    try:
+        with warnings.catch_warnings():
+            # rasterio's own `Affine * Affine` (affine ≥ 2.4 asks for `@`).
+            warnings.simplefilter("ignore", PendingDeprecationWarning)
+            transform, width, height = calculate_default_transform(
+                src_crs, dst_crs, cols, rows, left, bottom, right, top, resolution=res
+            )
+        out = np.full((int(height), int(width)), np.nan)
+        reproject(
+            np.ascontiguousarray(dem.elevation, dtype=np.float64),
+            out,
+            src_transform=Affine(*dem.transform),
+            src_crs=src_crs,
+            src_nodata=np.nan,
+            dst_transform=transform,
+            dst_crs=dst_crs,
+            dst_nodata=np.nan,
+            resampling=Resampling.bilinear,
+        )
+    except RasterioError as exc:
+        raise InvalidInputError(f"cannot reproject the DEM onto {target} ({exc})") from None
+    a, _, c, _, e, f = (float(v) for v in tuple(transform)[:6])
+    cell_m = (a * factor, -e * factor) if unit else (a, -e)
+    crs_text = dst_crs.to_string() or dst_crs.to_wkt()
+    return Dem(out, cell_size_m=cell_m, origin=(c, f), crs=crs_text, crs_cell_size=(a, -e))

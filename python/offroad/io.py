@@ -49,7 +49,15 @@ from offroad._atomic import atomic_path
 from offroad.dem import Dem
 from offroad.errors import InvalidInputError
 from offroad.fit import GEOGRAPHIC_SCALE_TOLERANCE, CellSizeWarning, GeographicScaleWarning
-from offroad.geo import is_geographic, lonlat_bounds, lonlat_to_xy, open_raster, reproject_to_dem
+from offroad.geo import (
+    is_geographic,
+    lonlat_bounds,
+    lonlat_to_xy,
+    open_raster,
+    reproject_dem,
+    reproject_to_dem,
+    utm_crs,
+)
 from offroad.terrain import LAYER_NAMES, Terrain
 from offroad.vector_io import (
     DEFAULT_POINT_RADIUS_M,
@@ -70,7 +78,9 @@ __all__ = [
     "metres_per_degree",
     "rasterize_obstacles",
     "read_asc",
+    "reproject_dem",
     "reproject_to_dem",
+    "utm_crs",
     "write_asc",
     "write_geotiff",
     "write_layers",
@@ -101,7 +111,10 @@ def metres_per_degree(lat_deg: float) -> tuple[float, float]:
 
 
 def load_dem(
-    path: str | os.PathLike[str], cell_size_m: float | tuple[float, float] | None = None
+    path: str | os.PathLike[str],
+    cell_size_m: float | tuple[float, float] | None = None,
+    *,
+    reproject: str | None = None,
 ) -> Dem:
     """Reads a DEM from ``.npy``, ``.npz``, ``.asc`` or any raster rasterio opens.
 
@@ -110,12 +123,30 @@ def load_dem(
     georeferencing); without it such a file is read as 1 m cells and a
     :class:`~offroad.CellSizeWarning` says so.
 
+    ``reproject`` (``"utm"`` or a projected CRS such as ``"EPSG:32633"``) warps a
+    georeferenced DEM onto that CRS with square metre cells
+    (:func:`offroad.io.reproject_dem`): the way to metre-true cells on every row of a
+    geographic DEM, which otherwise takes the east-west size of its centre latitude
+    (with a :class:`~offroad.GeographicScaleWarning` when that is more than 0.5 %
+    off at its top or bottom row). Cells, ``x, y`` and outputs are then those of the
+    new grid and CRS.
+
     Raises:
         InvalidInputError: the file is missing, unreadable, corrupt, not a
             raster, has a rotated/sheared transform, or holds an invalid DEM;
-            ``cell_size_m`` is given for a file with a cell size of its own; the
-            message names the path.
+            ``cell_size_m`` is given for a file with a cell size of its own;
+            ``reproject`` for a DEM without a CRS or a target that is not a
+            projected CRS; the message names the path.
     """
+    if reproject is not None:
+        with warnings.catch_warnings():
+            # Reprojecting is what the warning asks for.
+            warnings.simplefilter("ignore", GeographicScaleWarning)
+            dem = load_dem(path, cell_size_m)
+        try:
+            return reproject_dem(dem, reproject)
+        except InvalidInputError as exc:
+            raise InvalidInputError(f"{Path(path)}: {exc}") from None
     p = Path(path)
     if not p.is_file():
         raise InvalidInputError(f"{p}: no such file")

@@ -220,6 +220,14 @@ def add_dem_arguments(p: argparse.ArgumentParser) -> None:
         help="cell size in metres of a DEM that carries none (.npy, .npz without cell_size_m, "
         "plain TIFF): one number or dx,dy (default: 1 m, with a warning)",
     )
+    p.add_argument(
+        "--reproject",
+        metavar="utm|CRS",
+        default=None,
+        help="warp a georeferenced DEM onto square metre cells of a projected CRS first: utm "
+        "(the zone of its centre) or e.g. EPSG:32633; metre-true cells on every row of a "
+        "geographic DEM. Cells, x,y and the outputs are then those of the new grid",
+    )
 
 
 def _cell_size(text: str) -> float | tuple[float, float]:
@@ -282,6 +290,8 @@ def terrain_from_args(args: argparse.Namespace) -> tuple[Terrain, Scenario | Non
             )
         if getattr(args, "cell_size_m", None) is not None:
             raise UsageError("--cell-size-m is for a DEM file; a scenario has 1 m cells")
+        if getattr(args, "reproject", None) is not None:
+            raise UsageError("--reproject is for a georeferenced DEM file, not a scenario")
         for option in ("landcover", "obstacles_vector"):
             if getattr(args, option, None):
                 raise UsageError(f"--{option.replace('_', '-')} is for a DEM file, not a scenario")
@@ -301,7 +311,11 @@ def terrain_from_args(args: argparse.Namespace) -> tuple[Terrain, Scenario | Non
         return terrain, sc
     if args.dem is None:
         raise UsageError("give a DEM file or --scenario")
-    dem = io.load_dem(args.dem, cell_size_m=getattr(args, "cell_size_m", None))
+    dem = io.load_dem(
+        args.dem,
+        cell_size_m=getattr(args, "cell_size_m", None),
+        reproject=getattr(args, "reproject", None),
+    )
     surface = io.load_raster_like(args.surface, dem, "surface") if args.surface else None
     raster = io.load_raster_like(args.obstacles, dem, "obstacles") if args.obstacles else None
     obstacles = None if raster is None else raster != 0

@@ -30,6 +30,7 @@ _NOT_TILED = (
     ("landcover", "--landcover"),
     ("obstacles_vector", "--obstacles-vector"),
     ("no_geotiff", "--no-geotiff (--tiled writes only the GeoTIFF)"),
+    ("reproject", "--reproject (warp the DEM first: gdalwarp -t_srs EPSG:326xx -tr M M)"),
 )
 
 

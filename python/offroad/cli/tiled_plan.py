@@ -147,6 +147,10 @@ def _run(
 ) -> int:
     from offroad.tiled import plan
 
+    if getattr(args, "reproject", None) is not None:
+        raise UsageError(
+            "--reproject is for a DEM; a tiled layers file keeps the grid it was built on"
+        )
     frame = _frame(layers)
     points = point_args(args)
     if len(points) != 2:
