@@ -150,6 +150,10 @@ def _style_axes(terrain: Terrain, ax: Axes) -> None:
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.ticklabel_format(useOffset=False, style="plain")  # coordinates as typed, no offset
+    from matplotlib.ticker import MaxNLocator
+
+    # At most 5 intervals: six-digit eastings (UTM) on a tall map's narrow axis overlapped.
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=5))
     ax.set_aspect(terrain.dem.plot_aspect)
 
 
