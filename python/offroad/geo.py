@@ -1,7 +1,9 @@
-"""Coordinates and rasters across CRSs, on a DEM's grid: WGS84 lon/lat to the DEM's
-CRS and its bounds in lon/lat, whether a CRS is geographic, and a class raster in any
-CRS and resolution reprojected onto the DEM grid (rasterio/GDAL). Re-exported by
-:mod:`offroad.io`.
+"""Coordinates and rasters across CRSs, on a DEM's grid: metres per degree on the
+WGS84 ellipsoid (and the warning for a geographic DEM too tall for one east-west cell
+size), WGS84 lon/lat to the DEM's CRS and its bounds in lon/lat, whether a CRS is
+geographic, a class raster in any CRS and resolution reprojected onto the DEM grid,
+and a DEM warped onto square metre cells of a projected CRS (rasterio/GDAL).
+Re-exported by :mod:`offroad.io`.
 """
 
 from __future__ import annotations
@@ -18,16 +20,53 @@ import numpy as np
 
 from offroad.dem import Dem
 from offroad.errors import InvalidInputError
+from offroad.fit import GEOGRAPHIC_SCALE_TOLERANCE, GeographicScaleWarning
 
 __all__ = [
     "is_geographic",
     "lonlat_bounds",
     "lonlat_to_xy",
+    "metres_per_degree",
     "open_raster",
     "reproject_dem",
     "reproject_to_dem",
     "utm_crs",
 ]
+
+
+#: WGS84 semi-major axis (m) and first eccentricity squared.
+_WGS84_A_M = 6_378_137.0
+_WGS84_E2 = 6.694_379_990_14e-3
+
+
+def metres_per_degree(lat_deg: float) -> tuple[float, float]:
+    """Length in metres of one degree of longitude and of latitude at ``lat_deg``, WGS84.
+
+    Uses the ellipsoid's radii of curvature: the parallel's radius ``N·cos φ`` and
+    the meridian's ``M = a(1−e²)/(1−e² sin² φ)^{3/2}``.
+
+    >>> [round(v, 1) for v in metres_per_degree(0.0)]
+    [111319.5, 110574.3]
+    >>> [round(v, 1) for v in metres_per_degree(45.0)]
+    [78846.8, 111131.8]
+    """
+    phi = math.radians(lat_deg)
+    w = 1.0 - _WGS84_E2 * math.sin(phi) ** 2
+    n = _WGS84_A_M / math.sqrt(w)
+    m = _WGS84_A_M * (1.0 - _WGS84_E2) / w**1.5
+    rad = math.pi / 180.0
+    return (n * math.cos(phi) * rad, m * rad)
+
+
+def warn_geographic_scale(p: Path, a_deg: float, lats: tuple[float, float, float]) -> None:
+    """A :class:`GeographicScaleWarning` when the east-west cell size at the top or
+    bottom row's latitude (``lats``: top row, centre, bottom row) differs from the
+    centre's by more than :data:`~offroad.fit.GEOGRAPHIC_SCALE_TOLERANCE`."""
+    top, centre, bottom = (a_deg * metres_per_degree(max(-90.0, min(90.0, x)))[0] for x in lats)
+    if centre > 0.0 and max(abs(top / centre - 1.0), abs(bottom / centre - 1.0)) > (
+        GEOGRAPHIC_SCALE_TOLERANCE
+    ):
+        warnings.warn(GeographicScaleWarning(str(p), top, centre, bottom), stacklevel=4)
 
 
 @contextlib.contextmanager
