@@ -35,6 +35,7 @@ pub mod geom;
 pub mod grid;
 pub mod heading;
 pub mod metrics;
+pub mod pages;
 pub mod params;
 pub mod planners;
 pub mod rng;

@@ -59,7 +59,10 @@
 //! 0.844). The rule needs only the seed's flood, and each landmark's floods
 //! are independent of the others'.
 
+use crate::error::{OffroadError, Result};
 use crate::grid::{Cell, GridShape};
+use crate::pages::Pages;
+use crate::terrain::par::for_row_bands;
 
 /// Seeds tried at most (nearest the centre first).
 pub(super) const SEED_TRIES: usize = 8;
@@ -103,7 +106,11 @@ pub struct Landmarks {
     shape: GridShape,
     capacity: usize,
     cells: Vec<Cell>,
-    dist: Vec<f32>,
+    /// Per cell, `capacity` forward then `capacity` backward distances; the
+    /// columns of landmarks not computed yet are never read (zeros, left
+    /// untouched until the landmark's floods are stored, so memory a build
+    /// does not get to is never touched).
+    dist: Pages<f32>,
     /// The component the landmarks are chosen in (from the seed's flood;
     /// empty before it and after a load: a loaded set is complete).
     component: Vec<bool>,
@@ -121,22 +128,35 @@ pub(super) struct GoalBounds {
 
 impl Landmarks {
     /// An empty set for up to `capacity` landmarks on `shape`.
-    pub(super) fn new(shape: GridShape, capacity: usize) -> Self {
-        Self {
-            shape,
-            capacity,
-            cells: Vec::new(),
-            dist: vec![f32::INFINITY; shape.len() * 2 * capacity],
-            component: Vec::new(),
-            top: 0.0,
-        }
+    ///
+    /// # Errors
+    /// [`crate::OffroadError::TooLarge`] when the memory of the distances
+    /// cannot be mapped.
+    pub(super) fn new(shape: GridShape, capacity: usize) -> Result<Self> {
+        let dist = shape.len().checked_mul(2 * capacity).and_then(Pages::zeroed);
+        let Some(dist) = dist else {
+            return Err(OffroadError::TooLarge(format!(
+                "no memory for {capacity} landmarks on {} x {} cells ({} bytes a cell)",
+                shape.rows,
+                shape.cols,
+                8 * capacity
+            )));
+        };
+        Ok(Self { shape, capacity, cells: Vec::new(), dist, component: Vec::new(), top: 0.0 })
     }
 
     /// A complete set read back from its parts (see `router_io`).
-    pub(super) fn from_parts(shape: GridShape, cells: Vec<Cell>, dist: Vec<f32>) -> Self {
+    ///
+    /// # Errors
+    /// [`crate::OffroadError::TooLarge`] when the memory of the distances
+    /// cannot be mapped.
+    pub(super) fn from_parts(shape: GridShape, cells: Vec<Cell>, dist: &[f32]) -> Result<Self> {
         assert_eq!(dist.len(), shape.len() * 2 * cells.len(), "2 distances a landmark and cell");
-        let top = largest_finite(&dist);
-        Self { shape, capacity: cells.len(), cells, dist, component: Vec::new(), top }
+        let top = largest_finite(dist);
+        let Some(dist) = Pages::from_slice(dist) else {
+            return Err(OffroadError::TooLarge("no memory for the landmark distances".into()));
+        };
+        Ok(Self { shape, capacity: cells.len(), cells, dist, component: Vec::new(), top })
     }
 
     /// The map's shape.
@@ -264,16 +284,24 @@ impl Landmarks {
     pub(super) fn push(&mut self, cell: Cell, fwd: &[f64], bwd: &[f64]) {
         assert!(self.room() > 0, "room for one more landmark");
         let (k, stride, cap) = (self.cells.len(), self.stride(), self.capacity);
-        for (v, (&f, &b)) in fwd.iter().zip(bwd).enumerate() {
-            let (uf, ub) = (up(f), up(b));
-            self.dist[v * stride + k] = uf;
-            self.dist[v * stride + cap + k] = ub;
-            for u in [uf, ub] {
-                if u.is_finite() && u > self.top {
-                    self.top = u;
+        // Bands of cells on the threads there are: the first landmark's
+        // columns are the first touch of the distances' memory.
+        let top = std::sync::Mutex::new(self.top);
+        for_row_bands(stride, &mut self.dist, |first, band| {
+            let mut most = 0.0f32;
+            for (o, row) in band.chunks_exact_mut(stride).enumerate() {
+                let (uf, ub) = (up(fwd[first + o]), up(bwd[first + o]));
+                (row[k], row[cap + k]) = (uf, ub);
+                for u in [uf, ub] {
+                    if u.is_finite() && u > most {
+                        most = u;
+                    }
                 }
             }
-        }
+            let mut t = top.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+            *t = t.max(most);
+        });
+        self.top = top.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner);
         self.cells.push(cell);
     }
 
@@ -356,7 +384,7 @@ mod tests {
     fn bounds_are_admissible_by_hand() {
         let shape = GridShape::new(1, 3);
         let truth = |v: usize, t: usize| if t >= v { (t - v) as f64 } else { 3.0 * (v - t) as f64 };
-        let mut marks = Landmarks::new(shape, 3);
+        let mut marks = Landmarks::new(shape, 3).unwrap();
         marks.push((0, 0), &[0.0, 1.0, 2.0], &[0.0, 3.0, 6.0]);
         for t in 0..3 {
             let goal = marks.goal(t);
@@ -389,7 +417,7 @@ mod tests {
         assert_eq!(marks.bytes_per_cell(), 24);
         // The largest finite distance, kept as landmarks come, equals a scan (and a reload's).
         assert_eq!((marks.top(), largest_finite(marks.raw())), (6.0, 6.0));
-        let again = Landmarks::from_parts(shape, marks.cells().to_vec(), marks.raw().to_vec());
+        let again = Landmarks::from_parts(shape, marks.cells().to_vec(), marks.raw()).unwrap();
         assert_eq!((again.top(), again.rounding_slack()), (6.0, marks.rounding_slack()));
     }
 
@@ -408,7 +436,7 @@ mod tests {
         let want =
             [(0.0, 0.0), (0.0, 3.0), (0.0, 6.0), (1.0, 8.0), (4.0, 8.0), (4.0, 5.0), (4.0, 2.0), (3.0, 0.0)];
         assert_eq!(points, want);
-        let mut marks = Landmarks::new(shape, 8);
+        let mut marks = Landmarks::new(shape, 8).unwrap();
         assert_eq!(marks.next_cell(), None, "no component yet");
         // The top-left corner and the rest of the top row's left half are
         // outside the component: the first landmark is the nearest inside.
@@ -423,7 +451,7 @@ mod tests {
         // A landmark is not chosen twice: on a 1×2 map the third point,
         // (0, 0.67), is nearest (0, 1), then (0, 0), both taken.
         let shape = GridShape::new(1, 2);
-        let mut two = Landmarks::new(shape, 3);
+        let mut two = Landmarks::new(shape, 3).unwrap();
         two.start_component(vec![true, true]);
         for want in [(0, 0), (0, 1)] {
             assert_eq!(two.next_cell(), Some(want));

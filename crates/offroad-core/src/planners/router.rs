@@ -20,7 +20,7 @@ use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::time::Instant;
 
 use super::landmarks::{Landmarks, SEED_TRIES};
-use super::router_graph::{graph_of, mask_of, Engine, EngineFlood, Flood, OwnedLayers};
+use super::router_graph::{graph_of, mask_of, Engine, Flood, OwnedLayers};
 use super::router_io::layers_fingerprint;
 use super::types::{validate_options, PlanOptions, PlanResult, PlannerKind, Searched};
 use super::{checks, exact, footprint, set_gap};
@@ -88,7 +88,7 @@ impl Router {
             fingerprint,
             slack: 0.0,
             top: 0.0,
-            marks: Landmarks::new(view.shape, landmarks),
+            marks: Landmarks::new(view.shape, landmarks)?,
             mask,
             engine,
             table: None,
@@ -125,6 +125,14 @@ impl Router {
         if self.table.is_none() {
             self.table = self.engine.step_table();
             cancel::check()?;
+            if !self.marks.cells().is_empty() {
+                // A build resumed (the selection's seed walk, beside which this runs, is done).
+                if let Some(t) = self.table.as_mut() {
+                    if let Some(made) = t.prepare_backward() {
+                        t.install_backward(made);
+                    }
+                }
+            }
         }
         let added = self.next_landmark(threads);
         if !matches!(added, Ok(Some(_))) || self.marks.room() == 0 {
@@ -134,29 +142,26 @@ impl Router {
         added
     }
 
+    /// The floods of the landmarks: on the step table, else on the engine.
+    fn floods(&self) -> &dyn Flood {
+        match &self.table {
+            Some(t) => &**t,
+            None => self.engine.as_flood(),
+        }
+    }
+
     /// [`Router::add_landmark`] once the step table is made (or failed to be).
     fn next_landmark(&mut self, threads: usize) -> Result<Option<Cell>> {
-        let floods: &dyn Flood = match &self.table {
-            Some(t) => &**t,
-            None => &EngineFlood(&*self.engine),
-        };
         if self.marks.cells().is_empty() {
-            let passable = self.mask.iter().filter(|&&b| !b).count();
-            let mut best: Option<(usize, Vec<bool>)> = None;
-            for seed in Landmarks::seeds(self.layers.shape, |i| !self.mask[i], SEED_TRIES) {
-                let d = floods.reach(seed)?;
-                let reached = d.iter().filter(|&&x| x).count();
-                if best.as_ref().is_none_or(|(b, _)| reached > *b) {
-                    best = Some((reached, d));
-                }
-                if 2 * reached >= passable {
-                    break;
-                }
+            let (component, made) = self.seed_component(threads);
+            if let (Some(t), Some(made)) = (self.table.as_mut(), made) {
+                t.install_backward(made);
             }
-            let Some((_, d)) = best else { return Ok(None) };
+            let Some(d) = component? else { return Ok(None) };
             self.marks.start_component(d);
         }
         let Some(cell) = self.marks.next_cell() else { return Ok(None) };
+        let floods = self.floods();
         let (fwd, bwd) = if threads >= 2 {
             std::thread::scope(|s| {
                 let b = s.spawn(|| floods.flood(cell, true));
@@ -169,6 +174,47 @@ impl Router {
         self.marks.push(cell, &fwd?, &bwd?);
         (self.slack, self.top) = (self.marks.rounding_slack(), self.marks.top());
         Ok(Some(cell))
+    }
+
+    /// The component the landmarks cover: the cells reached by the seed
+    /// (of the [`SEED_TRIES`] passable cells nearest the centre, the first
+    /// reaching half the passable cells, else the one reaching most; `None`
+    /// when no cell is passable), with what speeds up the backward floods,
+    /// made beside the seeds' walks when `threads ≥ 2` (both only read the
+    /// table).
+    ///
+    /// # Panics
+    /// When the preparing thread panics (it does not).
+    #[allow(clippy::type_complexity)] // a pair of the two results
+    fn seed_component(
+        &self,
+        threads: usize,
+    ) -> (Result<Option<Vec<bool>>>, Option<Box<dyn std::any::Any + Send>>) {
+        let floods = self.floods();
+        let walk = || -> Result<Option<Vec<bool>>> {
+            let passable = self.mask.iter().filter(|&&b| !b).count();
+            let mut best: Option<(usize, Vec<bool>)> = None;
+            for seed in Landmarks::seeds(self.layers.shape, |i| !self.mask[i], SEED_TRIES) {
+                let d = floods.reach(seed)?;
+                let reached = d.iter().filter(|&&x| x).count();
+                if best.as_ref().is_none_or(|(b, _)| reached > *b) {
+                    best = Some((reached, d));
+                }
+                if 2 * reached >= passable {
+                    break;
+                }
+            }
+            Ok(best.map(|(_, d)| d))
+        };
+        if threads >= 2 {
+            std::thread::scope(|s| {
+                let made = s.spawn(|| floods.prepare_backward());
+                let component = walk();
+                (component, made.join().expect("the preparation does not panic"))
+            })
+        } else {
+            (walk(), floods.prepare_backward())
+        }
     }
 
     /// Adds landmarks until the set is full (or no farther cell exists).

@@ -18,7 +18,9 @@ use crate::terrain::TerrainView;
 /// The searches a router runs on its kept graph, whatever its move count
 /// and step model.
 pub(super) trait Engine: Send + Sync + std::panic::RefUnwindSafe {
-    fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>>;
+    /// The floods on the engine's own nodes (exact steps): when the step
+    /// table could not be made.
+    fn as_flood(&self) -> &dyn Flood;
     /// The landmark floods on a table of the graph's step costs
     /// (`exact::StepTable`), `None` when its memory cannot be reserved.
     fn step_table(&self) -> Option<Box<dyn Flood>>;
@@ -53,15 +55,24 @@ pub(super) trait Flood: Send + Sync + std::panic::RefUnwindSafe {
     fn reach(&self, root: Cell) -> Result<Vec<bool>> {
         Ok(self.flood(root, false)?.iter().map(|d| d.is_finite()).collect())
     }
+    /// What makes the backward floods faster (the step table's table of the
+    /// steps into each cell), made from shared data so that it may run
+    /// beside [`Flood::reach`]; `None` when there is nothing to make or no
+    /// memory for it.
+    fn prepare_backward(&self) -> Option<Box<dyn std::any::Any + Send>> {
+        None
+    }
+    /// Installs what [`Flood::prepare_backward`] made.
+    fn install_backward(&mut self, _made: Box<dyn std::any::Any + Send>) {}
 }
 
-/// The floods of the engine itself (exact steps on its nodes): when the
-/// step table could not be made.
-pub(super) struct EngineFlood<'e>(pub &'e dyn Engine);
-
-impl Flood for EngineFlood<'_> {
+impl<const N: usize, M> Flood for Graph<N, M>
+where
+    M: StepModel + Send + Sync + std::panic::RefUnwindSafe,
+    M::X: Send + Sync + std::panic::RefUnwindSafe,
+{
     fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
-        self.0.flood(root, backward)
+        Graph::flood(self, root, backward)
     }
 }
 
@@ -72,6 +83,14 @@ impl<const N: usize> Flood for StepTable<N> {
     fn reach(&self, root: Cell) -> Result<Vec<bool>> {
         StepTable::reach(self, root)
     }
+    fn prepare_backward(&self) -> Option<Box<dyn std::any::Any + Send>> {
+        self.steps_into().map(|into| Box::new(into) as Box<dyn std::any::Any + Send>)
+    }
+    fn install_backward(&mut self, made: Box<dyn std::any::Any + Send>) {
+        if let Ok(into) = made.downcast() {
+            self.set_steps_into(*into);
+        }
+    }
 }
 
 impl<const N: usize, M> Engine for Graph<N, M>
@@ -79,8 +98,8 @@ where
     M: StepModel + Send + Sync + std::panic::RefUnwindSafe,
     M::X: Send + Sync + std::panic::RefUnwindSafe,
 {
-    fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
-        Graph::flood(self, root, backward)
+    fn as_flood(&self) -> &dyn Flood {
+        self
     }
     fn step_table(&self) -> Option<Box<dyn Flood>> {
         Graph::step_table(self).map(|t| Box::new(t) as Box<dyn Flood>)

@@ -235,9 +235,10 @@ impl Router {
         }
         let mut bytes = vec![0u8; 4 * n * 2 * k];
         r.read_exact(&mut bytes).map_err(|e| io(path, &e))?;
-        let dist = bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+        let dist: Vec<f32> =
+            bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
         let mut router = Router::new(view, gradient, opts, vehicle, 0)?;
-        router.marks = Landmarks::from_parts(view.shape, cells, dist);
+        router.marks = Landmarks::from_parts(view.shape, cells, &dist)?;
         (router.slack, router.top) = (router.marks.rounding_slack(), router.marks.top());
         if b > 0 {
             router.block(&mask)?;

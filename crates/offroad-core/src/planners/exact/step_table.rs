@@ -17,15 +17,20 @@
 //! the table.
 //!
 //! **Memory and time.** `4·N` bytes a padded cell (96 at 24 moves), held
-//! while the landmarks are built, and one 8-byte label a cell per running
-//! flood (the node floods copied the 32-byte nodes per flood). On the
-//! realistic 4096² DEM of `benchmarks/bench_router.py` (24 moves, one
-//! thread, quiet machine) a forward flood took 2.9–3.4 s and a backward
-//! one 4.0–4.8 s, against 5.4–7 s for either on the nodes; the table
-//! itself 3.5–4.4 s on two threads. Also measured and dropped: a second
-//! table of the steps *into* each cell (backward floods 3.5–3.8 s, but its
-//! gather cost 4.5 s and another 96 bytes a cell) and one thread running
-//! both floods of a landmark in lockstep (9.6 s against 6.4 s for the two).
+//! while the landmarks are built, on memory the kernel may back with huge
+//! pages ([`crate::pages`]); and, when twice its size is free, a second
+//! table of the steps *into* each cell (another 96 bytes a cell), made
+//! beside the seed's walk, so that a backward flood reads one row a cell as
+//! a forward one does instead of 24 scattered entries of its predecessors'
+//! rows; one 8-byte label a cell per running flood. On the realistic 4096²
+//! DEM of `benchmarks/bench_router.py` (24 moves, one thread, quiet
+//! machine): a forward flood 2.1–2.5 s and a backward one 2.6–3.1 s over
+//! the second table (3.4 s reading the predecessors' rows; 2.9–3.4 and
+//! 4.0–4.8 s on 4 KiB pages), against 5.4–7 s for either on the nodes; the
+//! table 3.2–3.7 s and the second one about 2.5 s, each on two threads;
+//! two floods at once run 20–40 % slower each than alone (they share the
+//! memory system). Measured and dropped: one thread running both floods of
+//! a landmark in lockstep (9.6 s against 6.4 s for the two).
 //!
 //! **The seed.** The selection's seed needs only which cells it reaches:
 //! [`StepTable::reach`] walks the allowed moves without costs (well under
@@ -35,6 +40,7 @@ use super::relax::{allowed_steps, Queue};
 use super::{Node, Padded, StepModel};
 use crate::error::Result;
 use crate::grid::Cell;
+use crate::pages::Pages;
 use crate::search::bucket::BucketQueue;
 use crate::search::dial::DialQueue;
 use crate::search::{Limiter, Limits};
@@ -56,6 +62,40 @@ fn down(c: f64) -> f32 {
     }
 }
 
+/// The flood directions of [`StepTable::settle`]: forward over the table;
+/// backward over the table of steps into each cell; backward reading the
+/// forward table (the predecessors' rows) when that second table is missing.
+const FORWARD: u8 = 0;
+const INTO: u8 = 1;
+const BACKWARD: u8 = 2;
+
+/// The steps into every padded cell (`into[j][k] = cost[j − offset[k]][k]`,
+/// `inf` past the raster), in row bands on the threads there are; `None`
+/// when the memory is not there to spare (twice the table's size free).
+fn steps_into<const N: usize>(
+    width: usize,
+    cost: &[[f32; N]],
+    offset: &[isize; N],
+) -> Option<Pages<[f32; N]>> {
+    let bytes = std::mem::size_of_val(cost) as u64;
+    if crate::pages::available_bytes().is_some_and(|free| free < 2 * bytes) {
+        return None;
+    }
+    let mut into = Pages::<[f32; N]>::zeroed(cost.len())?;
+    for_row_bands(width, &mut into, |first, band| {
+        let base = first * width;
+        for (o, row) in band.iter_mut().enumerate() {
+            let j = base + o;
+            *row = std::array::from_fn(|k| {
+                j.checked_add_signed(-offset[k])
+                    .and_then(|i| cost.get(i))
+                    .map_or(f32::INFINITY, |from| from[k])
+            });
+        }
+    });
+    Some(into)
+}
+
 /// The step costs of every forward move out of every padded cell, rounded
 /// down to `f32`; see the module notes.
 pub(in crate::planners) struct StepTable<const N: usize> {
@@ -63,7 +103,11 @@ pub(in crate::planners) struct StepTable<const N: usize> {
     /// Padded index offset of each forward move.
     offset: [isize; N],
     /// Per padded cell, the cost of each forward move (`inf` = refused).
-    cost: Vec<[f32; N]>,
+    cost: Pages<[f32; N]>,
+    /// Per padded cell `j`, the cost of each move *into* it: `into[j][k]` =
+    /// `cost[j − offset[k]][k]` (the backward floods' rows), when there was
+    /// memory for it.
+    into: Option<Pages<[f32; N]>>,
     /// A lower bound of every finite entry (Dial's bucket width).
     least: f64,
     /// About the largest finite entry (the queue window).
@@ -81,9 +125,8 @@ impl<const N: usize> StepTable<N> {
     where
         M::X: Sync,
     {
-        let mut cost: Vec<[f32; N]> = Vec::new();
-        cost.try_reserve_exact(grid.len()).ok()?;
-        cost.resize(grid.len(), [f32::INFINITY; N]);
+        // Zeros, each entry written by its band below (the first touch of the pages on the threads).
+        let mut cost = Pages::<[f32; N]>::zeroed(grid.len())?;
         let node = |j: usize| (nodes[j].w, nodes[j].x);
         // Row bands on the threads there are: each row's steps from read-only nodes.
         let extremes = std::sync::Mutex::new((f64::INFINITY, 0.0f64));
@@ -93,6 +136,7 @@ impl<const N: usize> StepTable<N> {
             for (o, out) in band.iter_mut().enumerate() {
                 let i = base + o;
                 if nodes[i].w == f64::INFINITY {
+                    *out = [f32::INFINITY; N];
                     continue;
                 }
                 let steps = allowed_steps(moves, model, node, i);
@@ -108,7 +152,20 @@ impl<const N: usize> StepTable<N> {
             *e = (e.0.min(least), e.1.max(span));
         });
         let (least, span) = extremes.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner);
-        Some(Self { grid, offset: moves.offset, cost, least, span })
+        Some(Self { grid, offset: moves.offset, cost, into: None, least, span })
+    }
+
+    /// The table of the steps into each cell, for [`StepTable::set_steps_into`]
+    /// (`None` without the memory for it: twice its size free).
+    pub fn steps_into(&self) -> Option<Pages<[f32; N]>> {
+        steps_into(self.grid.width, &self.cost, &self.offset)
+    }
+
+    /// Makes the backward floods read `into` (made by [`StepTable::steps_into`]
+    /// of this table) instead of the predecessors' rows.
+    pub fn set_steps_into(&mut self, into: Pages<[f32; N]>) {
+        debug_assert_eq!(into.len(), self.cost.len());
+        self.into = Some(into);
     }
 
     /// The cells reachable from `root` over the moves (forward), per
@@ -150,18 +207,29 @@ impl<const N: usize> StepTable<N> {
     /// # Errors
     /// [`crate::OffroadError::Cancelled`] when the work is cancelled.
     pub fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
-        let mut g = vec![f64::INFINITY; self.grid.len()];
+        let Some(mut g) = Pages::filled(self.grid.len(), f64::INFINITY) else {
+            return Err(crate::error::OffroadError::TooLarge(
+                "no memory for the labels of a landmark flood".into(),
+            ));
+        };
         let root = self.grid.idx(root);
         let dial = if self.least > 0.0 && self.least.is_finite() {
             DialQueue::new(self.least * (1.0 - 1e-9), self.span)
         } else {
             None
         };
-        match (dial, backward) {
-            (Some(mut q), true) => self.settle::<true>(&mut g, root, &mut q)?,
-            (Some(mut q), false) => self.settle::<false>(&mut g, root, &mut q)?,
-            (None, true) => self.settle::<true>(&mut g, root, &mut BucketQueue::new(self.span))?,
-            (None, false) => self.settle::<false>(&mut g, root, &mut BucketQueue::new(self.span))?,
+        let way = match (backward, self.into.is_some()) {
+            (false, _) => FORWARD,
+            (true, true) => INTO,
+            (true, false) => BACKWARD,
+        };
+        match (dial, way) {
+            (Some(mut q), FORWARD) => self.settle::<FORWARD>(&mut g, root, &mut q)?,
+            (Some(mut q), INTO) => self.settle::<INTO>(&mut g, root, &mut q)?,
+            (Some(mut q), _) => self.settle::<BACKWARD>(&mut g, root, &mut q)?,
+            (None, FORWARD) => self.settle::<FORWARD>(&mut g, root, &mut BucketQueue::new(self.span))?,
+            (None, INTO) => self.settle::<INTO>(&mut g, root, &mut BucketQueue::new(self.span))?,
+            (None, _) => self.settle::<BACKWARD>(&mut g, root, &mut BucketQueue::new(self.span))?,
         }
         Ok(self.unpad(&g))
     }
@@ -170,11 +238,13 @@ impl<const N: usize> StepTable<N> {
     /// any step, so no cell of it improves another), or on the sorted bucket
     /// queue when a step may be free. Labels: `inf` unreached, `≥ 0` open,
     /// negative (sign bit) closed.
-    fn settle<const BACKWARD: bool>(&self, g: &mut [f64], root: usize, q: &mut impl Queue) -> Result<()> {
+    fn settle<const WAY: u8>(&self, g: &mut [f64], root: usize, q: &mut impl Queue) -> Result<()> {
         g[root] = 0.0;
         q.push(0.0, root as u32);
         let limiter = Limiter::new(Limits::default());
         let mut closed = 0u64;
+        let rows: &[[f32; N]] =
+            if WAY == INTO { self.into.as_deref().unwrap_or(&self.cost) } else { &self.cost };
         while let Some(i) = q.pop() {
             let i = i as usize;
             let gi = g[i];
@@ -187,14 +257,17 @@ impl<const N: usize> StepTable<N> {
             if let Some(next) = q.peek_ahead(1) {
                 // Start loading the steps of the cell popped after the next
                 // (a flood waits on memory; the next one's are on their way).
-                std::hint::black_box(self.cost[next as usize][0]);
+                std::hint::black_box(rows[next as usize][0]);
             }
+            #[allow(clippy::needless_range_loop)] // k indexes the offsets and, by way, one of two rows
             for k in 0..N {
-                let (j, c) = if BACKWARD {
-                    let j = i.wrapping_add_signed(-self.offset[k]);
-                    (j, self.cost[j][k])
-                } else {
-                    (i.wrapping_add_signed(self.offset[k]), self.cost[i][k])
+                let (j, c) = match WAY {
+                    FORWARD => (i.wrapping_add_signed(self.offset[k]), rows[i][k]),
+                    INTO => (i.wrapping_add_signed(-self.offset[k]), rows[i][k]),
+                    _ => {
+                        let j = i.wrapping_add_signed(-self.offset[k]);
+                        (j, rows[j][k])
+                    }
                 };
                 let gm = gi + f64::from(c);
                 if gm < g[j] {
@@ -304,6 +377,38 @@ mod tests {
                         assert!(reach.iter().zip(&exact).all(|(&r, d)| r == d.is_finite()));
                     }
                 }
+            }
+        }
+    }
+
+    /// The table of the steps into each cell holds the forward table's
+    /// entries moved to the cell they enter (`inf` past the raster), and
+    /// the backward floods over it equal those reading the predecessors'
+    /// rows, value for value.
+    #[test]
+    fn steps_into_transpose_the_table() {
+        for seed in [0, 4] {
+            let g = graph(seed);
+            let mut table = g.step_table().expect("a tiny table fits");
+            let into = table.steps_into().expect("a tiny table fits");
+            for (j, row) in into.iter().enumerate() {
+                for k in 0..24 {
+                    let from = j.checked_add_signed(-table.offset[k]).and_then(|i| table.cost.get(i));
+                    assert_eq!(
+                        row[k].to_bits(),
+                        from.map_or(f32::INFINITY, |c| c[k]).to_bits(),
+                        "cell {j} move {k}"
+                    );
+                }
+            }
+            let scattered: Vec<Vec<f64>> = ROOTS.iter().map(|&r| table.flood(r, true).unwrap()).collect();
+            table.set_steps_into(into);
+            for (&root, before) in ROOTS.iter().zip(&scattered) {
+                let got = table.flood(root, true).unwrap();
+                assert!(
+                    got.iter().zip(before).all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "seed {seed} root {root:?}"
+                );
             }
         }
     }
