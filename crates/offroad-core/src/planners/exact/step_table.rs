@@ -116,7 +116,8 @@ pub(in crate::planners) struct StepTable<const N: usize> {
 
 impl<const N: usize> StepTable<N> {
     /// The table of the moves `moves` and `model` on `nodes`, or `None` when
-    /// its memory cannot be reserved (the caller floods on the nodes then).
+    /// its memory cannot be mapped or is not free (half as much again as the
+    /// table, Linux `MemAvailable`): the caller floods on the nodes then.
     pub fn new<M: StepModel + Sync>(
         grid: Padded,
         (moves, model): (&super::MoveTable<N>, &M),
@@ -125,6 +126,12 @@ impl<const N: usize> StepTable<N> {
     where
         M::X: Sync,
     {
+        // A mapping is granted lazily: leave room beyond the table itself
+        // (the floods' labels, the landmark distances being stored).
+        let bytes = (grid.len() as u64).saturating_mul(std::mem::size_of::<[f32; N]>() as u64);
+        if crate::pages::available_bytes().is_some_and(|free| free < bytes.saturating_mul(3) / 2) {
+            return None;
+        }
         // Zeros, each entry written by its band below (the first touch of the pages on the threads).
         let mut cost = Pages::<[f32; N]>::zeroed(grid.len())?;
         let node = |j: usize| (nodes[j].w, nodes[j].x);
