@@ -127,11 +127,7 @@ impl Router {
             cancel::check()?;
             if !self.marks.cells().is_empty() {
                 // A build resumed (the selection's seed walk, beside which this runs, is done).
-                if let Some(t) = self.table.as_mut() {
-                    if let Some(made) = t.prepare_backward() {
-                        t.install_backward(made);
-                    }
-                }
+                self.floods().prepare_backward();
             }
         }
         let added = self.next_landmark(threads);
@@ -153,11 +149,7 @@ impl Router {
     /// [`Router::add_landmark`] once the step table is made (or failed to be).
     fn next_landmark(&mut self, threads: usize) -> Result<Option<Cell>> {
         if self.marks.cells().is_empty() {
-            let (component, made) = self.seed_component(threads);
-            if let (Some(t), Some(made)) = (self.table.as_mut(), made) {
-                t.install_backward(made);
-            }
-            let Some(d) = component? else { return Ok(None) };
+            let Some(d) = self.seed_component(threads)? else { return Ok(None) };
             self.marks.start_component(d);
         }
         let Some(cell) = self.marks.next_cell() else { return Ok(None) };
@@ -179,17 +171,13 @@ impl Router {
     /// The component the landmarks cover: the cells reached by the seed
     /// (of the [`SEED_TRIES`] passable cells nearest the centre, the first
     /// reaching half the passable cells, else the one reaching most; `None`
-    /// when no cell is passable), with what speeds up the backward floods,
+    /// when no cell is passable); what speeds up the backward floods is
     /// made beside the seeds' walks when `threads ≥ 2` (both only read the
     /// table).
     ///
     /// # Panics
     /// When the preparing thread panics (it does not).
-    #[allow(clippy::type_complexity)] // a pair of the two results
-    fn seed_component(
-        &self,
-        threads: usize,
-    ) -> (Result<Option<Vec<bool>>>, Option<Box<dyn std::any::Any + Send>>) {
+    fn seed_component(&self, threads: usize) -> Result<Option<Vec<bool>>> {
         let floods = self.floods();
         let walk = || -> Result<Option<Vec<bool>>> {
             let passable = self.mask.iter().filter(|&&b| !b).count();
@@ -208,12 +196,14 @@ impl Router {
         };
         if threads >= 2 {
             std::thread::scope(|s| {
-                let made = s.spawn(|| floods.prepare_backward());
+                let prepared = s.spawn(|| floods.prepare_backward());
                 let component = walk();
-                (component, made.join().expect("the preparation does not panic"))
+                prepared.join().expect("the preparation does not panic");
+                component
             })
         } else {
-            (walk(), floods.prepare_backward())
+            floods.prepare_backward();
+            walk()
         }
     }
 

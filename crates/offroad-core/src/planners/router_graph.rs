@@ -55,15 +55,11 @@ pub(super) trait Flood: Send + Sync + std::panic::RefUnwindSafe {
     fn reach(&self, root: Cell) -> Result<Vec<bool>> {
         Ok(self.flood(root, false)?.iter().map(|d| d.is_finite()).collect())
     }
-    /// What makes the backward floods faster (the step table's table of the
-    /// steps into each cell), made from shared data so that it may run
-    /// beside [`Flood::reach`]; `None` when there is nothing to make or no
-    /// memory for it.
-    fn prepare_backward(&self) -> Option<Box<dyn std::any::Any + Send>> {
-        None
-    }
-    /// Installs what [`Flood::prepare_backward`] made.
-    fn install_backward(&mut self, _made: Box<dyn std::any::Any + Send>) {}
+    /// Makes what speeds up the backward floods (the step table's table of
+    /// the steps into each cell), reading only shared data so that it may
+    /// run beside [`Flood::reach`]; nothing when there is nothing to make or
+    /// no memory for it.
+    fn prepare_backward(&self) {}
 }
 
 impl<const N: usize, M> Flood for Graph<N, M>
@@ -83,13 +79,8 @@ impl<const N: usize> Flood for StepTable<N> {
     fn reach(&self, root: Cell) -> Result<Vec<bool>> {
         StepTable::reach(self, root)
     }
-    fn prepare_backward(&self) -> Option<Box<dyn std::any::Any + Send>> {
-        self.steps_into().map(|into| Box::new(into) as Box<dyn std::any::Any + Send>)
-    }
-    fn install_backward(&mut self, made: Box<dyn std::any::Any + Send>) {
-        if let Ok(into) = made.downcast() {
-            self.set_steps_into(*into);
-        }
+    fn prepare_backward(&self) {
+        StepTable::prepare_backward(self);
     }
 }
 

@@ -107,7 +107,7 @@ pub(in crate::planners) struct StepTable<const N: usize> {
     /// Per padded cell `j`, the cost of each move *into* it: `into[j][k]` =
     /// `cost[j − offset[k]][k]` (the backward floods' rows), when there was
     /// memory for it.
-    into: Option<Pages<[f32; N]>>,
+    into: std::sync::OnceLock<Pages<[f32; N]>>,
     /// A lower bound of every finite entry (Dial's bucket width).
     least: f64,
     /// About the largest finite entry (the queue window).
@@ -159,20 +159,20 @@ impl<const N: usize> StepTable<N> {
             *e = (e.0.min(least), e.1.max(span));
         });
         let (least, span) = extremes.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner);
-        Some(Self { grid, offset: moves.offset, cost, into: None, least, span })
+        Some(Self { grid, offset: moves.offset, cost, into: std::sync::OnceLock::new(), least, span })
     }
 
-    /// The table of the steps into each cell, for [`StepTable::set_steps_into`]
-    /// (`None` without the memory for it: twice its size free).
-    pub fn steps_into(&self) -> Option<Pages<[f32; N]>> {
-        steps_into(self.grid.width, &self.cost, &self.offset)
-    }
-
-    /// Makes the backward floods read `into` (made by [`StepTable::steps_into`]
-    /// of this table) instead of the predecessors' rows.
-    pub fn set_steps_into(&mut self, into: Pages<[f32; N]>) {
-        debug_assert_eq!(into.len(), self.cost.len());
-        self.into = Some(into);
+    /// Makes the table of the steps into each cell, which the backward
+    /// floods read from then on instead of the predecessors' rows (once;
+    /// nothing without the memory for it: twice its size free). Only reads
+    /// the table, so it may run beside [`StepTable::reach`].
+    pub fn prepare_backward(&self) {
+        if self.into.get().is_none() {
+            if let Some(into) = steps_into(self.grid.width, &self.cost, &self.offset) {
+                // A second call racing this one made the same table: either is kept.
+                let _ = self.into.set(into);
+            }
+        }
     }
 
     /// The cells reachable from `root` over the moves (forward), per
@@ -225,7 +225,7 @@ impl<const N: usize> StepTable<N> {
         } else {
             None
         };
-        let way = match (backward, self.into.is_some()) {
+        let way = match (backward, self.into.get().is_some()) {
             (false, _) => FORWARD,
             (true, true) => INTO,
             (true, false) => BACKWARD,
@@ -250,8 +250,10 @@ impl<const N: usize> StepTable<N> {
         q.push(0.0, root as u32);
         let limiter = Limiter::new(Limits::default());
         let mut closed = 0u64;
-        let rows: &[[f32; N]] =
-            if WAY == INTO { self.into.as_deref().unwrap_or(&self.cost) } else { &self.cost };
+        let rows: &[[f32; N]] = match self.into.get() {
+            Some(into) if WAY == INTO => into,
+            _ => &self.cost,
+        };
         while let Some(i) = q.pop() {
             let i = i as usize;
             let gi = g[i];
@@ -396,8 +398,10 @@ mod tests {
     fn steps_into_transpose_the_table() {
         for seed in [0, 4] {
             let g = graph(seed);
-            let mut table = g.step_table().expect("a tiny table fits");
-            let into = table.steps_into().expect("a tiny table fits");
+            let table = g.step_table().expect("a tiny table fits");
+            let scattered: Vec<Vec<f64>> = ROOTS.iter().map(|&r| table.flood(r, true).unwrap()).collect();
+            table.prepare_backward();
+            let into = table.into.get().expect("a tiny table fits");
             for (j, row) in into.iter().enumerate() {
                 for k in 0..24 {
                     let from = j.checked_add_signed(-table.offset[k]).and_then(|i| table.cost.get(i));
@@ -408,8 +412,6 @@ mod tests {
                     );
                 }
             }
-            let scattered: Vec<Vec<f64>> = ROOTS.iter().map(|&r| table.flood(r, true).unwrap()).collect();
-            table.set_steps_into(into);
             for (&root, before) in ROOTS.iter().zip(&scattered) {
                 let got = table.flood(root, true).unwrap();
                 assert!(
