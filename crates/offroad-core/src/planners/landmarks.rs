@@ -279,9 +279,9 @@ impl Landmarks {
         best.map(|(_, i)| self.shape.cell(i))
     }
 
-    /// Adds the landmark `cell` with its forward and backward exact
-    /// distances (per row-major cell).
-    pub(super) fn push(&mut self, cell: Cell, fwd: &[f64], bwd: &[f64]) {
+    /// Adds the landmark `cell` with its forward and backward distances per
+    /// row-major cell, each already rounded up to `f32` ([`up`]).
+    pub(super) fn push(&mut self, cell: Cell, fwd: &[f32], bwd: &[f32]) {
         assert!(self.room() > 0, "room for one more landmark");
         let (k, stride, cap) = (self.cells.len(), self.stride(), self.capacity);
         // Bands of cells on the threads there are: the first landmark's
@@ -290,7 +290,7 @@ impl Landmarks {
         for_row_bands(stride, &mut self.dist, |first, band| {
             let mut most = 0.0f32;
             for (o, row) in band.chunks_exact_mut(stride).enumerate() {
-                let (uf, ub) = (up(fwd[first + o]), up(bwd[first + o]));
+                let (uf, ub) = (fwd[first + o], bwd[first + o]);
                 (row[k], row[cap + k]) = (uf, ub);
                 for u in [uf, ub] {
                     if u.is_finite() && u > most {
@@ -403,7 +403,7 @@ mod tests {
         assert!(h < 6.0 && h > 6.0 - 1e-6, "{h}");
         // A second landmark at c (d(c,·) = 6, 3, 0; d(·,c) = 2, 1, 0), and a
         // third that reaches nothing: unreached terms give no bound.
-        let inf = f64::INFINITY;
+        let inf = f32::INFINITY;
         marks.push((0, 2), &[6.0, 3.0, 0.0], &[2.0, 1.0, 0.0]);
         marks.push((0, 1), &[inf, 0.0, inf], &[inf, 0.0, inf]);
         for t in 0..3 {

@@ -156,12 +156,12 @@ impl Router {
         let floods = self.floods();
         let (fwd, bwd) = if threads >= 2 {
             std::thread::scope(|s| {
-                let b = s.spawn(|| floods.flood(cell, true));
-                let f = floods.flood(cell, false);
+                let b = s.spawn(|| floods.flood_up(cell, true));
+                let f = floods.flood_up(cell, false);
                 (f, b.join().expect("a flood does not panic"))
             })
         } else {
-            (floods.flood(cell, false), floods.flood(cell, true))
+            (floods.flood_up(cell, false), floods.flood_up(cell, true))
         };
         self.marks.push(cell, &fwd?, &bwd?);
         (self.slack, self.top) = (self.marks.rounding_slack(), self.marks.top());

@@ -4,13 +4,15 @@
 
 use super::exact::flood::{Flooded, Stop};
 use super::exact::{Graph, MoveTable, Padded, StepModel, StepTable, TwoBounds};
+use super::landmarks::up;
 use super::optimal::{climbs, Climbing, Level, Steer, Steered};
 use super::types::{OptimalNeighbourhood, PlanOptions, Searched};
 use super::{checks, footprint};
 use crate::cost::cost_per_m;
-use crate::error::Result;
+use crate::error::{OffroadError, Result};
 use crate::grid::{Cell, CellSize, GridShape};
 use crate::heading::{Gradient, Heading};
+use crate::pages::Pages;
 use crate::params::Vehicle;
 use crate::search::Limits;
 use crate::terrain::TerrainView;
@@ -51,6 +53,17 @@ pub(super) trait Engine: Send + Sync + std::panic::RefUnwindSafe {
 pub(super) trait Flood: Send + Sync + std::panic::RefUnwindSafe {
     /// The distances per original row-major cell (`inf` where unreachable).
     fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>>;
+    /// [`Flood::flood`] rounded up to `f32` (`landmarks::up`), the form
+    /// the landmarks store.
+    fn flood_up(&self, root: Cell, backward: bool) -> Result<Pages<f32>> {
+        let d = self.flood(root, backward)?;
+        let mut out = Pages::zeroed(d.len())
+            .ok_or_else(|| OffroadError::TooLarge("no memory for a landmark's distances".into()))?;
+        for (o, &x) in out.iter_mut().zip(&d) {
+            *o = up(x);
+        }
+        Ok(out)
+    }
     /// The cells reachable from `root` (forward), per original row-major cell.
     fn reach(&self, root: Cell) -> Result<Vec<bool>> {
         Ok(self.flood(root, false)?.iter().map(|d| d.is_finite()).collect())
@@ -78,6 +91,9 @@ impl<const N: usize> Flood for StepTable<N> {
     }
     fn reach(&self, root: Cell) -> Result<Vec<bool>> {
         StepTable::reach(self, root)
+    }
+    fn flood_up(&self, root: Cell, backward: bool) -> Result<Pages<f32>> {
+        StepTable::flood_up(self, root, backward)
     }
     fn prepare_backward(&self) {
         StepTable::prepare_backward(self);

@@ -41,6 +41,7 @@ use super::{Node, Padded, StepModel};
 use crate::error::Result;
 use crate::grid::Cell;
 use crate::pages::Pages;
+use crate::planners::landmarks::up;
 use crate::search::bucket::BucketQueue;
 use crate::search::dial::DialQueue;
 use crate::search::{Limiter, Limits};
@@ -214,6 +215,12 @@ impl<const N: usize> StepTable<N> {
     /// # Errors
     /// [`crate::OffroadError::Cancelled`] when the work is cancelled.
     pub fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
+        Ok(self.unpad(&self.labels(root, backward)?))
+    }
+
+    /// The settled labels of a flood from `root` (negative: settled at
+    /// distance `−g`; `inf`: unreached), per padded cell.
+    fn labels(&self, root: Cell, backward: bool) -> Result<Pages<f64>> {
         let Some(mut g) = Pages::filled(self.grid.len(), f64::INFINITY) else {
             return Err(crate::error::OffroadError::TooLarge(
                 "no memory for the labels of a landmark flood".into(),
@@ -238,7 +245,27 @@ impl<const N: usize> StepTable<N> {
             (None, INTO) => self.settle::<INTO>(&mut g, root, &mut BucketQueue::new(self.span))?,
             (None, _) => self.settle::<BACKWARD>(&mut g, root, &mut BucketQueue::new(self.span))?,
         }
-        Ok(self.unpad(&g))
+        Ok(g)
+    }
+
+    /// [`StepTable::flood`] rounded up to `f32` (`landmarks::up`), straight
+    /// from the labels (no `f64` copy of the distances).
+    ///
+    /// # Errors
+    /// As [`StepTable::flood`].
+    pub fn flood_up(&self, root: Cell, backward: bool) -> Result<Pages<f32>> {
+        let g = self.labels(root, backward)?;
+        let shape = self.grid.shape;
+        let Some(mut out) = Pages::<f32>::zeroed(shape.len()) else {
+            return Err(crate::error::OffroadError::TooLarge("no memory for a landmark's distances".into()));
+        };
+        for (r, row_out) in out.chunks_exact_mut(shape.cols.max(1)).enumerate() {
+            let row = self.grid.idx((r, 0));
+            for (o, &x) in row_out.iter_mut().zip(&g[row..row + shape.cols]) {
+                *o = if x.is_sign_negative() { up(-x) } else { f32::INFINITY };
+            }
+        }
+        Ok(out)
     }
 
     /// The flood loop on Dial's buckets (exact: a bucket is narrower than
@@ -423,6 +450,21 @@ mod tests {
     }
 
     /// Rounding down: the `f32` at or just below a value.
+    /// The distances the landmarks store are the table's floods rounded up
+    /// to `f32`, bit for bit, both ways.
+    #[test]
+    fn flood_up_rounds_the_floods_up() {
+        let table = graph(1).step_table().expect("a tiny table fits");
+        for root in ROOTS {
+            for backward in [false, true] {
+                let d = table.flood(root, backward).unwrap();
+                let u = table.flood_up(root, backward).unwrap();
+                assert_eq!(u.len(), d.len());
+                assert!(d.iter().zip(u.iter()).all(|(&d, &u)| u.to_bits() == up(d).to_bits()));
+            }
+        }
+    }
+
     #[test]
     fn rounds_down() {
         let x = 0.1f64;
