@@ -22,7 +22,7 @@
 //! table of the steps *into* each cell (another 96 bytes a cell), made
 //! beside the seed's walk, so that a backward flood reads one row a cell as
 //! a forward one does instead of 24 scattered entries of its predecessors'
-//! rows; one 8-byte label a cell per running flood. On the realistic 4096²
+//! rows; per running flood an 8-byte label and a 4-byte output a cell. On the realistic 4096²
 //! DEM of `benchmarks/bench_router.py` (24 moves, one thread, quiet
 //! machine): a forward flood 2.1–2.5 s and a backward one 2.6–3.1 s over
 //! the second table (3.4 s reading the predecessors' rows; 2.9–3.4 and
