@@ -51,22 +51,13 @@ pub(super) trait Engine: Send + Sync + std::panic::RefUnwindSafe {
 
 /// Floods from one root over a graph's moves (forward) or to it (backward).
 pub(super) trait Flood: Send + Sync + std::panic::RefUnwindSafe {
-    /// The distances per original row-major cell (`inf` where unreachable).
-    fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>>;
-    /// [`Flood::flood`] rounded up to `f32` (`landmarks::up`), the form
-    /// the landmarks store.
-    fn flood_up(&self, root: Cell, backward: bool) -> Result<Pages<f32>> {
-        let d = self.flood(root, backward)?;
-        let mut out = Pages::zeroed(d.len())
-            .ok_or_else(|| OffroadError::TooLarge("no memory for a landmark's distances".into()))?;
-        for (o, &x) in out.iter_mut().zip(&d) {
-            *o = up(x);
-        }
-        Ok(out)
-    }
+    /// The distances per original row-major cell, rounded up to `f32`
+    /// (`landmarks::up`: the form the landmarks store; `inf` where
+    /// unreachable).
+    fn flood_up(&self, root: Cell, backward: bool) -> Result<Pages<f32>>;
     /// The cells reachable from `root` (forward), per original row-major cell.
     fn reach(&self, root: Cell) -> Result<Vec<bool>> {
-        Ok(self.flood(root, false)?.iter().map(|d| d.is_finite()).collect())
+        Ok(self.flood_up(root, false)?.iter().map(|d| d.is_finite()).collect())
     }
     /// Makes what speeds up the backward floods (the step table's table of
     /// the steps into each cell), reading only shared data so that it may
@@ -80,15 +71,18 @@ where
     M: StepModel + Send + Sync + std::panic::RefUnwindSafe,
     M::X: Send + Sync + std::panic::RefUnwindSafe,
 {
-    fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
-        Graph::flood(self, root, backward)
+    fn flood_up(&self, root: Cell, backward: bool) -> Result<Pages<f32>> {
+        let d = Graph::flood(self, root, backward)?;
+        let mut out = Pages::zeroed(d.len())
+            .ok_or_else(|| OffroadError::TooLarge("no memory for a landmark's distances".into()))?;
+        for (o, &x) in out.iter_mut().zip(&d) {
+            *o = up(x);
+        }
+        Ok(out)
     }
 }
 
 impl<const N: usize> Flood for StepTable<N> {
-    fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
-        StepTable::flood(self, root, backward)
-    }
     fn reach(&self, root: Cell) -> Result<Vec<bool>> {
         StepTable::reach(self, root)
     }

@@ -208,18 +208,22 @@ impl<const N: usize> StepTable<N> {
         Ok(out)
     }
 
-    /// `d'` from `root` to every cell (`backward`: from every cell to it),
-    /// per original row-major cell, `inf` where unreachable: Dijkstra on
-    /// Dial's buckets (width: the least step) run until the queue is empty.
-    ///
-    /// # Errors
-    /// [`crate::OffroadError::Cancelled`] when the work is cancelled.
+    /// The distances of [`StepTable::flood_up`] in `f64`, unrounded (the
+    /// tests compare them with the exact node floods).
+    #[cfg(test)]
     pub fn flood(&self, root: Cell, backward: bool) -> Result<Vec<f64>> {
         Ok(self.unpad(&self.labels(root, backward)?))
     }
 
-    /// The settled labels of a flood from `root` (negative: settled at
-    /// distance `−g`; `inf`: unreached), per padded cell.
+    /// The labels of a flood of `d'` from `root` to every cell (`backward`:
+    /// from every cell to it), per padded cell: negative when settled at
+    /// distance `−g`, `inf` unreached. Dijkstra on Dial's buckets (width:
+    /// the least step) run until the queue is empty.
+    ///
+    /// # Errors
+    /// [`crate::OffroadError::Cancelled`] when the work is cancelled;
+    /// [`crate::OffroadError::TooLarge`] when the labels' memory cannot be
+    /// mapped.
     fn labels(&self, root: Cell, backward: bool) -> Result<Pages<f64>> {
         let Some(mut g) = Pages::filled(self.grid.len(), f64::INFINITY) else {
             return Err(crate::error::OffroadError::TooLarge(
@@ -248,11 +252,13 @@ impl<const N: usize> StepTable<N> {
         Ok(g)
     }
 
-    /// [`StepTable::flood`] rounded up to `f32` (`landmarks::up`), straight
-    /// from the labels (no `f64` copy of the distances).
+    /// `d'` from `root` to every cell (`backward`: from every cell to it),
+    /// per original row-major cell, rounded up to `f32` (`landmarks::up`;
+    /// `inf` where unreachable), straight from the labels (no `f64` copy of
+    /// the distances).
     ///
     /// # Errors
-    /// As [`StepTable::flood`].
+    /// As [`StepTable::labels`].
     pub fn flood_up(&self, root: Cell, backward: bool) -> Result<Pages<f32>> {
         let g = self.labels(root, backward)?;
         let shape = self.grid.shape;
@@ -316,6 +322,7 @@ impl<const N: usize> StepTable<N> {
     }
 
     /// The settled distances per original row-major cell.
+    #[cfg(test)]
     fn unpad(&self, g: &[f64]) -> Vec<f64> {
         let shape = self.grid.shape;
         let mut out = Vec::with_capacity(shape.len());
