@@ -27,26 +27,45 @@ def _terrain(seed: int, rows: int = 14, cols: int = 17, **kw):
         return random_terrain(np.random.default_rng(seed), rows, cols, **kw)
 
 
-def _reverse_dijkstra(terrain, target, moves, risk_weight, limits) -> np.ndarray:
-    """d(v, target) for every v: Dijkstra from `target` over the reversed edges."""
+def _stored_steps(w: np.ndarray) -> np.ndarray:
+    """The step costs the landmark floods read (docs/planners.md "Router"):
+    each rounded down to float32, then its 10 lowest mantissa bits cleared."""
+    f = w.astype(np.float32)
+    f = np.where(f.astype(np.float64) > w, np.nextafter(f, np.float32(0)), f)
+    return (f.view(np.uint32) & np.uint32(0xFFFFFC00)).view(np.float32).astype(np.float64)
+
+
+def _edge_dijkstra(terrain, root, moves, risk_weight, limits, *, reverse, stored):
+    """d(root, v) (`reverse`: d(v, root)) for every v over the directed edges
+    of the reference model, with the stored step costs when `stored`."""
     src, dst, w = ref.directed_edges(terrain, terrain.cell_size_m, moves, risk_weight, limits)
+    if stored:
+        w = _stored_steps(np.asarray(w, dtype=np.float64))
     rows, cols = terrain.shape
-    incoming: list[list[tuple[int, float]]] = [[] for _ in range(rows * cols)]
-    for a, b, j in zip(src.tolist(), dst.tolist(), w.tolist(), strict=True):
-        incoming[b].append((a, j))
+    out: list[list[tuple[int, float]]] = [[] for _ in range(rows * cols)]
+    for a, b, j in zip(src.tolist(), dst.tolist(), np.asarray(w).tolist(), strict=True):
+        if reverse:
+            out[b].append((a, j))
+        else:
+            out[a].append((b, j))
     dist = [math.inf] * (rows * cols)
-    t = target[0] * cols + target[1]
+    t = root[0] * cols + root[1]
     dist[t] = 0.0
     heap = [(0.0, t)]
     while heap:
         d, v = heapq.heappop(heap)
         if d > dist[v]:
             continue
-        for u, j in incoming[v]:
+        for u, j in out[v]:
             if d + j < dist[u]:
                 dist[u] = d + j
                 heapq.heappush(heap, (d + j, u))
     return np.array(dist).reshape(rows, cols)
+
+
+def _reverse_dijkstra(terrain, target, moves, risk_weight, limits) -> np.ndarray:
+    """d(v, target) for every v: Dijkstra from `target` over the reversed edges."""
+    return _edge_dijkstra(terrain, target, moves, risk_weight, limits, reverse=True, stored=False)
 
 
 def _vehicle(limited: bool) -> offroad.Vehicle:
@@ -67,15 +86,20 @@ def test_landmark_distances_equal_an_independent_dijkstra(seed, moves, limited):
     for i, cell in enumerate(router.landmarks):
         fwd, bwd = router.distances(i)
         assert fwd.dtype == np.float32 and fwd.shape == t.shape
-        want_f = ref.dijkstra(t, cell, t.cell_size_m, moves, rw, limits)
-        want_b = _reverse_dijkstra(t, cell, moves, rw, limits)
-        for got, want in ((fwd, want_f), (bwd, want_b)):
-            finite = np.isfinite(want)
+        for got, reverse in ((fwd, False), (bwd, True)):
+            exact = _edge_dijkstra(t, cell, moves, rw, limits, reverse=reverse, stored=False)
+            stored = _edge_dijkstra(t, cell, moves, rw, limits, reverse=reverse, stored=True)
+            if not reverse:
+                want_f = ref.dijkstra(t, cell, t.cell_size_m, moves, rw, limits)
+                assert np.allclose(exact, want_f, rtol=1e-12, atol=1e-12, equal_nan=True)
+            finite = np.isfinite(exact)
             assert np.array_equal(np.isfinite(got), finite)
-            g, w = got[finite].astype(np.float64), want[finite]
-            # Steps rounded down to f32 for the floods, distances up: within 2^-23 below.
-            assert np.all(g >= w * (1 - 1.2e-7)), "at most one f32 ulp below"
-            assert np.allclose(g, w, rtol=1e-6, atol=1e-9)
+            assert np.array_equal(np.isfinite(stored), finite)
+            g, s, w = got[finite].astype(np.float64), stored[finite], exact[finite]
+            # Equal to the Dijkstra over the stored steps (distances rounded up to float32)...
+            assert np.all(g >= s * (1 - 1e-12)) and np.allclose(g, s, rtol=2.4e-7, atol=1e-12)
+            # ...which is never above the exact one and at most 2^-13 below it.
+            assert np.all(s <= w * (1 + 1e-12)) and np.all(s >= w * (1 - 2.0**-13))
         assert fwd[cell] == 0.0 and bwd[cell] == 0.0
 
 

@@ -3,9 +3,9 @@
 //!
 //! **Distances.** For each landmark `L` the forward distances `d(L, v)`
 //! and backward distances `d(v, L)` over the same directed moves and step
-//! costs `optimal` searches, each step rounded down to `f32` (the floods of
-//! `exact::StepTable`: exact distances of a graph whose every step is at
-//! most one `f32` ulp cheaper, so every bound below stays admissible and
+//! costs `optimal` searches, each step rounded down to 13 mantissa bits (the
+//! floods of `exact::StepTable`: exact distances of a graph whose every step
+//! is at most 2⁻¹³ relative cheaper, so every bound below stays admissible and
 //! consistent for the true costs; the exact node floods of `exact::Graph`
 //! when the table's memory cannot be had). On a directed graph the triangle inequality gives, for every cell `v`
 //! and goal `t`, two lower bounds of `d(v, t)`:

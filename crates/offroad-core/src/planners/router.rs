@@ -4,7 +4,7 @@
 //! `inflate_by_vehicle` mask — is fixed at construction and kept
 //! (`exact::Graph`: the padded nodes once, each query its own labels), the
 //! landmark distances are computed by floods over a table of its steps
-//! rounded down to `f32` (`exact::StepTable`, held while the landmarks are
+//! rounded down to 13 mantissa bits (`exact::StepTable`, held while the landmarks are
 //! built; forward and backward of a landmark on two threads), and every query is the exact
 //! search of `optimal` with the landmark bound — from both ends on two
 //! threads on a large map (`exact::two_threads`, the bounds toward the goal
@@ -49,8 +49,10 @@ pub struct Router {
     h_per_m: f64,
     /// Cells blocked by [`Router::block`] (row-major, in order).
     pub(super) blocked: Vec<usize>,
-    /// The fingerprint of the layers at construction (`router_io`).
-    pub(super) fingerprint: u64,
+    /// The fingerprint of the layers at construction (`router_io`), taken
+    /// when first needed: by `save`, or before `block` changes the layers
+    /// (hashing 16.8 M cells' layers takes about half a second).
+    fingerprint: std::sync::OnceLock<u64>,
     /// The landmarks' [`Landmarks::rounding_slack`].
     pub(super) slack: f64,
     /// The landmarks' [`Landmarks::top`] (kept: a scan of every distance).
@@ -82,10 +84,8 @@ impl Router {
         cancel::check()?; // Ctrl-C in the binding: between the stages of the build
         let (mask, engine, h_per_m) = graph_of(&layers, opts, vehicle)?;
         cancel::check()?;
-        let grad = layers.gradient.as_ref().map(|(east, north)| Gradient { east, north });
-        let fingerprint = layers_fingerprint(view, grad);
         Ok(Self {
-            fingerprint,
+            fingerprint: std::sync::OnceLock::new(),
             slack: 0.0,
             top: 0.0,
             marks: Landmarks::new(view.shape, landmarks)?,
@@ -97,6 +97,14 @@ impl Router {
             opts: opts.clone(),
             vehicle: vehicle.clone(),
             blocked: Vec::new(),
+        })
+    }
+
+    /// The fingerprint of the layers the router was built for (`router_io`).
+    pub(super) fn fingerprint(&self) -> u64 {
+        *self.fingerprint.get_or_init(|| {
+            let grad = self.layers.gradient.as_ref().map(|(east, north)| Gradient { east, north });
+            layers_fingerprint(&self.layers.view(), grad)
         })
     }
 
@@ -163,7 +171,11 @@ impl Router {
         } else {
             (floods.flood_up(cell, false), floods.flood_up(cell, true))
         };
-        self.marks.push(cell, &fwd?, &bwd?);
+        let (fwd, bwd) = (fwd?, bwd?);
+        self.marks.push(cell, &fwd, &bwd);
+        let floods = self.floods();
+        floods.recycle(fwd);
+        floods.recycle(bwd);
         (self.slack, self.top) = (self.marks.rounding_slack(), self.marks.top());
         Ok(Some(cell))
     }
@@ -333,6 +345,7 @@ impl Router {
                 self.layers.shape.len()
             )));
         }
+        self.fingerprint(); // of the layers as built, before the new obstacles join them
         for (o, &m) in mask.iter().enumerate() {
             if m && !self.layers.impassable[o] {
                 self.layers.impassable[o] = true;

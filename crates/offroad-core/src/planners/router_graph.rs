@@ -64,6 +64,10 @@ pub(super) trait Flood: Send + Sync + std::panic::RefUnwindSafe {
     /// run beside [`Flood::reach`]; nothing when there is nothing to make or
     /// no memory for it.
     fn prepare_backward(&self) {}
+    /// Takes back distances of [`Flood::flood_up`] once they are stored, for
+    /// a later flood to write into (fresh memory costs the kernel's zeroing
+    /// of every page); dropped when there is nothing to reuse them for.
+    fn recycle(&self, _spent: Pages<f32>) {}
 }
 
 impl<const N: usize, M> Flood for Graph<N, M>
@@ -88,6 +92,9 @@ impl<const N: usize> Flood for StepTable<N> {
     }
     fn flood_up(&self, root: Cell, backward: bool) -> Result<Pages<f32>> {
         StepTable::flood_up(self, root, backward)
+    }
+    fn recycle(&self, spent: Pages<f32>) {
+        StepTable::recycle(self, spent);
     }
     fn prepare_backward(&self) {
         StepTable::prepare_backward(self);

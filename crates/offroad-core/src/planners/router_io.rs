@@ -131,7 +131,7 @@ impl Router {
         ] {
             head.extend_from_slice(&word.to_le_bytes());
         }
-        head.extend_from_slice(&self.fingerprint.to_le_bytes());
+        head.extend_from_slice(&self.fingerprint().to_le_bytes());
         head.extend_from_slice(&options_fingerprint(&fields).to_le_bytes());
         for &(_, word) in &fields {
             head.extend_from_slice(&word.to_le_bytes());

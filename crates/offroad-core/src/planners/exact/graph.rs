@@ -178,7 +178,7 @@ impl<const N: usize, M: StepModel> Graph<N, M> {
         flood::run(self.grid, (moves, &self.model), nodes, (self.span(0.0), self.least_step()), roots, stop)
     }
 
-    /// The table of this graph's forward step costs, rounded down to `f32`,
+    /// The table of this graph's forward step costs, rounded down to 13 mantissa bits,
     /// for the landmark floods (`step_table`); `None` when its memory cannot
     /// be reserved.
     pub fn step_table(&self) -> Option<StepTable<N>>

@@ -1,40 +1,43 @@
 //! The landmark floods of a kept graph ([`super::Graph`], the router's) on a
 //! table of its step costs: the cost of every allowed forward move out of
-//! every padded cell, computed once by the step model and stored as `f32`
-//! *rounded down* (`inf` where the move is refused), so that the 17 floods
-//! of eight landmarks (a seed, then a forward and a backward flood each)
-//! read one cache line of steps a cell and an 8-byte label per neighbour,
-//! instead of recomputing every step from the neighbours' 32-byte nodes.
+//! every padded cell, computed once by the step model and stored *rounded
+//! down* to an `f32` whose 10 lowest mantissa bits are cleared (21 bits: 8
+//! of exponent, 13 of mantissa; `inf` where the move is refused), three to
+//! a `u64`, so that the 16 floods of eight landmarks read one 64-byte line
+//! of steps a cell (24 moves) and an 8-byte label per neighbour, instead of
+//! recomputing every step from the neighbours' 32-byte nodes.
 //!
 //! **Why rounded down is exact enough.** A flood over the table computes
 //! the exact distances `d'` of the same directed graph with every step cost
-//! `c' ≤ c` (at most one `f32` ulp, 2⁻²³ relative, below it). For a landmark
-//! `L` the triangle inequality of `d'` gives `d'(L, t) − d'(L, v) ≤ d'(v, t)
-//! ≤ d(v, t)` (and the backward bound alike), so the landmark bounds stay
+//! `c' ≤ c` (at most 2⁻¹³ relative below it). For a landmark `L` the
+//! triangle inequality of `d'` gives `d'(L, t) − d'(L, v) ≤ d'(v, t) ≤
+//! d(v, t)` (and the backward bound alike), so the landmark bounds stay
 //! admissible, and consistent (`h(u) − h(v) ≤ c'(u, v) ≤ c(u, v)`); they are
-//! weaker by about 10⁻⁷ of the distance. The distances are stored as `f32`
-//! anyway (`landmarks`). The cost surfaces, which report costs, never use
+//! weaker by at most 2⁻¹³ (about 10⁻⁴) of the distance, and the queries
+//! they guide stay exact. The cost surfaces, which report costs, never use
 //! the table.
 //!
-//! **Memory and time.** `4·N` bytes a padded cell (96 at 24 moves), held
-//! while the landmarks are built, on memory the kernel may back with huge
-//! pages ([`crate::pages`]); and, when twice its size is free, a second
-//! table of the steps *into* each cell (another 96 bytes a cell), made
+//! **Memory and time.** 8 bytes a padded cell per three moves (64 at 24
+//! moves), held while the landmarks are built, on memory the kernel may
+//! back with huge pages ([`crate::pages`]); and, when twice its size is
+//! free, a second table of the steps *into* each cell (as much again), made
 //! beside the seed's walk, so that a backward flood reads one row a cell as
 //! a forward one does instead of 24 scattered entries of its predecessors'
-//! rows; per running flood an 8-byte label and a 4-byte output a cell. On the realistic 4096²
-//! DEM of `benchmarks/bench_router.py` (24 moves, one thread, quiet
-//! machine): a forward flood 2.1–2.5 s and a backward one 2.6–3.1 s over
-//! the second table (3.4 s reading the predecessors' rows; 2.9–3.4 and
-//! 4.0–4.8 s on 4 KiB pages), against 5.4–7 s for either on the nodes; the
-//! table 3.2–3.7 s and the second one about 2.5 s, each on two threads;
-//! two floods at once run 20–40 % slower each than alone (they share the
-//! memory system). Measured and dropped: one thread running both floods of
-//! a landmark in lockstep (9.6 s against 6.4 s for the two).
+//! rows; per running flood an 8-byte label and a 4-byte output a cell,
+//! reused from flood to flood (a fresh page costs the kernel's zeroing:
+//! about 2.4 s a GB on the virtual machines we measure on). On the
+//! realistic 4096² DEM of `benchmarks/bench_router.py` (24 moves, two
+//! threads, quiet machine; `docs/benchmarks.md` §5): the table 2.6–3.6 s,
+//! the seed's walk beside the second table 2.5–2.7 s, a pair of floods (a
+//! landmark's forward and backward) 2.4–3.6 s. With the steps stored as
+//! `f32` (96 bytes a cell) the floods took as long and the whole
+//! preprocessing 3 s more (the tables' first touch). Measured and dropped:
+//! one thread running both floods of a landmark in lockstep (9.6 s against
+//! 6.4 s for the two).
 //!
 //! **The seed.** The selection's seed needs only which cells it reaches:
-//! [`StepTable::reach`] walks the allowed moves without costs (well under
-//! a second on that DEM, against a full flood before).
+//! [`StepTable::reach`] walks the allowed moves without costs (about 2 s on
+//! that DEM beside the second table's build, against a full flood before).
 
 use super::relax::{allowed_steps, Queue};
 use super::{Node, Padded, StepModel};
@@ -63,6 +66,34 @@ fn down(c: f64) -> f32 {
     }
 }
 
+/// Bits kept of each stored step: an `f32` without its sign bit and its
+/// [`DROPPED`] lowest mantissa bits (8 exponent bits and 13 of mantissa),
+/// so that three steps fill a `u64` and the 24 of a cell one 64-byte line.
+const STEP_BITS: u32 = 21;
+/// The `f32` mantissa bits a stored step drops (truncated: rounding down).
+const DROPPED: u32 = 31 - STEP_BITS;
+/// Steps a `u64` word holds.
+const PER_WORD: usize = 3;
+/// One stored step's bits.
+const STEP_MASK: u64 = (1 << STEP_BITS) - 1;
+/// The stored form of a refused move (`inf`'s bits, which drop no ones).
+const REFUSED: u64 = (0x7F80_0000u32 >> DROPPED) as u64;
+
+/// The stored step of cost `c ≥ 0`: the greatest `f32` not above it with its
+/// [`DROPPED`] lowest mantissa bits cleared (`inf` stays `inf`, `0` stays
+/// `0`; at most 2⁻¹³ relative below `c`).
+#[inline]
+fn pack(c: f64) -> u64 {
+    u64::from(down(c).to_bits() >> DROPPED)
+}
+
+/// The cost a stored step stands for (the bits of [`pack`], back in place).
+#[inline]
+fn unpack(code: u64) -> f32 {
+    #[allow(clippy::cast_possible_truncation)] // 21 bits, masked
+    f32::from_bits(((code & STEP_MASK) as u32) << DROPPED)
+}
+
 /// The flood directions of [`StepTable::settle`]: forward over the table;
 /// backward over the table of steps into each cell; backward reading the
 /// forward table (the predecessors' rows) when that second table is missing.
@@ -71,51 +102,86 @@ const INTO: u8 = 1;
 const BACKWARD: u8 = 2;
 
 /// The steps into every padded cell (`into[j][k] = cost[j − offset[k]][k]`,
-/// `inf` past the raster), in row bands on the threads there are; `None`
+/// refused past the raster), in row bands on the threads there are; `None`
 /// when the memory is not there to spare (twice the table's size free).
-fn steps_into<const N: usize>(
-    width: usize,
-    cost: &[[f32; N]],
-    offset: &[isize; N],
-) -> Option<Pages<[f32; N]>> {
+fn steps_into<const N: usize>(width: usize, cost: &[u64], offset: &[isize; N]) -> Option<Pages<u64>> {
     let bytes = std::mem::size_of_val(cost) as u64;
     if crate::pages::available_bytes().is_some_and(|free| free < 2 * bytes) {
         return None;
     }
-    let mut into = Pages::<[f32; N]>::zeroed(cost.len())?;
-    for_row_bands(width, &mut into, |first, band| {
+    let words = StepTable::<N>::WORDS;
+    let cells = cost.len() / words;
+    let mut into = Pages::<u64>::zeroed(cost.len())?;
+    for_row_bands(width * words, &mut into, |first, band| {
         let base = first * width;
-        for (o, row) in band.iter_mut().enumerate() {
+        for (o, row) in band.chunks_exact_mut(words).enumerate() {
             let j = base + o;
-            *row = std::array::from_fn(|k| {
-                j.checked_add_signed(-offset[k])
-                    .and_then(|i| cost.get(i))
-                    .map_or(f32::INFINITY, |from| from[k])
-            });
+            for k in 0..N {
+                let code = j
+                    .checked_add_signed(-offset[k])
+                    .filter(|&i| i < cells)
+                    .map_or(REFUSED, |i| code_of(cost, words, i, k));
+                row[k / PER_WORD] |= code << (STEP_BITS as usize * (k % PER_WORD));
+            }
         }
     });
     Some(into)
 }
 
+/// Dijkstra's relaxation of the step of cost `c` to `j` from a cell settled at `gi`.
+#[inline]
+fn relax(g: &mut [f64], q: &mut impl Queue, gi: f64, j: usize, c: f32) {
+    let gm = gi + f64::from(c);
+    if gm < g[j] {
+        g[j] = gm;
+        q.push(gm, j as u32);
+    }
+}
+
+/// Step `k`'s stored bits in row `i` of a table of `words` words a row.
+#[inline]
+fn code_of(table: &[u64], words: usize, i: usize, k: usize) -> u64 {
+    (table[i * words + k / PER_WORD] >> (STEP_BITS as usize * (k % PER_WORD))) & STEP_MASK
+}
+
+/// A row of stored steps, packed (`N` steps in [`StepTable::WORDS`] words).
+fn pack_row<const N: usize>(steps: &[f64; N], row: &mut [u64]) {
+    row.fill(0);
+    for (k, &c) in steps.iter().enumerate() {
+        row[k / PER_WORD] |= pack(c) << (STEP_BITS as usize * (k % PER_WORD));
+    }
+}
+
+/// Spent flood buffers kept for reuse: labels, and distances per cell.
+type Spare = (Vec<Pages<f64>>, Vec<Pages<f32>>);
+
 /// The step costs of every forward move out of every padded cell, rounded
-/// down to `f32`; see the module notes.
+/// down to 13 mantissa bits and packed three to a word; see the module notes.
 pub(in crate::planners) struct StepTable<const N: usize> {
     grid: Padded,
     /// Padded index offset of each forward move.
     offset: [isize; N],
-    /// Per padded cell, the cost of each forward move (`inf` = refused).
-    cost: Pages<[f32; N]>,
-    /// Per padded cell `j`, the cost of each move *into* it: `into[j][k]` =
-    /// `cost[j − offset[k]][k]` (the backward floods' rows), when there was
-    /// memory for it.
-    into: std::sync::OnceLock<Pages<[f32; N]>>,
+    /// Per padded cell, [`StepTable::WORDS`] words of the stored cost of each
+    /// forward move ([`pack`]; [`REFUSED`] = refused).
+    cost: Pages<u64>,
+    /// Per padded cell `j`, the stored cost of each move *into* it:
+    /// `into[j][k]` = `cost[j − offset[k]][k]` (the backward floods' rows),
+    /// when there was memory for it.
+    into: std::sync::OnceLock<Pages<u64>>,
     /// A lower bound of every finite entry (Dial's bucket width).
     least: f64,
     /// About the largest finite entry (the queue window).
     span: f64,
+    /// Label and distance buffers of finished floods, for the next ones to
+    /// reuse (the kernel zeroes every fresh page, slowly on a virtual
+    /// machine: about a fifth of the landmarks' time went there).
+    spare: std::sync::Mutex<Spare>,
 }
 
 impl<const N: usize> StepTable<N> {
+    /// Words a cell's row takes (8 at 24 moves: one 64-byte cache line).
+    pub const WORDS: usize = N.div_ceil(PER_WORD);
+
     /// The table of the moves `moves` and `model` on `nodes`, or `None` when
     /// its memory cannot be mapped or is not free (half as much again as the
     /// table, Linux `MemAvailable`): the caller floods on the nodes then.
@@ -127,29 +193,31 @@ impl<const N: usize> StepTable<N> {
     where
         M::X: Sync,
     {
+        let words = Self::WORDS;
         // A mapping is granted lazily: leave room beyond the table itself
         // (the floods' labels, the landmark distances being stored).
-        let bytes = (grid.len() as u64).saturating_mul(std::mem::size_of::<[f32; N]>() as u64);
+        let bytes = (grid.len() as u64).saturating_mul((words * std::mem::size_of::<u64>()) as u64);
         if crate::pages::available_bytes().is_some_and(|free| free < bytes.saturating_mul(3) / 2) {
             return None;
         }
-        // Zeros, each entry written by its band below (the first touch of the pages on the threads).
-        let mut cost = Pages::<[f32; N]>::zeroed(grid.len())?;
+        // Zeros, each row written by its band below (the first touch of the pages on the threads).
+        let mut cost = Pages::<u64>::zeroed(grid.len().checked_mul(words)?)?;
         let node = |j: usize| (nodes[j].w, nodes[j].x);
         // Row bands on the threads there are: each row's steps from read-only nodes.
         let extremes = std::sync::Mutex::new((f64::INFINITY, 0.0f64));
-        for_row_bands(grid.width, &mut cost, |first, band| {
+        for_row_bands(grid.width * words, &mut cost, |first, band| {
             let (mut least, mut span) = (f64::INFINITY, 0.0f64);
             let base = first * grid.width;
-            for (o, out) in band.iter_mut().enumerate() {
+            for (o, out) in band.chunks_exact_mut(words).enumerate() {
                 let i = base + o;
-                if nodes[i].w == f64::INFINITY {
-                    *out = [f32::INFINITY; N];
-                    continue;
-                }
-                let steps = allowed_steps(moves, model, node, i);
-                *out = std::array::from_fn(|k| down(steps[k]));
-                for &c in out.iter() {
+                let steps = if nodes[i].w == f64::INFINITY {
+                    [f64::INFINITY; N]
+                } else {
+                    allowed_steps(moves, model, node, i)
+                };
+                pack_row(&steps, out);
+                for k in 0..N {
+                    let c = unpack(code_of(out, words, 0, k));
                     if c < f32::INFINITY {
                         least = least.min(f64::from(c));
                         span = span.max(f64::from(c));
@@ -160,7 +228,22 @@ impl<const N: usize> StepTable<N> {
             *e = (e.0.min(least), e.1.max(span));
         });
         let (least, span) = extremes.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner);
-        Some(Self { grid, offset: moves.offset, cost, into: std::sync::OnceLock::new(), least, span })
+        Some(Self {
+            grid,
+            offset: moves.offset,
+            cost,
+            into: std::sync::OnceLock::new(),
+            least,
+            span,
+            spare: std::sync::Mutex::default(),
+        })
+    }
+
+    /// The cost of step `k` out of padded cell `i` as the floods see it
+    /// (`inf` = refused).
+    #[inline]
+    fn step(&self, i: usize, k: usize) -> f32 {
+        unpack(code_of(&self.cost, Self::WORDS, i, k))
     }
 
     /// Makes the table of the steps into each cell, which the backward
@@ -184,18 +267,27 @@ impl<const N: usize> StepTable<N> {
     pub fn reach(&self, root: Cell) -> Result<Vec<bool>> {
         let mut seen = vec![false; self.grid.len()];
         let root = self.grid.idx(root);
-        let mut stack = vec![root];
+        // Padded indices fit `u32` (the floods' queues hold them so too).
+        let mut stack: Vec<u32> = Vec::with_capacity(1 << 16);
+        stack.push(root as u32);
         seen[root] = true;
         let limiter = Limiter::new(Limits::default());
         let mut visited = 0u64;
+        let words = Self::WORDS;
         while let Some(i) = stack.pop() {
             limiter.check(visited)?;
             visited += 1;
-            for k in 0..N {
-                let j = i.wrapping_add_signed(self.offset[k]);
-                if self.cost[i][k] < f32::INFINITY && !seen[j] {
-                    seen[j] = true;
-                    stack.push(j);
+            let i = i as usize;
+            for (w, &word) in self.cost[i * words..(i + 1) * words].iter().enumerate() {
+                for s in 0..PER_WORD {
+                    let k = w * PER_WORD + s;
+                    if k < N && (word >> (STEP_BITS as usize * s)) & STEP_MASK != REFUSED {
+                        let j = i.wrapping_add_signed(self.offset[k]);
+                        if !seen[j] {
+                            seen[j] = true;
+                            stack.push(j as u32);
+                        }
+                    }
                 }
             }
         }
@@ -225,7 +317,14 @@ impl<const N: usize> StepTable<N> {
     /// [`crate::OffroadError::TooLarge`] when the labels' memory cannot be
     /// mapped.
     fn labels(&self, root: Cell, backward: bool) -> Result<Pages<f64>> {
-        let Some(mut g) = Pages::filled(self.grid.len(), f64::INFINITY) else {
+        let kept = self.spares().0.pop();
+        let Some(mut g) = kept.map_or_else(
+            || Pages::filled(self.grid.len(), f64::INFINITY),
+            |mut g| {
+                g.fill(f64::INFINITY);
+                Some(g)
+            },
+        ) else {
             return Err(crate::error::OffroadError::TooLarge(
                 "no memory for the labels of a landmark flood".into(),
             ));
@@ -262,7 +361,9 @@ impl<const N: usize> StepTable<N> {
     pub fn flood_up(&self, root: Cell, backward: bool) -> Result<Pages<f32>> {
         let g = self.labels(root, backward)?;
         let shape = self.grid.shape;
-        let Some(mut out) = Pages::<f32>::zeroed(shape.len()) else {
+        // Every entry is written below: a spent buffer needs no clearing.
+        let kept = self.spares().1.pop();
+        let Some(mut out) = kept.or_else(|| Pages::<f32>::zeroed(shape.len())) else {
             return Err(crate::error::OffroadError::TooLarge("no memory for a landmark's distances".into()));
         };
         for (r, row_out) in out.chunks_exact_mut(shape.cols.max(1)).enumerate() {
@@ -271,7 +372,22 @@ impl<const N: usize> StepTable<N> {
                 *o = if x.is_sign_negative() { up(-x) } else { f32::INFINITY };
             }
         }
+        self.spares().0.push(g);
         Ok(out)
+    }
+
+    /// The spare buffers (a poisoned lock still holds whole buffers).
+    fn spares(&self) -> std::sync::MutexGuard<'_, Spare> {
+        self.spare.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    /// Keeps distances of [`StepTable::flood_up`] once stored, for the next
+    /// flood to write into (two: the floods run two at a time at most).
+    pub fn recycle(&self, spent: Pages<f32>) {
+        let mut spare = self.spares();
+        if spent.len() == self.grid.shape.len() && spare.1.len() < 2 {
+            spare.1.push(spent);
+        }
     }
 
     /// The flood loop on Dial's buckets (exact: a bucket is narrower than
@@ -283,7 +399,8 @@ impl<const N: usize> StepTable<N> {
         q.push(0.0, root as u32);
         let limiter = Limiter::new(Limits::default());
         let mut closed = 0u64;
-        let rows: &[[f32; N]] = match self.into.get() {
+        let words = Self::WORDS;
+        let rows: &[u64] = match self.into.get() {
             Some(into) if WAY == INTO => into,
             _ => &self.cost,
         };
@@ -299,22 +416,25 @@ impl<const N: usize> StepTable<N> {
             if let Some(next) = q.peek_ahead(1) {
                 // Start loading the steps of the cell popped after the next
                 // (a flood waits on memory; the next one's are on their way).
-                std::hint::black_box(rows[next as usize][0]);
+                std::hint::black_box(rows[next as usize * words]);
             }
-            #[allow(clippy::needless_range_loop)] // k indexes the offsets and, by way, one of two rows
-            for k in 0..N {
-                let (j, c) = match WAY {
-                    FORWARD => (i.wrapping_add_signed(self.offset[k]), rows[i][k]),
-                    INTO => (i.wrapping_add_signed(-self.offset[k]), rows[i][k]),
-                    _ => {
-                        let j = i.wrapping_add_signed(-self.offset[k]);
-                        (j, rows[j][k])
+            if WAY == BACKWARD {
+                // The predecessors' rows, one step each.
+                for k in 0..N {
+                    let j = i.wrapping_add_signed(-self.offset[k]);
+                    relax(g, q, gi, j, self.step(j, k));
+                }
+                continue;
+            }
+            // This cell's row, three steps a word.
+            let row = &rows[i * words..(i + 1) * words];
+            for (w, &word) in row.iter().enumerate() {
+                for s in 0..PER_WORD {
+                    let k = w * PER_WORD + s;
+                    if k < N {
+                        let o = if WAY == FORWARD { self.offset[k] } else { -self.offset[k] };
+                        relax(g, q, gi, i.wrapping_add_signed(o), unpack(word >> (STEP_BITS as usize * s)));
                     }
-                };
-                let gm = gi + f64::from(c);
-                if gm < g[j] {
-                    g[j] = gm;
-                    q.push(gm, j as u32);
                 }
             }
         }
@@ -397,7 +517,7 @@ mod tests {
     }
 
     /// The table's floods are the graph's exact ones with every step rounded
-    /// down to `f32`: never above them, at most one `f32` ulp below, and
+    /// down to 13 mantissa bits: never above them, at most 2⁻¹³ below, and
     /// unreachable exactly where they are; its reach is their finite set.
     #[test]
     fn floods_bracket_the_exact_distances() {
@@ -412,7 +532,7 @@ mod tests {
                     for (o, (&d, &t)) in exact.iter().zip(&got).enumerate() {
                         assert_eq!(d.is_finite(), t.is_finite(), "seed {seed} root {root:?} cell {o}");
                         if d.is_finite() {
-                            assert!(t <= d * (1.0 + 1e-12) && t >= d * (1.0 - 1.2e-7), "{t} vs {d}");
+                            assert!(t <= d * (1.0 + 1e-12) && t >= d * (1.0 - 1.221e-4), "{t} vs {d}");
                         }
                     }
                     if !backward {
@@ -436,12 +556,15 @@ mod tests {
             let scattered: Vec<Vec<f64>> = ROOTS.iter().map(|&r| table.flood(r, true).unwrap()).collect();
             table.prepare_backward();
             let into = table.into.get().expect("a tiny table fits");
-            for (j, row) in into.iter().enumerate() {
+            let words = StepTable::<24>::WORDS;
+            assert_eq!(words, 8, "24 steps in one 64-byte line");
+            let cells = table.cost.len() / words;
+            for j in 0..cells {
                 for k in 0..24 {
-                    let from = j.checked_add_signed(-table.offset[k]).and_then(|i| table.cost.get(i));
+                    let from = j.checked_add_signed(-table.offset[k]).filter(|&i| i < cells);
                     assert_eq!(
-                        row[k].to_bits(),
-                        from.map_or(f32::INFINITY, |c| c[k]).to_bits(),
+                        code_of(into, words, j, k),
+                        from.map_or(REFUSED, |i| code_of(&table.cost, words, i, k)),
                         "cell {j} move {k}"
                     );
                 }
@@ -470,6 +593,48 @@ mod tests {
                 assert!(d.iter().zip(u.iter()).all(|(&d, &u)| u.to_bits() == up(d).to_bits()));
             }
         }
+    }
+
+    /// A stored step: the `f32` rounded down, its 10 lowest mantissa bits
+    /// cleared; exact for `0`, `inf` and short mantissas; three to a word.
+    #[test]
+    fn packs_steps_rounded_down() {
+        let mut rng = SplitMix64::new(7);
+        for _ in 0..10_000 {
+            let c = (rng.next_f64() * 60.0 - 30.0).exp2();
+            let got = f64::from(unpack(pack(c)));
+            assert!(got <= c && got >= c * (1.0 - 2f64.powi(-13)), "{c}: {got}");
+        }
+        for c in [0.0, 1.0, 0.75, 1.5 * 1024.0, f64::INFINITY] {
+            assert_eq!(f64::from(unpack(pack(c))).to_bits(), c.to_bits());
+        }
+        assert_eq!(pack(f64::INFINITY), REFUSED);
+        assert_eq!(unpack(pack(f64::MAX)).to_bits(), f32::MAX.to_bits() & !0x3FF, "finite past f32");
+        let steps: [f64; 5] = [1.0, f64::INFINITY, 0.0, 3.25, 7.0];
+        let mut row = [u64::MAX; 2];
+        pack_row(&steps, &mut row);
+        let back: Vec<f64> = (0..5).map(|k| f64::from(unpack(code_of(&row, 2, 0, k)))).collect();
+        assert!(back.iter().zip(&steps).all(|(a, b)| a.to_bits() == b.to_bits()), "{back:?}");
+    }
+
+    /// Reused buffers change nothing: a table whose floods write into the
+    /// spent buffers of earlier ones (labels, recycled distances) gives the
+    /// same distances, bit for bit, as a fresh table per flood.
+    #[test]
+    fn recycled_buffers_give_the_same_floods() {
+        let g = graph(2);
+        let reused = g.step_table().expect("a tiny table fits");
+        for _ in 0..2 {
+            for root in ROOTS {
+                for backward in [false, true] {
+                    let want = g.step_table().expect("a tiny table fits").flood_up(root, backward).unwrap();
+                    let got = reused.flood_up(root, backward).unwrap();
+                    assert!(got.iter().zip(want.iter()).all(|(a, b)| a.to_bits() == b.to_bits()));
+                    reused.recycle(got);
+                }
+            }
+        }
+        assert_eq!(reused.spares().1.len(), 1, "a spent buffer waits for the next flood");
     }
 
     #[test]
