@@ -223,19 +223,37 @@ impl Landmarks {
     /// map centre (ties: lowest index), nearest first, at most `n`.
     pub(super) fn seeds(shape: GridShape, passable: impl Fn(usize) -> bool, n: usize) -> Vec<Cell> {
         let (cr, cc) = ((shape.rows as f64 - 1.0) / 2.0, (shape.cols as f64 - 1.0) / 2.0);
-        let d2 = |i: usize| {
-            let (r, c) = shape.cell(i);
-            (r as f64 - cr).powi(2) + (c as f64 - cc).powi(2)
-        };
-        let mut all: Vec<(f64, usize)> =
-            (0..shape.len()).filter(|&i| passable(i)).map(|i| (d2(i), i)).collect();
-        let n = n.min(all.len());
-        if n > 0 && n < all.len() {
-            all.select_nth_unstable_by(n - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let d2 = |r: usize, c: usize| (r as f64 - cr).powi(2) + (c as f64 - cc).powi(2);
+        // Squares around the centre, doubling: a square of half-side `half`
+        // holds every cell within `half` of the centre, so its nearest cells
+        // up to that distance are the map's nearest (ties too).
+        let mut half = 8.0f64;
+        loop {
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // clamped to the map
+            let span = |centre: f64, len: usize| {
+                let lo = (centre - half).floor().max(0.0) as usize;
+                let hi = ((centre + half).ceil() as usize).min(len.saturating_sub(1));
+                (lo, hi)
+            };
+            let ((r0, r1), (c0, c1)) = (span(cr, shape.rows), span(cc, shape.cols));
+            let mut near: Vec<(f64, usize)> = Vec::new();
+            for r in r0..=r1.max(r0) {
+                for c in c0..=c1.max(c0) {
+                    let i = shape.idx((r, c));
+                    if i < shape.len() && passable(i) {
+                        near.push((d2(r, c), i));
+                    }
+                }
+            }
+            near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            let whole = r0 == 0 && c0 == 0 && r1 + 1 >= shape.rows && c1 + 1 >= shape.cols;
+            let sure = near.iter().take_while(|(d, _)| *d <= half * half).count();
+            if sure >= n || whole {
+                near.truncate(if whole { n } else { n.min(sure) });
+                return near.into_iter().map(|(_, i)| shape.cell(i)).collect();
+            }
+            half *= 2.0;
         }
-        all.truncate(n);
-        all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        all.into_iter().map(|(_, i)| shape.cell(i)).collect()
     }
 
     /// The component of the selection: the cells reachable from the seed.
@@ -419,6 +437,33 @@ mod tests {
         assert_eq!((marks.top(), largest_finite(marks.raw())), (6.0, 6.0));
         let again = Landmarks::from_parts(shape, marks.cells().to_vec(), marks.raw()).unwrap();
         assert_eq!((again.top(), again.rounding_slack()), (6.0, marks.rounding_slack()));
+    }
+
+    /// The seeds, found in squares around the centre, are the passable cells
+    /// nearest it over the whole map (ties: lowest index), as a sort of
+    /// every cell gives them, on random masks from empty to full.
+    #[test]
+    fn seeds_equal_a_sort_of_every_cell() {
+        let mut rng = crate::rng::SplitMix64::new(11);
+        for (rows, cols) in [(1, 1), (1, 7), (40, 3), (37, 64), (100, 90)] {
+            let shape = GridShape::new(rows, cols);
+            for density in [0.0, 0.001, 0.05, 0.5, 1.0] {
+                let open: Vec<bool> = (0..shape.len()).map(|_| rng.next_f64() < density).collect();
+                let (cr, cc) = ((rows as f64 - 1.0) / 2.0, (cols as f64 - 1.0) / 2.0);
+                let mut all: Vec<(f64, usize)> = (0..shape.len())
+                    .filter(|&i| open[i])
+                    .map(|i| {
+                        let (r, c) = shape.cell(i);
+                        ((r as f64 - cr).powi(2) + (c as f64 - cc).powi(2), i)
+                    })
+                    .collect();
+                all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                for n in [1, 4, 30] {
+                    let want: Vec<Cell> = all.iter().take(n).map(|&(_, i)| shape.cell(i)).collect();
+                    assert_eq!(Landmarks::seeds(shape, |i| open[i], n), want, "{rows}x{cols} {density} {n}");
+                }
+            }
+        }
     }
 
     /// The seed is the passable cell nearest the centre; landmark `k` of
