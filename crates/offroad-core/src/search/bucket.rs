@@ -123,11 +123,12 @@ impl BucketQueue {
         }
     }
 
-    /// The node [`BucketQueue::pop`] returns next if nothing is pushed
-    /// before, when it is in the current bucket (a hint for prefetching).
+    /// The node [`BucketQueue::pop`] returns `n + 1` pops from now if
+    /// nothing is pushed before, when it is in the current bucket (a hint
+    /// for prefetching).
     #[inline]
-    pub fn peek_current(&self) -> Option<u32> {
-        self.current.last().map(|&e| e as u32)
+    pub fn peek_ahead(&self, n: usize) -> Option<u32> {
+        self.current.len().checked_sub(n + 1).map(|i| self.current[i] as u32)
     }
 
     /// Pops a node of least priority (the last pushed among equals).
@@ -189,6 +190,23 @@ mod tests {
     /// Pops in key order (LIFO among equal keys) against a sorted reference,
     /// for spans far below, near and far above the real one, with pushes
     /// below the last popped key and huge gaps.
+    /// `peek_ahead(n)` names the node popped `n + 1` pops from now, within
+    /// the current bucket, and nothing past it.
+    #[test]
+    fn peeks_ahead_within_the_current_bucket() {
+        // Buckets about 0.01 wide: the first three keys share one, current
+        // once the first pop reaches it; 9.0 waits in a later one.
+        let mut q = BucketQueue::new(10.0);
+        for (key, node) in [(1.0, 2), (1.002, 3), (1.001, 1), (9.0, 4)] {
+            q.push(key, node);
+        }
+        assert_eq!(q.pop(), Some(2));
+        let ahead: Vec<Option<u32>> = (0..4).map(|n| q.peek_ahead(n)).collect();
+        assert_eq!(ahead, [Some(1), Some(3), None, None]);
+        let popped: Vec<u32> = std::iter::from_fn(|| q.pop()).collect();
+        assert_eq!(popped, [1, 3, 4]);
+    }
+
     #[test]
     fn pops_in_key_order_for_any_span() {
         for span in [0.0, 1e-3, 0.5, 10.0, 1e6, f64::INFINITY] {

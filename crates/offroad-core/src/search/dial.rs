@@ -123,13 +123,6 @@ impl DialQueue {
         self.current.is_empty() && self.parked == 0 && self.far.is_empty()
     }
 
-    /// The node [`DialQueue::pop`] returns next if nothing is pushed before,
-    /// when it is in the current bucket (a hint for prefetching).
-    #[inline]
-    pub fn peek_current(&self) -> Option<u32> {
-        self.current.last().copied()
-    }
-
     /// The node popped `n + 1` pops from now if nothing is pushed before,
     /// when it is in the current bucket (a hint for prefetching further ahead).
     #[inline]
@@ -213,12 +206,9 @@ mod tests {
         for (key, node) in [(1.2, 1), (1.5, 2), (1.9, 3), (2.5, 4)] {
             q.push(key, node);
         }
-        assert_eq!((q.peek_current(), q.peek_ahead(0)), (None, None), "bucket 1 not current yet");
+        assert_eq!(q.peek_ahead(0), None, "bucket 1 not current yet");
         assert_eq!(q.pop(), Some(3));
-        assert_eq!(
-            (q.peek_current(), q.peek_ahead(0), q.peek_ahead(1), q.peek_ahead(2)),
-            (Some(2), Some(2), Some(1), None)
-        );
+        assert_eq!((q.peek_ahead(0), q.peek_ahead(1), q.peek_ahead(2)), (Some(2), Some(1), None));
         assert_eq!((q.pop(), q.pop(), q.pop(), q.pop()), (Some(2), Some(1), Some(4), None));
     }
 

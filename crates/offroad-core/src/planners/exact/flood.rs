@@ -10,6 +10,8 @@
 //! memory is the search's own (16 bytes of node and 1 of parent per padded
 //! cell on a cost raster), not the search's plus the outputs'.
 
+use prefetch_index::prefetch_index;
+
 use super::one_thread::InNodes;
 use super::relax::{Labels, Queue, Wavefront};
 use super::{MoveTable, Node, Padded, StepModel, ROOT};
@@ -138,19 +140,27 @@ where
     Ok(front)
 }
 
-/// Starts loading the node of the cell the queue pops next (and the rows
+/// How many pops ahead (after the next) a flood prefetches a cell's nodes.
+const PREFETCH_AHEAD: usize = 4;
+
+/// Starts loading the nodes of a cell the queue pops soon (and of the rows
 /// above and below it) while the current one expands: a flood is bound by
-/// that cache miss (one of 4·10^6 cells ran about 1.1x faster; the A*
-/// searches showed no clear gain and do not use it).
+/// that cache miss. A prefetch instruction (`prefetch_index`), which
+/// nothing waits for, five pops ahead: a 2000² cost surface 0.38–0.43 →
+/// 0.37–0.38 s (median of 7) against a load of the next cell's nodes (which
+/// gained about 10 % over nothing); 2 or 6 pops ahead within the noise of
+/// 4. The A* searches showed no clear gain and do not use it.
 #[inline]
 fn prefetch_next<const N: usize, M: StepModel, K, Q: Queue>(front: &Wavefront<'_, N, M, InNodes<M::X>, K, Q>)
 where
     K: Fn(f64, Cell) -> f64,
 {
-    if let Some(next) = front.heap.peek_current() {
+    if let Some(next) = front.heap.peek_ahead(PREFETCH_AHEAD) {
         let (n, w) = (next as usize, front.grid.width);
         let nodes = &front.labels.nodes;
-        std::hint::black_box((nodes[n].g, nodes[n - w].g, nodes[n + w].g));
+        for j in [n - w, n, n + w] {
+            prefetch_index(nodes, j);
+        }
     }
 }
 

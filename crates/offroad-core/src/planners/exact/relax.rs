@@ -24,12 +24,9 @@ pub(super) trait Queue {
     fn push(&mut self, key: f64, node: u32);
     /// The next node, `None` when empty.
     fn pop(&mut self) -> Option<u32>;
-    /// The node `pop` returns next, when known cheaply (a prefetch hint).
-    fn peek_current(&self) -> Option<u32>;
-    /// The node `pop` returns `n + 1` pops from now, when known cheaply.
-    fn peek_ahead(&self, _n: usize) -> Option<u32> {
-        None
-    }
+    /// The node `pop` returns `n + 1` pops from now if nothing is pushed
+    /// before, when known cheaply (a prefetch hint).
+    fn peek_ahead(&self, n: usize) -> Option<u32>;
 }
 
 impl Queue for BucketQueue {
@@ -42,8 +39,8 @@ impl Queue for BucketQueue {
         BucketQueue::pop(self)
     }
     #[inline]
-    fn peek_current(&self) -> Option<u32> {
-        BucketQueue::peek_current(self)
+    fn peek_ahead(&self, n: usize) -> Option<u32> {
+        BucketQueue::peek_ahead(self, n)
     }
 }
 
@@ -55,10 +52,6 @@ impl Queue for DialQueue {
     #[inline]
     fn pop(&mut self) -> Option<u32> {
         DialQueue::pop(self)
-    }
-    #[inline]
-    fn peek_current(&self) -> Option<u32> {
-        DialQueue::peek_current(self)
     }
     #[inline]
     fn peek_ahead(&self, n: usize) -> Option<u32> {

@@ -39,6 +39,8 @@
 //! [`StepTable::reach`] walks the allowed moves without costs (about 2 s on
 //! that DEM beside the second table's build, against a full flood before).
 
+use prefetch_index::prefetch_index;
+
 use super::relax::{allowed_steps, Queue};
 use super::{Node, Padded, StepModel};
 use crate::error::Result;
@@ -93,6 +95,14 @@ fn unpack(code: u64) -> f32 {
     #[allow(clippy::cast_possible_truncation)] // 21 bits, masked
     f32::from_bits(((code & STEP_MASK) as u32) << DROPPED)
 }
+
+/// How many pops ahead (after the next) a flood prefetches a cell's row of
+/// steps: a prefetch instruction (`prefetch_index`), which nothing waits
+/// for. Against a load of the row of the cell popped after the next, a
+/// forward and a backward flood on the 4096² DEM took 9.3–9.5 against
+/// 10.9–11.1 s (one thread), 6 pops ahead as 4, 1 ahead 9.7–10.3 s;
+/// prefetching the labels of the cell's five rows too gained nothing.
+const PREFETCH_AHEAD: usize = 3;
 
 /// The flood directions of [`StepTable::settle`]: forward over the table;
 /// backward over the table of steps into each cell; backward reading the
@@ -413,10 +423,10 @@ impl<const N: usize> StepTable<N> {
             limiter.check(closed)?;
             closed += 1;
             g[i] = -gi;
-            if let Some(next) = q.peek_ahead(1) {
-                // Start loading the steps of the cell popped after the next
-                // (a flood waits on memory; the next one's are on their way).
-                std::hint::black_box(rows[next as usize * words]);
+            if let Some(next) = q.peek_ahead(PREFETCH_AHEAD) {
+                // Start loading the steps of a cell popped soon (a flood
+                // waits on memory): a prefetch, which nothing waits for.
+                prefetch_index(rows, next as usize * words);
             }
             if WAY == BACKWARD {
                 // The predecessors' rows, one step each.
