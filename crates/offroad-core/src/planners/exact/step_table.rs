@@ -98,9 +98,10 @@ fn unpack(code: u64) -> f32 {
 
 /// How many pops ahead (after the next) a flood prefetches a cell's row of
 /// steps: a prefetch instruction (`prefetch_index`), which nothing waits
-/// for. Against a load of the row of the cell popped after the next, a
-/// forward and a backward flood on the 4096² DEM took 9.3–9.5 against
-/// 10.9–11.1 s (one thread), 6 pops ahead as 4, 1 ahead 9.7–10.3 s;
+/// for. Against a load of the row of the cell popped after the next, two
+/// landmarks' floods (two forward, two backward) on the 4096² DEM took
+/// 9.3–9.5 against 10.9–11.1 s (one thread), 6 pops ahead as 3, 1 ahead
+/// 9.7–10.3 s;
 /// prefetching the labels of the cell's five rows too gained nothing.
 const PREFETCH_AHEAD: usize = 3;
 
