@@ -43,6 +43,7 @@ pub(super) mod bounded;
 pub(super) mod flood;
 mod graph;
 mod one_thread;
+mod packed_steps;
 mod relax;
 mod step_table;
 mod two_threads;
