@@ -49,17 +49,29 @@ pub(super) fn unpack(code: u64) -> f32 {
     f32::from_bits(((code & STEP_MASK) as u32) << DROPPED)
 }
 
+/// The stored bits of the `s`-th step (`s < PER_WORD`) of a word.
+#[inline]
+pub(super) fn in_word(word: u64, s: usize) -> u64 {
+    (word >> (STEP_BITS as usize * s)) & STEP_MASK
+}
+
 /// Step `k`'s stored bits in row `i` of a table of `words` words a row.
 #[inline]
 pub(super) fn code_of(table: &[u64], words: usize, i: usize, k: usize) -> u64 {
-    (table[i * words + k / PER_WORD] >> (STEP_BITS as usize * (k % PER_WORD))) & STEP_MASK
+    in_word(table[i * words + k / PER_WORD], k % PER_WORD)
+}
+
+/// Stores `code` as step `k` of a row whose field `k` is still zero.
+#[inline]
+pub(super) fn put(row: &mut [u64], k: usize, code: u64) {
+    row[k / PER_WORD] |= code << (STEP_BITS as usize * (k % PER_WORD));
 }
 
 /// A row of stored steps, packed (`N` steps in `StepTable::WORDS` words).
 pub(super) fn pack_row<const N: usize>(steps: &[f64; N], row: &mut [u64]) {
     row.fill(0);
     for (k, &c) in steps.iter().enumerate() {
-        row[k / PER_WORD] |= pack(c) << (STEP_BITS as usize * (k % PER_WORD));
+        put(row, k, pack(c));
     }
 }
 

@@ -41,7 +41,7 @@
 
 use prefetch_index::prefetch_index;
 
-use super::packed_steps::{code_of, pack_row, unpack, PER_WORD, REFUSED, STEP_BITS, STEP_MASK};
+use super::packed_steps::{code_of, in_word, pack_row, put, unpack, PER_WORD, REFUSED};
 use super::relax::{allowed_steps, Queue};
 use super::{Node, Padded, StepModel};
 use crate::error::Result;
@@ -84,12 +84,12 @@ fn steps_into<const N: usize>(width: usize, cost: &[u64], offset: &[isize; N]) -
         let base = first * width;
         for (o, row) in band.chunks_exact_mut(words).enumerate() {
             let j = base + o;
-            for k in 0..N {
+            for (k, &off) in offset.iter().enumerate() {
                 let code = j
-                    .checked_add_signed(-offset[k])
+                    .checked_add_signed(-off)
                     .filter(|&i| i < cells)
                     .map_or(REFUSED, |i| code_of(cost, words, i, k));
-                row[k / PER_WORD] |= code << (STEP_BITS as usize * (k % PER_WORD));
+                put(row, k, code);
             }
         }
     });
@@ -235,7 +235,7 @@ impl<const N: usize> StepTable<N> {
             for (w, &word) in self.cost[i * words..(i + 1) * words].iter().enumerate() {
                 for s in 0..PER_WORD {
                     let k = w * PER_WORD + s;
-                    if k < N && (word >> (STEP_BITS as usize * s)) & STEP_MASK != REFUSED {
+                    if k < N && in_word(word, s) != REFUSED {
                         let j = i.wrapping_add_signed(self.offset[k]);
                         if !seen[j] {
                             seen[j] = true;
@@ -387,7 +387,7 @@ impl<const N: usize> StepTable<N> {
                     let k = w * PER_WORD + s;
                     if k < N {
                         let o = if WAY == FORWARD { self.offset[k] } else { -self.offset[k] };
-                        relax(g, q, gi, i.wrapping_add_signed(o), unpack(word >> (STEP_BITS as usize * s)));
+                        relax(g, q, gi, i.wrapping_add_signed(o), unpack(in_word(word, s)));
                     }
                 }
             }
